@@ -1,0 +1,25 @@
+cmake_minimum_required(VERSION 3.24)
+project(stsp VERSION 0.1.0 LANGUAGES C CXX
+        DESCRIPTION "Dynamics of small STSP neural controllers, isolated and embodied")
+
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(STSP_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(STSP_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(STSP_BUILD_BENCHMARKS "Build the Google Benchmark targets" ON)
+
+list(APPEND CMAKE_MODULE_PATH "${CMAKE_CURRENT_SOURCE_DIR}/cmake")
+include(StspDependencies)
+include(StspWarnings)
+
+add_subdirectory(src)
+add_subdirectory(tools)
+if(STSP_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(STSP_BUILD_BENCHMARKS)
+  add_subdirectory(bench)
+endif()

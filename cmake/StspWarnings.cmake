@@ -1,0 +1,10 @@
+# Flags are attached to targets through this interface library, never globally.
+add_library(stsp_warnings INTERFACE)
+target_compile_options(stsp_warnings INTERFACE
+  $<$<COMPILE_LANG_AND_ID:CXX,GNU,Clang>:-Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion>)
+
+add_library(stsp_sanitize INTERFACE)
+if(STSP_SANITIZE)
+  target_compile_options(stsp_sanitize INTERFACE -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  target_link_options(stsp_sanitize INTERFACE -fsanitize=address,undefined)
+endif()

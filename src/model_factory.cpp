@@ -1,0 +1,21 @@
+#include "stsp/model_factory.hpp"
+
+#include <fmt/format.h>
+
+#include "stsp/error.hpp"
+#include "stsp/reference_models.hpp"
+
+namespace stsp {
+
+std::vector<std::string> model_names() { return {"stsp", "stuart-landau", "van-der-pol", "lorenz"}; }
+
+std::unique_ptr<Model> make_model(const std::string& name, const StspParameters& p) {
+  if (name == "stsp") return std::make_unique<IsolatedNetwork>(p);
+  if (name == "stuart-landau") return std::make_unique<StuartLandau>();
+  if (name == "van-der-pol") return std::make_unique<VanDerPol>();
+  if (name == "lorenz") return std::make_unique<Lorenz>();
+  throw InputError(
+      fmt::format("unknown model '{}' (known: {})", name, fmt::join(model_names(), ", ")));
+}
+
+}  // namespace stsp

@@ -1,0 +1,139 @@
+// End-to-end checks of the `stsp` binary: what a user sees.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <array>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <map>
+#include <algorithm>
+#include <unistd.h>
+
+#include "stsp/parse.hpp"
+
+namespace fs = std::filesystem;
+
+namespace {
+
+struct CliRun {
+  int status = -1;
+  std::string out, err;
+};
+
+CliRun run(const std::string& args) {
+  const fs::path err_file = fs::temp_directory_path() / ("stsp_cli_err_" + std::to_string(::getpid()));
+  const std::string cmd = std::string(STSP_CLI_PATH) + " " + args + " 2>" + err_file.string();
+  CliRun r;
+  FILE* p = ::popen(cmd.c_str(), "r");
+  std::array<char, 4096> buf{};
+  std::size_t n;
+  while ((n = std::fread(buf.data(), 1, buf.size(), p)) > 0) r.out.append(buf.data(), n);
+  const int st = ::pclose(p);
+  r.status = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
+  std::ifstream e(err_file);
+  std::stringstream ss;
+  ss << e.rdbuf();
+  r.err = ss.str();
+  fs::remove(err_file);
+  return r;
+}
+
+int lines(const std::string& s) { return static_cast<int>(std::count(s.begin(), s.end(), '\n')); }
+
+// Parses CSV output into columns by name.
+std::map<std::string, std::vector<double>> columns(const std::string& csv) {
+  std::istringstream in(csv);
+  std::string line;
+  std::getline(in, line);
+  const auto names = stsp::split(line, ',');
+  std::map<std::string, std::vector<double>> out;
+  while (std::getline(in, line)) {
+    const auto f = stsp::split(line, ',');
+    for (std::size_t i = 0; i < names.size(); ++i) out[names[i]].push_back(std::stod(f[i]));
+  }
+  return out;
+}
+
+}  // namespace
+
+TEST(Cli, BadInputGivesOneLineAndNonZeroStatus) {
+  const char* cases[] = {
+      "simulate --no-such-flag",                 // unknown flag
+      "simulate --w0 abc",                       // not a number
+      "simulate --w0 nan",                       // NaN
+      "simulate --umax 0.5",                     // out of range
+      "simulate --tu 0",                         // out of range
+      "simulate --preset C9",                    // unknown preset
+      "simulate --preset all",                   // one set only
+      "simulate --model nope",                   // unknown model
+      "simulate --x0 1,2",                       // wrong state size
+      "simulate --dt -1",                        // bad grid
+      "simulate --rtol 2",                       // bad tolerance
+      "simulate --integrator euler",             // unknown integrator
+      "simulate --format xml",                   // unknown format
+      "simulate --output /no/such/dir/out.csv",  // unwritable output
+      "frobnicate",                              // unknown subcommand
+  };
+  for (const char* c : cases) {
+    const CliRun r = run(c);
+    EXPECT_EQ(r.status, 2) << c << "\n" << r.err;
+    EXPECT_EQ(lines(r.err), 1) << c << "\n" << r.err;
+    EXPECT_TRUE(r.out.empty()) << c;
+  }
+  EXPECT_NE(run("simulate --w0 nan").err.find("w0 = nan"), std::string::npos);
+  EXPECT_NE(run("simulate --preset C9").err.find("'C9'"), std::string::npos);
+}
+
+TEST(Cli, IntegratorFailureLeavesNoFileBehind) {
+  const fs::path dir = fs::temp_directory_path() / "stsp_cli_fail";
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  const fs::path out = dir / "series.csv";
+  // 100 steps of at most 1 ms cannot cover 1 s: CVODE stops with
+  // CV_TOO_MUCH_WORK after the output file was opened.
+  const CliRun r = run("simulate --preset C1 --t-end 10 --dt 1 --max-step 1e-3 --max-steps 100 "
+                       "--output " + out.string());
+  EXPECT_EQ(r.status, 3) << r.err;
+  EXPECT_EQ(lines(r.err), 1) << r.err;
+  EXPECT_NE(r.err.find("CV_TOO_MUCH_WORK"), std::string::npos) << r.err;
+  EXPECT_TRUE(fs::is_empty(dir)) << "partial output left behind";
+  fs::remove_all(dir);
+}
+
+TEST(Cli, HelpListsOptionsWithDefaults) {
+  const CliRun r = run("simulate --help");
+  EXPECT_EQ(r.status, 0);
+  for (const char* s : {"--t-end", "[s]", "--rtol", "--preset", "--static-synapses", "--format"})
+    EXPECT_NE(r.out.find(s), std::string::npos) << s;
+}
+
+TEST(Cli, C1ShowsSequentialActivationAndStaticSynapsesSettle) {
+  const CliRun r = run("simulate --preset C1 --t-end 60 --dt 0.01 --format csv");
+  ASSERT_EQ(r.status, 0) << r.err;
+  auto c = columns(r.out);
+  const auto& t = c["t"];
+  ASSERT_NEAR(t.back(), 60.0, 1e-12);
+  // Over the last 20 s every neuron takes its turn: each one's firing rate
+  // comes close to 1 while the others are near 0, and the turns repeat.
+  for (const char* y : {"y1", "y2", "y3"}) {
+    int high_episodes = 0;
+    bool high = false;
+    for (std::size_t k = 0; k < t.size(); ++k) {
+      if (t[k] < 40) continue;
+      const bool now = c[y][k] > 0.9;
+      if (now && !high) ++high_episodes;
+      high = now;
+    }
+    EXPECT_GE(high_episodes, 3) << y;
+  }
+  const CliRun s = run("simulate --preset C1 --t-end 60 --dt 0.01 --format csv --static-synapses");
+  ASSERT_EQ(s.status, 0) << s.err;
+  auto cs = columns(s.out);
+  for (const char* x : {"x1", "x2", "x3"}) {
+    const auto& v = cs[x];
+    const auto [lo, hi] = std::minmax_element(v.end() - 1000, v.end());
+    EXPECT_LT(*hi - *lo, 1e-6) << x << " still moves with static synapses";
+  }
+}

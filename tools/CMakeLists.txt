@@ -1,0 +1,8 @@
+# Thin front ends: option parsing and output only; the science is in libstsp.
+add_library(stsp_cli STATIC cli_common.cpp cmd_simulate.cpp cmd_analyse.cpp)
+target_include_directories(stsp_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(stsp_cli PUBLIC stsp CLI11::CLI11 PRIVATE stsp_warnings)
+
+add_executable(stsp_tool stsp_main.cpp)
+set_target_properties(stsp_tool PROPERTIES OUTPUT_NAME stsp)
+target_link_libraries(stsp_tool PRIVATE stsp_cli stsp_warnings)

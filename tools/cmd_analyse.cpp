@@ -1,0 +1,117 @@
+// `stsp analyse`: the main job, one row per parameter set with what the
+// toolkit can say about it. Columns are added here as analyses land.
+#include <algorithm>
+#include <cmath>
+#include <fmt/format.h>
+#include <numeric>
+
+#include "cli_common.hpp"
+#include "stsp/error.hpp"
+#include "stsp/model_factory.hpp"
+
+namespace stsp::cli {
+
+namespace {
+
+struct AnalyseOptions {
+  ModelOptions model;
+  IntegratorCliOptions integrator;
+  OutputOptions output;
+  double transient = 30.0, window = 30.0;
+};
+
+// Oscillation estimate from a sampled run: the upward crossings of x_1
+// through the middle of its range give the return times.
+struct SimulationSummary {
+  double x_range = 0, period = NAN, period_jitter = NAN;
+  std::string order;
+};
+
+SimulationSummary summarise(const Model& m, double transient, double window,
+                            const IntegratorOptions& io) {
+  auto integ = make_integrator(m, io);
+  integ->reset(0.0, m.default_initial_state());
+  integ->advance(transient);
+  const Trajectory tr = integrate_grid(m, integ->state(), transient, transient + window, 1e-3, io);
+  SimulationSummary s;
+  const auto x1 = tr.x.row(0);
+  const double lo = x1.minCoeff(), hi = x1.maxCoeff();
+  s.x_range = hi - lo;
+  if (s.x_range < 1e-6) return s;
+  const double mid = 0.5 * (lo + hi);
+  std::vector<double> up;
+  for (Eigen::Index k = 1; k < x1.size(); ++k)
+    if (x1[k - 1] < mid && x1[k] >= mid)
+      up.push_back(tr.t[k - 1] + (mid - x1[k - 1]) / (x1[k] - x1[k - 1]) * (tr.t[k] - tr.t[k - 1]));
+  if (up.size() < 3) return s;
+  std::vector<double> d;
+  for (std::size_t i = 1; i < up.size(); ++i) d.push_back(up[i] - up[i - 1]);
+  const double mean = std::accumulate(d.begin(), d.end(), 0.0) / static_cast<double>(d.size());
+  double var = 0;
+  for (double v : d) var += (v - mean) * (v - mean);
+  s.period = mean;
+  s.period_jitter = std::sqrt(var / static_cast<double>(d.size())) / mean;
+  // Order of the neurons' peaks within the last full cycle.
+  const double t_a = up[up.size() - 2], t_b = up.back();
+  const int n = m.units() > 0 ? m.units() : 1;
+  std::vector<std::pair<double, int>> peaks;
+  for (int i = 0; i < n; ++i) {
+    double best = -INFINITY, tbest = 0;
+    for (Eigen::Index k = 0; k < x1.size(); ++k)
+      if (tr.t[k] >= t_a && tr.t[k] < t_b && tr.x(i, k) > best) {
+        best = tr.x(i, k);
+        tbest = tr.t[k];
+      }
+    peaks.emplace_back(tbest, i + 1);
+  }
+  std::sort(peaks.begin(), peaks.end());
+  for (const auto& [t, i] : peaks) s.order += (s.order.empty() ? "" : "-") + std::to_string(i);
+  return s;
+}
+
+void run_analyse(const AnalyseOptions& o) {
+  if (!(o.transient >= 0 && o.window > 1))
+    throw InputError(fmt::format("--transient {} must be >= 0 and --window {} > 1 s", o.transient,
+                                 o.window));
+  auto cases = o.model.resolve(true);
+  const auto io = o.integrator.resolve();
+  const Format f = o.output.resolve_format();
+  OutputFile out(o.output.output);
+  TableWriter w(out.stream(), f,
+                {"set", "umax", "w0", "z0", "paper_mode", "sim_period_s", "period_jitter",
+                 "x1_range", "peak_order", "static_x1_range"},
+                o.output.precision);
+  for (auto& c : cases) {
+    const auto s = summarise(*c.model, o.transient, o.window, io);
+    Cell static_range;
+    if (c.model->name() == "stsp") {
+      StspParameters q = c.params;
+      q.static_synapses = true;
+      static_range = summarise(*make_model("stsp", q), o.transient, o.window, io).x_range;
+    }
+    auto num = [](double v) -> Cell { return std::isfinite(v) ? Cell(v) : Cell(); };
+    w.row({c.label, c.model->name() == "stsp" ? Cell(c.params.umax) : Cell(),
+           c.model->name() == "stsp" ? Cell(c.params.w0) : Cell(),
+           c.model->name() == "stsp" ? Cell(c.params.z0) : Cell(),
+           c.preset ? Cell(c.preset->ground_mode) : Cell(), num(s.period), num(s.period_jitter),
+           s.x_range, s.order, static_range});
+  }
+  w.finish();
+  out.commit();
+}
+
+}  // namespace
+
+void register_analyse(CLI::App& root) {
+  auto opts = std::make_shared<AnalyseOptions>();
+  auto* sub = root.add_subcommand(
+      "analyse", "analysis table of parameter sets (the main job): --preset all");
+  opts->model.add_to(*sub, true);
+  opts->integrator.add_to(*sub);
+  opts->output.add_to(*sub);
+  sub->add_option("--transient", opts->transient, "transient discarded [s]")->capture_default_str();
+  sub->add_option("--window", opts->window, "simulated window analysed [s]")->capture_default_str();
+  sub->callback([opts] { run_analyse(*opts); });
+}
+
+}  // namespace stsp::cli

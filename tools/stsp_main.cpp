@@ -1,0 +1,32 @@
+// `stsp`: one binary, one subcommand per analysis. Every failure ends in one
+// line on stderr and a non-zero status: 2 bad input, 3 numerical failure.
+#include <CLI/CLI.hpp>
+#include <iostream>
+
+#include "cli_common.hpp"
+#include "stsp/error.hpp"
+
+int main(int argc, char** argv) {
+  CLI::App app{"stsp: dynamics of small STSP neural controllers, isolated and embodied"};
+  app.require_subcommand(1);
+  app.failure_message(CLI::FailureMessage::simple);
+  stsp::cli::register_simulate(app);
+  stsp::cli::register_analyse(app);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    if (e.get_exit_code() == 0) return app.exit(e);  // --help
+    std::cerr << "stsp: error: " << e.what() << '\n';
+    return 2;
+  } catch (const stsp::InputError& e) {
+    std::cerr << "stsp: error: " << e.what() << '\n';
+    return 2;
+  } catch (const stsp::NumericalError& e) {
+    std::cerr << "stsp: numerical failure: " << e.what() << '\n';
+    return 3;
+  } catch (const std::exception& e) {
+    std::cerr << "stsp: internal error: " << e.what() << '\n';
+    return 4;
+  }
+  return 0;
+}
