@@ -137,3 +137,20 @@ TEST(Cli, C1ShowsSequentialActivationAndStaticSynapsesSettle) {
     EXPECT_LT(*hi - *lo, 1e-6) << x << " still moves with static synapses";
   }
 }
+
+TEST(Cli, JsonAndOtherModelsAndNetworkSizes) {
+  const CliRun j = run("simulate --model van-der-pol --param mu=2 --t-end 1 --dt 0.5 --format json");
+  ASSERT_EQ(j.status, 0) << j.err;
+  EXPECT_EQ(j.out.front(), '[');
+  EXPECT_NE(j.out.find("\"x\":"), std::string::npos);
+  EXPECT_NE(j.out.find("\"v\":"), std::string::npos);
+  EXPECT_EQ(std::count(j.out.begin(), j.out.end(), '{'), 3);  // t = 0, 0.5, 1
+  const CliRun five = run("simulate --neurons 5 --t-end 2 --dt 1 --format csv");
+  ASSERT_EQ(five.status, 0) << five.err;
+  EXPECT_NE(five.out.find("phi5"), std::string::npos);
+  EXPECT_NE(five.out.find("xt5"), std::string::npos);
+  const CliRun two = run("simulate --neurons 2 --t-end 2 --dt 1 --format csv --integrator dopri5");
+  ASSERT_EQ(two.status, 0) << two.err;
+  EXPECT_EQ(run("simulate --model lorenz --w0 3").status, 2);
+  EXPECT_EQ(run("simulate --model lorenz --param nope=3").status, 2);
+}
