@@ -5,7 +5,7 @@ packages=(
   build-essential cmake pkg-config git
   libsundials-dev libceres-dev libeigen3-dev libboost-dev libode-dev
   libcli11-dev libfmt-dev nlohmann-json3-dev libgtest-dev libbenchmark-dev
-  python3 python3-numpy python3-scipy
+  python3 python3-numpy python3-scipy python3-matplotlib
 )
 missing=()
 for p in "${packages[@]}"; do

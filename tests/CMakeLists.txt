@@ -17,3 +17,14 @@ stsp_test(test_integrators test_integrators.cpp)
 stsp_test(test_io test_io.cpp)
 stsp_test(test_cli test_cli.cpp)
 add_dependencies(test_cli stsp_tool)
+
+# The notebooks are executed headless as a test that every figure can still be
+# drawn from the tools' output. Debian's python3 carries numpy and matplotlib
+# (scripts/install-deps.sh); a pyenv python3 earlier on PATH may not.
+find_program(STSP_SYSTEM_PYTHON python3 PATHS /usr/bin NO_DEFAULT_PATH)
+if(STSP_SYSTEM_PYTHON)
+  add_test(NAME notebooks
+           COMMAND ${STSP_SYSTEM_PYTHON} ${PROJECT_SOURCE_DIR}/scripts/run_notebooks.py ${PROJECT_BINARY_DIR})
+  set_tests_properties(notebooks PROPERTIES LABELS notebooks TIMEOUT 600
+                       ENVIRONMENT "STSP_BIN=$<TARGET_FILE:stsp_tool>;STSP_FIGURES=${PROJECT_BINARY_DIR}/figures")
+endif()
