@@ -140,4 +140,47 @@ void Lorenz::parameter_derivative(const std::string& name, double, ConstVecRef s
   else unknown(*this, name);
 }
 
+// ---------------------------------------------------------------- Bautin
+Bautin::Bautin(double lambda, double omega) : lambda_(lambda), omega_(omega) {
+  require_finite("lambda", lambda);
+  require_finite("omega", omega);
+}
+
+Vec Bautin::default_initial_state() const { return (Vec(2) << 1.0, 0.0).finished(); }
+
+void Bautin::rhs(double, ConstVecRef s, VecRef f) const {
+  const double x = s[0], y = s[1], r2 = x * x + y * y;
+  const double g = lambda_ + r2 - r2 * r2;
+  f[0] = g * x - omega_ * y;
+  f[1] = omega_ * x + g * y;
+}
+
+void Bautin::jacobian(double, ConstVecRef s, MatRef J) const {
+  const double x = s[0], y = s[1], r2 = x * x + y * y;
+  const double g = lambda_ + r2 - r2 * r2, dg = 2.0 * (1.0 - 2.0 * r2);  // dg/dx = dg * x
+  J(0, 0) = g + dg * x * x;
+  J(0, 1) = -omega_ + dg * x * y;
+  J(1, 0) = omega_ + dg * x * y;
+  J(1, 1) = g + dg * y * y;
+}
+
+double Bautin::parameter(const std::string& name) const {
+  if (name == "lambda") return lambda_;
+  if (name == "omega") return omega_;
+  unknown(*this, name);
+}
+
+void Bautin::set_parameter(const std::string& name, double value) {
+  require_finite(name, value);
+  if (name == "lambda") lambda_ = value;
+  else if (name == "omega") omega_ = value;
+  else unknown(*this, name);
+}
+
+void Bautin::parameter_derivative(const std::string& name, double, ConstVecRef s, VecRef d) const {
+  if (name == "lambda") d << s[0], s[1];
+  else if (name == "omega") d << -s[1], s[0];
+  else unknown(*this, name);
+}
+
 }  // namespace stsp

@@ -70,4 +70,30 @@ class Lorenz final : public Model {
   double sigma_, rho_, beta_;
 };
 
+// Bautin (generalised Hopf) normal form with a subcritical first Lyapunov
+// coefficient, z' = (λ + iω) z + |z|^2 z - |z|^4 z (Kuznetsov, Elements of
+// Applied Bifurcation Theory, 3rd ed., sect. 8.3): cycles at
+// r^2 = (1 ± sqrt(1 + 4λ)) / 2 with T = 2π/ω, which meet in a fold of cycles
+// at λ = -1/4 (r^2 = 1/2); the origin has its (subcritical) Hopf point at λ = 0.
+// Nontrivial Floquet multiplier exp(2 r^2 (1 - 2 r^2) T).
+class Bautin final : public Model {
+ public:
+  Bautin(double lambda = -0.1, double omega = 1.0);
+  std::string name() const override { return "bautin"; }
+  int dim() const override { return 2; }
+  std::vector<std::string> state_names() const override { return {"x", "y"}; }
+  Vec default_initial_state() const override;
+  void rhs(double t, ConstVecRef x, VecRef f) const override;
+  void jacobian(double t, ConstVecRef x, MatRef J) const override;
+  std::vector<std::string> parameter_names() const override { return {"lambda", "omega"}; }
+  double parameter(const std::string& name) const override;
+  void set_parameter(const std::string& name, double value) override;
+  void parameter_derivative(const std::string& name, double t, ConstVecRef x,
+                            VecRef dfdp) const override;
+  std::unique_ptr<Model> clone() const override { return std::make_unique<Bautin>(*this); }
+
+ private:
+  double lambda_, omega_;
+};
+
 }  // namespace stsp
