@@ -10,6 +10,8 @@ add_library(stsp
   cvode_integrator.cpp
   odeint_integrator.cpp
   table.cpp
+  equilibria.cpp
+  continuation.cpp
 )
 add_library(stsp::stsp ALIAS stsp)
 # Boost 1.74's uBLAS (the state type of odeint's Rosenbrock stepper) calls

@@ -15,6 +15,7 @@ endfunction()
 stsp_test(test_models test_models.cpp)
 stsp_test(test_integrators test_integrators.cpp)
 stsp_test(test_io test_io.cpp)
+stsp_test(test_continuation test_continuation.cpp)
 stsp_test(test_cli test_cli.cpp)
 add_dependencies(test_cli stsp_tool)
 

@@ -14,7 +14,7 @@ void ModelOptions::add_to(CLI::App& app, bool allow_many) {
                               "chaos-U4, a comma-separated list, or all"
                             : "paper parameter set: T1, T2, C1, S1, S2, S3, chaos-U1a, chaos-U1b, "
                               "chaos-U4");
-  app.add_option("--model", model, "system: stsp, stuart-landau, van-der-pol, lorenz")
+  app.add_option("--model", model, "system: stsp, stuart-landau, van-der-pol, lorenz, bautin")
       ->capture_default_str();
   app.add_option("--presets-file", presets_file,
                  "preset table (default: $STSP_DATA_DIR/presets.csv or the source data/)");
@@ -29,7 +29,7 @@ void ModelOptions::add_to(CLI::App& app, bool allow_many) {
   app.add_option("--tphi", tphi, "vesicle relaxation time T_phi [s] (default 0.6)");
   app.add_option("--p", p, "target range factor p in (0, 1] (default 0.5)");
   app.add_option("--r", r, "rod half length R [m] (default 0.25)");
-  app.add_option("--param", params,
+  app.add_option(param_flag, params,
                  "name=value for any parameter of the model (e.g. mu=2 for van-der-pol); "
                  "repeatable");
 }
@@ -51,9 +51,9 @@ std::vector<ModelCase> ModelOptions::resolve(bool allow_many) const {
     for (const auto& kv : params) {
       const auto eq = kv.find('=');
       if (eq == std::string::npos || eq == 0)
-        throw InputError(fmt::format("--param '{}' must have the form name=value", kv));
+        throw InputError(fmt::format("{} '{}' must have the form name=value", param_flag, kv));
       const std::string name = kv.substr(0, eq);
-      m.set_parameter(name, parse_double(kv.substr(eq + 1), "--param " + name));
+      m.set_parameter(name, parse_double(kv.substr(eq + 1), param_flag + " " + name));
     }
   };
   if (!preset.empty()) {
@@ -79,7 +79,8 @@ std::vector<ModelCase> ModelOptions::resolve(bool allow_many) const {
   c.label = model == "stsp" ? "custom" : model;
   if (model == "stsp") c.params = apply_overrides(StspParameters{});
   else if (w0 || z0 || umax || gamma || a || tu || tphi || p || r || static_synapses)
-    throw InputError(fmt::format("STSP parameters do not apply to model '{}'; use --param", model));
+    throw InputError(
+        fmt::format("STSP parameters do not apply to model '{}'; use {}", model, param_flag));
   c.model = make_model(model, c.params);
   apply_params(*c.model);
   cases.push_back(std::move(c));

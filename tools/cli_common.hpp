@@ -30,6 +30,9 @@ struct ModelOptions {
   bool static_synapses = false;
   std::optional<double> w0, z0, umax, gamma, a, tu, tphi, p, r;
   std::vector<std::string> params;  // name=value for any model parameter
+  // Commands whose own --param names the continuation parameter register the
+  // name=value list under another flag.
+  std::string param_flag = "--param";
 
   // allow_many: whether --preset all / a list is accepted.
   void add_to(CLI::App& app, bool allow_many);
@@ -58,5 +61,8 @@ Vec parse_state(const std::string& text, const Model& m, const std::string& what
 // Registration functions, one per subcommand file.
 void register_simulate(CLI::App& root);
 void register_analyse(CLI::App& root);
+void register_equilibria(CLI::App& root);
+void register_continue(CLI::App& root);
+void register_scan(CLI::App& root);
 
 }  // namespace stsp::cli

@@ -12,6 +12,8 @@ int main(int argc, char** argv) {
   app.failure_message(CLI::FailureMessage::simple);
   stsp::cli::register_simulate(app);
   stsp::cli::register_analyse(app);
+  stsp::cli::register_equilibria(app);
+  stsp::cli::register_continue(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
