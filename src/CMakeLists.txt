@@ -12,6 +12,9 @@ add_library(stsp
   table.cpp
   equilibria.cpp
   continuation.cpp
+  robot/environment.cpp
+  robot/world.cpp
+  robot/summary.cpp
 )
 add_library(stsp::stsp ALIAS stsp)
 # Boost 1.74's uBLAS (the state type of odeint's Rosenbrock stepper) calls

@@ -17,6 +17,7 @@ stsp_test(test_integrators test_integrators.cpp)
 stsp_test(test_io test_io.cpp)
 stsp_test(test_continuation test_continuation.cpp)
 stsp_test(test_cli test_cli.cpp)
+stsp_test(test_robot test_robot.cpp)
 add_dependencies(test_cli stsp_tool)
 
 # The notebooks are executed headless as a test that every figure can still be

@@ -3,6 +3,8 @@
 #include <sys/wait.h>
 
 #include <array>
+#include <cmath>
+#include <cstdlib>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -153,4 +155,102 @@ TEST(Cli, JsonAndOtherModelsAndNetworkSizes) {
   ASSERT_EQ(two.status, 0) << two.err;
   EXPECT_EQ(run("simulate --model lorenz --w0 3").status, 2);
   EXPECT_EQ(run("simulate --model lorenz --param nope=3").status, 2);
+}
+
+// `stsp robot` (issue 6).
+namespace {
+// Like columns(), but text cells (set names, status) become NaN.
+std::map<std::string, std::vector<double>> mixed_columns(const std::string& csv) {
+  std::istringstream in(csv);
+  std::string line;
+  std::getline(in, line);
+  const auto names = stsp::split(line, ',');
+  std::map<std::string, std::vector<double>> out;
+  while (std::getline(in, line)) {
+    const auto f = stsp::split(line, ',');
+    for (std::size_t i = 0; i < names.size(); ++i) {
+      char* end = nullptr;
+      const double v = i < f.size() ? std::strtod(f[i].c_str(), &end) : NAN;
+      out[names[i]].push_back(i < f.size() && end && *end == 0 && !f[i].empty() ? v : NAN);
+    }
+  }
+  return out;
+}
+}  // namespace
+
+TEST(CliRobot, SummaryRowAndSeries) {
+  const fs::path dir = fs::temp_directory_path() / ("stsp_cli_robot_" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  const auto series = dir / "series.csv";
+  const auto r = run("robot --preset C1 --t-end 4 --sample 0.02 --format csv --series " +
+                     series.string());
+  ASSERT_EQ(r.status, 0) << r.err;
+  auto summary = mixed_columns(r.out);
+  ASSERT_EQ(lines(r.out), 2);
+  EXPECT_GT(summary["distance_m"][0], 0.5);
+  std::ifstream in(series);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  auto s = mixed_columns(ss.str());
+  ASSERT_EQ(s["t"].size(), 201u);  // 0, 0.02, ..., 4
+  EXPECT_DOUBLE_EQ(s["t"].back(), 4.0);
+  EXPECT_EQ(s.count("xa3") + s.count("phi3") + s.count("qw"), 3u);
+  // Same inputs, same bytes.
+  const auto again = run("robot --preset C1 --t-end 4 --sample 0.02 --format csv");
+  EXPECT_EQ(again.out, r.out);
+  fs::remove_all(dir);
+}
+
+TEST(CliRobot, AllPresetsGiveOneRowEach) {
+  const auto r = run("robot --preset all --t-end 2 --format csv");
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_EQ(lines(r.out), 10);
+}
+
+TEST(CliRobot, BadInputAndBlowUp) {
+  const fs::path dir = fs::temp_directory_path() / ("stsp_cli_robot_bad_" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  const auto map = dir / "bad.txt";
+  std::ofstream(map) << "####\n#R.#\n#.?#\n####\n";
+  const std::pair<std::string, std::string> cases[] = {
+      {"robot --preset C1 --dt 0", "dt"},
+      {"robot --preset C1 --sample 0.0015", "whole multiple"},
+      {"robot --preset C1 --environment moon", "moon"},
+      {"robot --preset C1 --environment maze --map " + map.string(), "line 3, column 3"},
+      {"robot --preset C1 --neurons 4", "three rods"},
+      {"robot --preset C1 --actuator motor", "motor"},
+  };
+  for (const auto& [args, needle] : cases) {
+    const auto r = run(args);
+    EXPECT_EQ(r.status, 2) << args;
+    EXPECT_NE(r.err.find(needle), std::string::npos) << args << ": " << r.err;
+    EXPECT_EQ(lines(r.err), 1) << r.err;
+    EXPECT_TRUE(r.out.empty()) << args;
+  }
+  // A free fall without ground leaves the world: status 3 and its time, no file.
+  const auto out = dir / "fall.csv";
+  const auto r = run("robot --preset C1 --environment air --gravity -9.81 --world-limit 20 "
+                     "--t-end 10 --series " + out.string() + " -o " + (dir / "s.csv").string());
+  EXPECT_EQ(r.status, 3) << r.err;
+  EXPECT_NE(r.err.find("left the world"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("t = 2.0"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(out));
+  // With several presets the failure is a row, and the other rows still come.
+  const auto all = run("robot --preset C1,S2 --environment air --gravity -9.81 --world-limit 20 "
+                       "--t-end 3 --format csv");
+  EXPECT_EQ(all.status, 0) << all.err;
+  EXPECT_EQ(lines(all.out), 3);
+  EXPECT_NE(all.out.find("failed: robot 1 left the world"), std::string::npos) << all.out;
+  fs::remove_all(dir);
+}
+
+TEST(CliRobot, CompareIsolatedAirGround) {
+  const auto r = run("robot --preset C1 --compare --t-end 40 --transient 20 --format csv");
+  ASSERT_EQ(r.status, 0) << r.err;
+  auto c = mixed_columns(r.out);
+  ASSERT_EQ(c["period_s"].size(), 3u);
+  // The isolated cycle and the suspended robot's weights share their period
+  // to within a few per cent and their waveforms closely.
+  EXPECT_NEAR(c["period_ratio"][1], 1.0, 0.05);
+  EXPECT_GT(c["waveform_correlation"][1], 0.9);
 }

@@ -64,5 +64,6 @@ void register_analyse(CLI::App& root);
 void register_equilibria(CLI::App& root);
 void register_continue(CLI::App& root);
 void register_scan(CLI::App& root);
+void register_robot(CLI::App& root);
 
 }  // namespace stsp::cli

@@ -1,0 +1,140 @@
+#include "stsp/robot/environment.hpp"
+
+#include <cmath>
+#include <cstdlib>
+#include <fmt/format.h>
+#include <fstream>
+#include <random>
+#include <sstream>
+
+#include "stsp/error.hpp"
+
+#ifndef STSP_SOURCE_DATA_DIR
+#error "STSP_SOURCE_DATA_DIR must be defined by the build"
+#endif
+
+namespace stsp::robot {
+
+EnvironmentKind parse_environment(const std::string& name) {
+  if (name == "open") return EnvironmentKind::Open;
+  if (name == "air") return EnvironmentKind::Air;
+  if (name == "arena") return EnvironmentKind::Arena;
+  if (name == "maze") return EnvironmentKind::Maze;
+  throw InputError(
+      fmt::format("environment '{}' is unknown (known: open, air, arena, maze)", name));
+}
+
+std::string environment_name(EnvironmentKind k) {
+  switch (k) {
+    case EnvironmentKind::Open: return "open";
+    case EnvironmentKind::Air: return "air";
+    case EnvironmentKind::Arena: return "arena";
+    case EnvironmentKind::Maze: return "maze";
+  }
+  return "?";
+}
+
+Layout open_layout(bool ground) {
+  Layout l;
+  l.ground = ground;
+  // Enough starts for a few robots side by side, 1.5 m apart.
+  for (int i = 0; i < 8; ++i) l.starts.push_back({1.5 * i, 0.0});
+  return l;
+}
+
+Layout parse_maze(const std::string& text, const std::string& source, double cell) {
+  if (!(std::isfinite(cell) && cell > 0))
+    throw InputError(fmt::format("maze cell size {} must be > 0 m", cell));
+  std::vector<std::pair<int, std::string>> rows;  // (file line, map text)
+  std::istringstream in(text);
+  std::string line;
+  for (int lineno = 1; std::getline(in, line); ++lineno) {
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    if (!line.empty() && line[0] == ';') continue;
+    rows.emplace_back(lineno, line);
+  }
+  while (!rows.empty() && rows.back().second.find_first_not_of(' ') == std::string::npos)
+    rows.pop_back();
+  if (rows.empty()) throw InputError(fmt::format("{}: the maze map has no rows", source));
+
+  Layout l;
+  const int h = static_cast<int>(rows.size());
+  for (int r = 0; r < h; ++r) {
+    const auto& [lineno, s] = rows[static_cast<std::size_t>(r)];
+    const double y = (h - 1 - r) * cell;
+    int run_start = -1;
+    auto close_run = [&](int end) {  // wall cells [run_start, end)
+      if (run_start < 0) return;
+      l.walls.push_back({0.5 * (run_start + end - 1) * cell, y, (end - run_start) * cell, cell});
+      run_start = -1;
+    };
+    for (int c = 0; c < static_cast<int>(s.size()); ++c) {
+      const char ch = s[static_cast<std::size_t>(c)];
+      const double x = c * cell;
+      switch (ch) {
+        case '#':
+          if (run_start < 0) run_start = c;
+          continue;
+        case '.': case ' ': break;
+        case 'R': l.starts.push_back({x, y}); break;
+        case 'B': l.blocks.push_back({x, y}); break;
+        default:
+          throw InputError(fmt::format(
+              "{}: line {}, column {}: unknown map character '{}' (use # wall, . free, "
+              "R robot start, B block)",
+              source, lineno, c + 1, ch));
+      }
+      close_run(c);
+    }
+    close_run(static_cast<int>(s.size()));
+  }
+  if (l.starts.empty())
+    throw InputError(fmt::format("{}: the maze map has no robot start 'R'", source));
+  return l;
+}
+
+Layout load_maze(const std::filesystem::path& path, double cell) {
+  std::ifstream in(path);
+  if (!in) throw InputError(fmt::format("cannot read maze map '{}'", path.string()));
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return parse_maze(ss.str(), path.string(), cell);
+}
+
+std::filesystem::path default_maze_path() {
+  if (const char* dir = std::getenv("STSP_DATA_DIR"); dir && *dir)
+    return std::filesystem::path(dir) / "maze.txt";
+  return std::filesystem::path(STSP_SOURCE_DATA_DIR) / "maze.txt";
+}
+
+Layout arena_layout(double width, double height, int blocks, std::uint64_t seed) {
+  Layout l;
+  const double t = 0.2;  // wall thickness [m]
+  if (!(std::isfinite(width) && std::isfinite(height) && width >= 2.0 && height >= 2.0))
+    throw InputError(
+        fmt::format("arena {} x {} m is too small: each side must be >= 2 m", width, height));
+  if (blocks < 0) throw InputError(fmt::format("block count {} must be >= 0", blocks));
+  const double hx = 0.5 * width, hy = 0.5 * height;
+  l.walls = {{0.0, hy + 0.5 * t, width + 2 * t, t},
+             {0.0, -hy - 0.5 * t, width + 2 * t, t},
+             {hx + 0.5 * t, 0.0, t, height},
+             {-hx - 0.5 * t, 0.0, t, height}};
+  l.starts.push_back({0.0, 0.0});
+  // Rejection sampling: blocks clear of the walls, the start and each other.
+  std::mt19937_64 rng(seed);
+  std::uniform_real_distribution<double> ux(-hx + 0.4, hx - 0.4), uy(-hy + 0.4, hy - 0.4);
+  for (int b = 0, tries = 0; b < blocks; ++tries) {
+    if (tries > 10000)
+      throw InputError(fmt::format("{} blocks do not fit into a {} x {} m arena", blocks, width,
+                                   height));
+    const std::array<double, 2> p{ux(rng), uy(rng)};
+    bool ok = std::hypot(p[0], p[1]) > 0.8;
+    for (const auto& q : l.blocks) ok = ok && std::hypot(p[0] - q[0], p[1] - q[1]) > 0.6;
+    if (!ok) continue;
+    l.blocks.push_back(p);
+    ++b;
+  }
+  return l;
+}
+
+}  // namespace stsp::robot

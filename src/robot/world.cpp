@@ -1,0 +1,534 @@
+#include "stsp/robot/world.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdarg>
+#include <fmt/format.h>
+#include <random>
+
+#include "ode.hpp"
+#include "stsp/error.hpp"
+
+namespace stsp::robot {
+
+namespace ode {
+
+namespace {
+// ODE reports recoverable solver trouble (e.g. "LCP internal error") through
+// a message handler that takes no user pointer. The count lives per thread,
+// and each World reads the difference across its own step, so worlds never
+// see each other's messages; the text goes nowhere, the count is reported.
+thread_local long message_count = 0;
+void count_message(int, const char*, va_list) { ++message_count; }
+}  // namespace
+
+long messages() { return message_count; }
+
+void ensure_initialised() {
+  struct Library {
+    Library() {
+      dInitODE2(0);
+      dSetMessageHandler(&count_message);
+    }
+    ~Library() { dCloseODE(); }
+  };
+  static const Library library;
+  dAllocateODEDataForThread(dAllocateMaskAll);
+}
+
+}  // namespace ode
+
+namespace {
+
+void require(bool ok, const std::string& what) {
+  if (!ok) throw InputError(what);
+}
+
+bool positive(double v) { return std::isfinite(v) && v > 0; }
+bool non_negative(double v) { return std::isfinite(v) && v >= 0; }
+
+}  // namespace
+
+Actuator parse_actuator(const std::string& name) {
+  if (name == "spring") return Actuator::Spring;
+  if (name == "servo") return Actuator::Servo;
+  throw InputError(fmt::format("actuator '{}' is unknown (known: spring, servo)", name));
+}
+
+std::string actuator_name(Actuator a) { return a == Actuator::Spring ? "spring" : "servo"; }
+
+ControllerStep parse_controller_step(const std::string& name) {
+  if (name == "rk4") return ControllerStep::Rk4;
+  if (name == "euler") return ControllerStep::Euler;
+  throw InputError(fmt::format("controller step '{}' is unknown (known: rk4, euler)", name));
+}
+
+std::string controller_step_name(ControllerStep s) {
+  return s == ControllerStep::Rk4 ? "rk4" : "euler";
+}
+
+void BodyParameters::validate() const {
+  require(positive(shell_mass), fmt::format("shell mass {} must be > 0 kg", shell_mass));
+  require(positive(radius), fmt::format("radius {} must be > 0 m", radius));
+  require(positive(weight_mass), fmt::format("weight mass {} must be > 0 kg", weight_mass));
+  require(positive(weight_radius) && weight_radius < radius,
+          fmt::format("weight radius {} must lie in (0, radius)", weight_radius));
+  require(positive(motor_power), fmt::format("motor power {} must be > 0", motor_power));
+  require(non_negative(rolling_friction),
+          fmt::format("rolling friction {} must be >= 0", rolling_friction));
+  require(non_negative(yaw_damping), fmt::format("yaw damping {} must be >= 0", yaw_damping));
+  require(non_negative(yaw_threshold),
+          fmt::format("yaw threshold {} must be >= 0", yaw_threshold));
+}
+
+void Surface::validate() const {
+  require(non_negative(roughness), fmt::format("roughness {} must be >= 0", roughness));
+  require(non_negative(slip), fmt::format("slip {} must be >= 0", slip));
+  require(positive(hardness), fmt::format("hardness {} must be > 0", hardness));
+  require(std::isfinite(elasticity) && elasticity >= 0 && elasticity <= 1,
+          fmt::format("elasticity {} must lie in [0, 1]", elasticity));
+}
+
+ContactParameters mix_surfaces(const Surface& a, const Surface& b, double dt) {
+  // LPZRobots' rule: a spring kp and damper kd from hardness and elasticity,
+  // mapped onto ODE's soft ERP/CFM for step dt, so the contact stiffness
+  // does not change with the step.
+  const double h1 = a.hardness, h2 = b.hardness;
+  const double kp = 100.0 * h1 * h2 / (h1 + h2);
+  const double kd = 50.0 * ((1.0 - a.elasticity) * h2 + (1.0 - b.elasticity) * h1) / (h1 + h2);
+  return {a.roughness * b.roughness, a.slip + b.slip, dt * kp / (dt * kp + kd),
+          1.0 / (dt * kp + kd)};
+}
+
+void ServoParameters::validate() const {
+  require(std::isfinite(kd), fmt::format("servo D gain {} is not finite", kd));
+  require(kd < 0 || kd <= 10, fmt::format("servo D gain {} s must be <= 10 s", kd));
+  require(non_negative(ki), fmt::format("servo I gain {} must be >= 0", ki));
+  require(positive(joint_limit), fmt::format("servo joint limit {} must be > 0", joint_limit));
+  require(positive(max_speed), fmt::format("servo speed cap {} must be > 0 m/s", max_speed));
+}
+
+void WorldConfig::validate() const {
+  require(positive(dt) && dt <= 0.01, fmt::format("step dt = {} must lie in (0, 0.01] s", dt));
+  require(std::isfinite(gravity), fmt::format("gravity {} is not finite", gravity));
+  require(positive(world_limit), fmt::format("world limit {} must be > 0 m", world_limit));
+  require(quick_iterations >= 0,
+          fmt::format("quick-step iterations {} must be >= 0", quick_iterations));
+  body.validate();
+  surface.validate();
+  servo.validate();
+  require(!robots.empty(), "the world needs at least one robot");
+  for (std::size_t i = 0; i < robots.size(); ++i) {
+    const auto& r = robots[i];
+    r.network.validate();
+    require(r.network.n == 3,
+            fmt::format("robot {} has {} neurons; the sphere has three rods, one neuron each",
+                        i + 1, r.network.n));
+    require(r.initial_network.size() == 0 || r.initial_network.size() == 9,
+            fmt::format("robot {} initial network state has {} values, not 9", i + 1,
+                        r.initial_network.size()));
+    require(r.initial_network.allFinite(),
+            fmt::format("robot {} initial network state is not finite", i + 1));
+    require(non_negative(r.noise_sigma),
+            fmt::format("robot {} sensor noise sigma {} must be >= 0", i + 1, r.noise_sigma));
+    for (double v : r.fixed_targets)
+      require(std::isfinite(v) && std::abs(v) <= body.radius,
+              fmt::format("robot {} fixed target {} must lie in [-R, R]", i + 1, v));
+    for (double v : r.velocity)
+      require(std::isfinite(v), fmt::format("robot {} initial velocity is not finite", i + 1));
+    for (double v : r.angular_velocity)
+      require(std::isfinite(v),
+              fmt::format("robot {} initial angular velocity is not finite", i + 1));
+  }
+}
+
+namespace {
+
+using V3 = std::array<double, 3>;
+
+V3 vec3(const dReal* p) { return {p[0], p[1], p[2]}; }
+
+// Body axis i (the rod of weight i) in world coordinates.
+V3 body_axis(dBodyID b, int i) {
+  const dReal* r = dBodyGetRotation(b);  // 3x4 row-major
+  return {r[i], r[4 + i], r[8 + i]};
+}
+
+double dot(const V3& a, const V3& b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
+
+struct RobotBody {
+  ode::Body shell;
+  std::array<ode::Body, 3> weights;
+  ode::Geom shell_geom;
+  std::array<ode::Joint, 3> sliders;
+
+  OpenNetwork net;
+  Controller controller;
+  std::array<double, 3> fixed_targets;
+  Vec s, k1, k2, k3, k4, tmp, xa_in;
+  std::array<double, 3> integral{};  // servo I term
+  std::array<double, 3> last_error{};
+  bool servo_started = false;
+  double noise_sigma;
+  std::mt19937_64 rng;
+  std::normal_distribution<double> normal{0.0, 1.0};
+  double path = 0.0;
+  std::array<double, 2> last_xy{};
+
+  RobotBody(const RobotConfig& c, std::uint64_t seed)
+      : net(c.network),
+        controller(c.controller),
+        fixed_targets(c.fixed_targets),
+        s(c.initial_network.size() ? c.initial_network : net.default_initial_state()),
+        k1(9), k2(9), k3(9), k4(9), tmp(9), xa_in(3),
+        noise_sigma(c.noise_sigma),
+        rng(seed) {}
+
+  double target(int i) const {
+    if (controller == Controller::Fixed) return fixed_targets[i];
+    const auto& p = net.params();
+    return p.p * p.r * (2.0 * firing_rate(p.a, s[i]) - 1.0);
+  }
+};
+
+struct BlockBody {
+  ode::Body body;
+  ode::Geom geom;
+};
+
+}  // namespace
+
+struct World::Impl {
+  WorldConfig cfg;
+  ContactParameters contact;
+  double k_spring, gamma_spring, servo_kd, stop;
+  // Declaration order is destruction order reversed: robots, blocks and
+  // static geoms go before the contact group, the space and the world.
+  ode::World world;
+  ode::Space space;
+  ode::JointGroup contacts;
+  std::vector<ode::Geom> static_geoms;
+  std::vector<BlockBody> blocks;
+  std::vector<RobotBody> robots;
+  long k = 0;
+  long solver_messages = 0;
+
+  explicit Impl(WorldConfig c) : cfg(std::move(c)) {
+    cfg.validate();
+    ode::ensure_initialised();
+    const auto& b = cfg.body;
+    contact = mix_surfaces(cfg.surface, cfg.surface, cfg.dt);
+    k_spring = b.weight_mass * b.motor_power;
+    gamma_spring = 2.0 * std::sqrt(k_spring * b.weight_mass);
+    servo_kd = cfg.servo.kd < 0 ? std::sqrt(4.0 / b.motor_power) : cfg.servo.kd;
+
+    world.reset(dWorldCreate());
+    dWorldSetGravity(world.get(), 0, 0, cfg.gravity);
+    if (cfg.quick_iterations > 0) dWorldSetQuickStepNumIterations(world.get(), cfg.quick_iterations);
+    // A hash space pays off only when there are many geoms (a maze); for a
+    // few the simple space's all-pairs test is cheaper.
+    const auto geoms = cfg.layout.walls.size() + cfg.layout.blocks.size() + cfg.robots.size();
+    space.reset(geoms > 16 ? dHashSpaceCreate(nullptr) : dSimpleSpaceCreate(nullptr));
+    dSpaceSetCleanup(space.get(), 0);
+    contacts.reset(dJointGroupCreate(0));
+
+    const auto& L = cfg.layout;
+    if (L.ground) static_geoms.emplace_back(dCreatePlane(space.get(), 0, 0, 1, 0));
+    for (const auto& w : L.walls) {
+      static_geoms.emplace_back(dCreateBox(space.get(), w.sx, w.sy, L.wall_height));
+      dGeomSetPosition(static_geoms.back().get(), w.cx, w.cy, 0.5 * L.wall_height);
+    }
+    for (const auto& p : L.blocks) {
+      BlockBody bb;
+      bb.body.reset(dBodyCreate(world.get()));
+      dMass m;
+      dMassSetBoxTotal(&m, L.block_mass, L.block_size, L.block_size, L.block_size);
+      dBodySetMass(bb.body.get(), &m);
+      dBodySetPosition(bb.body.get(), p[0], p[1], 0.5 * L.block_size);
+      bb.geom.reset(dCreateBox(space.get(), L.block_size, L.block_size, L.block_size));
+      dGeomSetBody(bb.geom.get(), bb.body.get());
+      blocks.push_back(std::move(bb));
+    }
+
+    // Joint stops: the rod ends for the spring; the servo's own limits.
+    const double pr = cfg.robots.front().network.p * cfg.robots.front().network.r;
+    stop = cfg.actuator == Actuator::Spring ? b.radius : cfg.servo.joint_limit * pr;
+    require(stop <= b.radius,
+            fmt::format("servo joint stops at {} m lie outside the sphere of radius {} m", stop,
+                        b.radius));
+
+    std::size_t next_start = 0;
+    robots.reserve(cfg.robots.size());
+    for (std::size_t i = 0; i < cfg.robots.size(); ++i) {
+      const auto& rc = cfg.robots[i];
+      std::array<double, 2> xy;
+      if (rc.start) {
+        xy = *rc.start;
+      } else {
+        require(next_start < L.starts.size(),
+                fmt::format("robot {} has no start position: the environment offers {}", i + 1,
+                            L.starts.size()));
+        xy = L.starts[next_start++];
+      }
+      robots.emplace_back(rc, cfg.seed + i);
+      build_robot(robots.back(), rc, xy);
+    }
+  }
+
+  void build_robot(RobotBody& r, const RobotConfig& rc, std::array<double, 2> xy) {
+    const auto& b = cfg.body;
+    const double z = b.radius;
+    r.shell.reset(dBodyCreate(world.get()));
+    dMass m;
+    // LPZRobots' sphere primitive gives the shell the inertia of a solid
+    // sphere (dMassSetSphere); kept so the dynamics match the original.
+    dMassSetSphereTotal(&m, b.shell_mass, b.radius);
+    dBodySetMass(r.shell.get(), &m);
+    dBodySetPosition(r.shell.get(), xy[0], xy[1], z);
+    r.shell_geom.reset(dCreateSphere(space.get(), b.radius));
+    dGeomSetBody(r.shell_geom.get(), r.shell.get());
+    for (int i = 0; i < 3; ++i) {
+      auto& w = r.weights[static_cast<std::size_t>(i)];
+      w.reset(dBodyCreate(world.get()));
+      dMassSetSphereTotal(&m, b.weight_mass, b.weight_radius);
+      dBodySetMass(w.get(), &m);
+      dBodySetPosition(w.get(), xy[0], xy[1], z);
+      auto& j = r.sliders[static_cast<std::size_t>(i)];
+      j.reset(dJointCreateSlider(world.get(), nullptr));
+      // body1 = weight: the slider position is then the weight's displacement
+      // along the rod and a positive slider force pushes the weight that way.
+      dJointAttach(j.get(), w.get(), r.shell.get());
+      dJointSetSliderAxis(j.get(), i == 0, i == 1, i == 2);
+      dJointSetSliderParam(j.get(), dParamLoStop, -stop);
+      dJointSetSliderParam(j.get(), dParamHiStop, stop);
+    }
+    for (dBodyID body : bodies(r)) {
+      dBodySetLinearVel(body, rc.velocity[0], rc.velocity[1], rc.velocity[2]);
+      dBodySetAngularVel(body, rc.angular_velocity[0], rc.angular_velocity[1],
+                         rc.angular_velocity[2]);
+    }
+    r.last_xy = xy;
+  }
+
+  static std::array<dBodyID, 4> bodies(const RobotBody& r) {
+    return {r.shell.get(), r.weights[0].get(), r.weights[1].get(), r.weights[2].get()};
+  }
+
+  static void near_callback(void* data, dGeomID a, dGeomID b) {
+    auto* self = static_cast<Impl*>(data);
+    dBodyID ba = dGeomGetBody(a), bb = dGeomGetBody(b);
+    if (!ba && !bb) return;
+    constexpr int max_contacts = 4;
+    dContact c[max_contacts];
+    const int n = dCollide(a, b, max_contacts, &c[0].geom, sizeof(dContact));
+    for (int i = 0; i < n; ++i) {
+      auto& s = c[i].surface;
+      s.mode = dContactSlip1 | dContactSlip2 | dContactSoftERP | dContactSoftCFM | dContactApprox1;
+      s.mu = self->contact.mu;
+      s.slip1 = s.slip2 = self->contact.slip;
+      s.soft_erp = self->contact.erp;
+      s.soft_cfm = self->contact.cfm;
+      dJointID j = dJointCreateContact(self->world.get(), self->contacts.get(), &c[i]);
+      dJointAttach(j, ba, bb);
+    }
+  }
+
+  void control_and_apply(RobotBody& r) {
+    const auto& p = r.net.params();
+    const auto& b = cfg.body;
+    for (int i = 0; i < 3; ++i) {
+      dJointID j = r.sliders[static_cast<std::size_t>(i)].get();
+      const double xa = dJointGetSliderPosition(j);
+      r.xa_in[i] = r.noise_sigma > 0 ? xa * (1.0 + r.noise_sigma * r.normal(r.rng)) : xa;
+    }
+    if (r.controller == Controller::Network) r.net.rhs(r.s, r.xa_in, r.k1);
+    for (int i = 0; i < 3; ++i) {
+      dJointID j = r.sliders[static_cast<std::size_t>(i)].get();
+      const double xa = dJointGetSliderPosition(j), va = dJointGetSliderPositionRate(j);
+      const double xt = r.target(i);
+      double vt = 0.0;
+      if (r.controller == Controller::Network) {
+        const double y = firing_rate(p.a, r.s[i]);
+        vt = 2.0 * p.p * p.r * p.a * y * (1.0 - y) * r.k1[i];
+      }
+      double f;
+      if (cfg.actuator == Actuator::Spring) {
+        f = -k_spring * (xa - xt) - gamma_spring * (va - vt);
+      } else {
+        const auto ii = static_cast<std::size_t>(i);
+        const double e = xt - xa;
+        // No derivative on the first step: there is no previous error yet.
+        const double de = r.servo_started ? (e - r.last_error[ii]) / cfg.dt : 0.0;
+        r.last_error[ii] = e;
+        r.integral[ii] += cfg.dt * e * cfg.servo.ki;
+        r.integral[ii] = std::clamp(r.integral[ii], -0.5, 0.5);
+        f = k_spring * (e + std::clamp(servo_kd * de, -0.9, 0.9) + r.integral[ii]);
+        f = std::clamp(f, -k_spring, k_spring);
+      }
+      dJointAddSliderForce(j, f);
+    }
+    if (cfg.actuator == Actuator::Servo) {
+      r.servo_started = true;
+      for (dBodyID body : bodies(r)) {
+        const V3 v = vec3(dBodyGetLinearVel(body));
+        const double speed = std::sqrt(dot(v, v));
+        if (speed > cfg.servo.max_speed) {
+          const double s = cfg.servo.max_speed / speed;
+          dBodySetLinearVel(body, s * v[0], s * v[1], s * v[2]);
+        }
+      }
+    }
+    dBodyID shell = r.shell.get();
+    const dReal* w = dBodyGetAngularVel(shell);
+    dBodyAddTorque(shell, -b.rolling_friction * w[0], -b.rolling_friction * w[1],
+                   -b.rolling_friction * w[2]);
+    if (std::abs(w[2]) > b.yaw_threshold)
+      dBodyAddTorque(shell, 0, 0, -b.yaw_damping * cfg.surface.roughness * w[2]);
+  }
+
+  void advance_network(RobotBody& r) {
+    if (r.controller != Controller::Network) return;
+    const double h = cfg.dt;
+    if (cfg.controller_step == ControllerStep::Euler) {
+      r.s += h * r.k1;
+      return;
+    }
+    r.tmp = r.s + 0.5 * h * r.k1;
+    r.net.rhs(r.tmp, r.xa_in, r.k2);
+    r.tmp = r.s + 0.5 * h * r.k2;
+    r.net.rhs(r.tmp, r.xa_in, r.k3);
+    r.tmp = r.s + h * r.k3;
+    r.net.rhs(r.tmp, r.xa_in, r.k4);
+    r.s += (h / 6.0) * (r.k1 + 2.0 * r.k2 + 2.0 * r.k3 + r.k4);
+  }
+
+  void check(std::size_t i, const RobotBody& r) const {
+    const double t = static_cast<double>(k) * cfg.dt;
+    auto fail = [&](const std::string& why) {
+      throw NumericalError(fmt::format("robot {} {} at t = {:.6g} s", i + 1, why, t));
+    };
+    if (!r.s.allFinite()) fail("network state became non-finite");
+    for (dBodyID b : bodies(r)) {
+      const V3 p = vec3(dBodyGetPosition(b));
+      if (!(std::isfinite(p[0]) && std::isfinite(p[1]) && std::isfinite(p[2])))
+        fail("position became non-finite");
+      if (std::sqrt(dot(p, p)) > cfg.world_limit)
+        fail(fmt::format("left the world (|position| > {} m)", cfg.world_limit));
+    }
+    if (cfg.layout.ground && dBodyGetPosition(r.shell.get())[2] < 0.0)
+      fail("fell through the ground");
+  }
+
+  void step() {
+    for (auto& r : robots) control_and_apply(r);
+    dSpaceCollide(space.get(), this, &Impl::near_callback);
+    const long before = ode::messages();
+    if (cfg.quick_iterations > 0) dWorldQuickStep(world.get(), cfg.dt);
+    else dWorldStep(world.get(), cfg.dt);
+    solver_messages += ode::messages() - before;
+    dJointGroupEmpty(contacts.get());
+    ++k;
+    for (std::size_t i = 0; i < robots.size(); ++i) {
+      auto& r = robots[i];
+      advance_network(r);
+      check(i, r);
+      const dReal* p = dBodyGetPosition(r.shell.get());
+      r.path += std::hypot(p[0] - r.last_xy[0], p[1] - r.last_xy[1]);
+      r.last_xy = {p[0], p[1]};
+    }
+  }
+};
+
+World::World(WorldConfig config) : impl_(std::make_unique<Impl>(std::move(config))) {}
+World::~World() = default;
+World::World(World&&) noexcept = default;
+World& World::operator=(World&&) noexcept = default;
+
+void World::step() { impl_->step(); }
+double World::time() const { return static_cast<double>(impl_->k) * impl_->cfg.dt; }
+long World::steps() const { return impl_->k; }
+long World::solver_messages() const { return impl_->solver_messages; }
+int World::robot_count() const { return static_cast<int>(impl_->robots.size()); }
+const WorldConfig& World::config() const { return impl_->cfg; }
+
+double World::path_length(int i) const {
+  return impl_->robots.at(static_cast<std::size_t>(i)).path;
+}
+
+RobotState World::robot(int i) const {
+  const auto& r = impl_->robots.at(static_cast<std::size_t>(i));
+  RobotState st;
+  dBodyID shell = r.shell.get();
+  st.position = vec3(dBodyGetPosition(shell));
+  st.velocity = vec3(dBodyGetLinearVel(shell));
+  st.angular_velocity = vec3(dBodyGetAngularVel(shell));
+  const dReal* q = dBodyGetQuaternion(shell);
+  st.quaternion = {q[0], q[1], q[2], q[3]};
+  for (int j = 0; j < 3; ++j) {
+    dJointID s = r.sliders[static_cast<std::size_t>(j)].get();
+    st.xa[static_cast<std::size_t>(j)] = dJointGetSliderPosition(s);
+    st.xa_rate[static_cast<std::size_t>(j)] = dJointGetSliderPositionRate(s);
+    st.xt[static_cast<std::size_t>(j)] = r.target(j);
+  }
+  st.network = r.s;
+  return st;
+}
+
+std::vector<std::array<double, 3>> World::block_positions() const {
+  std::vector<std::array<double, 3>> out;
+  for (const auto& b : impl_->blocks) out.push_back(vec3(dBodyGetPosition(b.body.get())));
+  return out;
+}
+
+Diagnostics World::diagnostics() const {
+  const auto& I = *impl_;
+  Diagnostics d;
+  double mass = 0.0;
+  auto add_body = [&](dBodyID b, bool robot_part) {
+    dMass m;
+    dBodyGetMass(b, &m);
+    const V3 v = vec3(dBodyGetLinearVel(b)), w = vec3(dBodyGetAngularVel(b));
+    const V3 p = vec3(dBodyGetPosition(b));
+    // Rotational energy ½ ω_bᵀ I_b ω_b with ω in body coordinates.
+    dVector3 wb;
+    dBodyVectorFromWorld(b, w[0], w[1], w[2], wb);
+    double rot = 0.0;
+    for (int r = 0; r < 3; ++r)
+      for (int c = 0; c < 3; ++c) rot += wb[r] * m.I[4 * r + c] * wb[c];
+    d.kinetic_energy += 0.5 * m.mass * dot(v, v) + 0.5 * rot;
+    d.potential_energy += -m.mass * I.cfg.gravity * p[2];
+    if (robot_part) {
+      for (int c = 0; c < 3; ++c) {
+        d.momentum[static_cast<std::size_t>(c)] += m.mass * v[static_cast<std::size_t>(c)];
+        d.centre_of_mass[static_cast<std::size_t>(c)] += m.mass * p[static_cast<std::size_t>(c)];
+      }
+      mass += m.mass;
+    }
+  };
+  for (const auto& r : I.robots) {
+    for (dBodyID b : Impl::bodies(r)) add_body(b, true);
+    const V3 c = vec3(dBodyGetPosition(r.shell.get()));
+    const dReal* rs = dBodyGetRotation(r.shell.get());
+    for (int i = 0; i < 3; ++i) {
+      dBodyID w = r.weights[static_cast<std::size_t>(i)].get();
+      const V3 p = vec3(dBodyGetPosition(w));
+      const V3 a = body_axis(r.shell.get(), i);
+      const V3 off{p[0] - c[0], p[1] - c[1], p[2] - c[2]};
+      const double along = dot(off, a);
+      const V3 perp{off[0] - along * a[0], off[1] - along * a[1], off[2] - along * a[2]};
+      const dReal* rw = dBodyGetRotation(w);
+      double rot_err = 0.0;
+      for (int e = 0; e < 12; ++e) rot_err = std::max(rot_err, std::abs(rw[e] - rs[e]));
+      d.slider_error = std::max(d.slider_error, std::sqrt(dot(perp, perp)) + rot_err);
+      if (I.cfg.actuator == Actuator::Spring) {
+        const double e = along - r.target(i);
+        d.potential_energy += 0.5 * I.k_spring * e * e;
+      }
+    }
+  }
+  for (const auto& b : I.blocks) add_body(b.body.get(), false);
+  for (auto& c : d.centre_of_mass) c /= mass;
+  return d;
+}
+
+}  // namespace stsp::robot

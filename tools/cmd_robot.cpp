@@ -1,0 +1,320 @@
+// `stsp robot`: the closed loop, sphere robots on ODE driven by the STSP
+// network. A summary row per preset (distance, speed, bounding box, MSD
+// exponent, weight period), optionally the time series of one run, or
+// (--compare) the isolated network next to the robot in air and on the ground.
+#include <cmath>
+#include <fmt/format.h>
+
+#include "cli_common.hpp"
+#include "stsp/error.hpp"
+#include "stsp/robot/summary.hpp"
+
+namespace stsp::cli {
+
+namespace {
+
+using namespace stsp::robot;
+
+struct RobotOptions {
+  ModelOptions model;
+  OutputOptions output;
+  double t_end = 600.0, dt = 0.001, sample = 0.01;
+  double transient = -1.0;  // negative: a tenth of t_end
+  double tau_min = -1.0, tau_max = -1.0;  // negative: the defaults below
+  std::string series, environment = "open", map, actuator = "spring", controller_step = "rk4";
+  double cell = 1.0, arena_width = 6.0, arena_height = 6.0, noise = 0.0, servo_kd = -1.0,
+         servo_ki = 0.0;
+  std::optional<double> gravity;
+  int blocks = 0, robots = 1, quick = 0;
+  double world_limit = 1e4;
+  std::uint64_t seed = 1;
+  bool compare = false;
+};
+
+Cell num(double v) { return std::isfinite(v) ? Cell(v) : Cell(); }
+
+// The paper's transport for its mode names: loops (tori) and circles stay
+// bounded, snakes move ballistically, chaos diffuses.
+std::string paper_transport(const std::string& mode) {
+  if (mode == "torus" || mode == "circle") return "bounded";
+  if (mode == "snake") return "ballistic";
+  if (mode == "chaos") return "diffusive";
+  return "";
+}
+
+// Classification of the fitted MSD exponent: d² ~ τ^2 ballistic, τ diffusive,
+// τ^0 bounded; the thresholds sit halfway between.
+std::string transport(const RunSummary& s) {
+  if (!(s.distance > 1e-3) || !std::isfinite(s.msd.exponent)) return "at rest";
+  if (s.msd.exponent > 1.5) return "ballistic";
+  if (s.msd.exponent > 0.5) return "diffusive";
+  return "bounded";
+}
+
+WorldConfig world_config(const RobotOptions& o, const StspParameters& p, EnvironmentKind env) {
+  WorldConfig c;
+  c.dt = o.dt;
+  c.actuator = parse_actuator(o.actuator);
+  c.controller_step = parse_controller_step(o.controller_step);
+  c.servo.kd = o.servo_kd;
+  c.servo.ki = o.servo_ki;
+  c.seed = o.seed;
+  c.quick_iterations = o.quick;
+  c.world_limit = o.world_limit;
+  switch (env) {
+    case EnvironmentKind::Open: c.layout = open_layout(true); break;
+    case EnvironmentKind::Air:
+      c.layout = open_layout(false);
+      c.gravity = 0.0;
+      break;
+    case EnvironmentKind::Arena:
+      c.layout = arena_layout(o.arena_width, o.arena_height, o.blocks, o.seed);
+      break;
+    case EnvironmentKind::Maze:
+      c.layout = load_maze(o.map.empty() ? default_maze_path() : std::filesystem::path(o.map),
+                           o.cell);
+      break;
+  }
+  if (o.gravity) c.gravity = *o.gravity;
+  if (o.robots < 1) throw InputError(fmt::format("--robots {} must be >= 1", o.robots));
+  RobotConfig r;
+  r.network = p;
+  r.noise_sigma = o.noise;
+  c.robots.assign(static_cast<std::size_t>(o.robots), r);
+  c.validate();
+  return c;
+}
+
+void check_times(const RobotOptions& o, double& transient) {
+  if (!(std::isfinite(o.t_end) && o.t_end > 0))
+    throw InputError(fmt::format("--t-end {} must be > 0 s", o.t_end));
+  transient = o.transient < 0 ? 0.1 * o.t_end : o.transient;
+  if (!(transient < o.t_end))
+    throw InputError(
+        fmt::format("--transient {} s must be shorter than --t-end {} s", transient, o.t_end));
+}
+
+std::vector<std::string> series_columns() {
+  std::vector<std::string> c{"t", "robot", "x", "y", "z", "qw", "qx", "qy", "qz", "vx", "vy",
+                             "vz", "wx", "wy", "wz"};
+  for (const char* v : {"xa", "xt", "x", "u", "phi"})
+    for (int i = 1; i <= 3; ++i) c.push_back(fmt::format("{}{}", v, i));
+  return c;
+}
+
+void series_rows(TableWriter& w, const World& world) {
+  std::vector<Cell> row;
+  for (int i = 0; i < world.robot_count(); ++i) {
+    const auto s = world.robot(i);
+    row.assign({world.time(), std::int64_t{i + 1}});
+    for (double v : s.position) row.emplace_back(v);
+    for (double v : s.quaternion) row.emplace_back(v);
+    for (double v : s.velocity) row.emplace_back(v);
+    for (double v : s.angular_velocity) row.emplace_back(v);
+    for (double v : s.xa) row.emplace_back(v);
+    for (double v : s.xt) row.emplace_back(v);
+    for (Eigen::Index k = 0; k < s.network.size(); ++k) row.emplace_back(s.network[k]);
+    w.row(row);
+  }
+}
+
+void run_summary(const RobotOptions& o, std::vector<ModelCase>& cases) {
+  double transient;
+  check_times(o, transient);
+  const EnvironmentKind env = parse_environment(o.environment);
+  const Format f = o.output.resolve_format();
+  if (!o.series.empty() && cases.size() != 1)
+    throw InputError("--series writes the time series of one run: select a single preset");
+  // Every configuration is checked before anything runs or is written.
+  std::vector<WorldConfig> configs;
+  for (const auto& c : cases) configs.push_back(world_config(o, c.params, env));
+  (void)steps_in(o.sample, o.dt, "--sample");
+  const double window = o.t_end - transient;
+  const double tau_min = o.tau_min < 0 ? std::min(10.0, window / 40.0) : o.tau_min;
+  const double tau_max = o.tau_max < 0 ? 0.25 * window : o.tau_max;
+  if (!(tau_min > 0 && tau_max > tau_min && tau_max <= 0.5 * window))
+    throw InputError(fmt::format(
+        "MSD lags --msd-tau-min {} s and --msd-tau-max {} s must satisfy 0 < min < max <= "
+        "half the analysed window ({} s)",
+        tau_min, tau_max, 0.5 * window));
+
+  std::unique_ptr<OutputFile> series_file;
+  std::unique_ptr<TableWriter> series;
+  if (!o.series.empty()) {
+    series_file = std::make_unique<OutputFile>(o.series);
+    series = std::make_unique<TableWriter>(series_file->stream(), f, series_columns(),
+                                           o.output.precision);
+  }
+  OutputFile out(o.output.output);
+  TableWriter w(out.stream(), f,
+                {"set", "robot", "umax", "w0", "z0", "paper_mode", "paper_transport",
+                 "environment", "actuator", "status", "window_s", "distance_m", "mean_speed_m_s",
+                 "displacement_m", "xmin", "xmax", "ymin", "ymax", "msd_tau_min_s",
+                 "msd_tau_max_s", "msd_exponent", "msd_fit_rms", "transport",
+                 "weight_period_s", "weight_period_crossing_s", "period_jitter",
+                 "max_slider_error", "max_kinetic_energy_J", "ode_messages"},
+                o.output.precision);
+  for (std::size_t ci = 0; ci < cases.size(); ++ci) {
+    const auto& c = cases[ci];
+    const std::string mode = c.preset ? c.preset->ground_mode : "";
+    std::vector<Cell> head{c.label, Cell(), c.params.umax, c.params.w0, c.params.z0, mode,
+                           paper_transport(mode), o.environment, o.actuator};
+    World world(configs[ci]);
+    RunRecord rec;
+    try {
+      rec = run(world, o.t_end, o.sample, series ? o.sample : 0.0,
+                [&](const World& wd) { series_rows(*series, wd); });
+    } catch (const NumericalError& e) {
+      if (series) throw;  // a single run: fail as a whole, nothing written
+      head[1] = std::int64_t{0};
+      head.emplace_back(fmt::format("failed: {}", e.what()));
+      head.resize(w.columns().size());
+      w.row(head);
+      continue;
+    }
+    for (std::size_t r = 0; r < rec.tracks.size(); ++r) {
+      const auto s = summarise(rec.tracks[r], transient, tau_min, tau_max);
+      std::vector<Cell> row = head;
+      row[1] = static_cast<std::int64_t>(r + 1);
+      for (Cell v : {Cell("ok"), Cell(s.window), Cell(s.distance), Cell(s.mean_speed),
+                     Cell(s.displacement), Cell(s.xmin), Cell(s.xmax), Cell(s.ymin),
+                     Cell(s.ymax), Cell(s.msd.tau_min), Cell(s.msd.tau_max),
+                     num(s.msd.exponent), num(s.msd.fit_rms), Cell(transport(s)),
+                     num(s.spectral_period), num(s.weight_period.period),
+                     num(s.weight_period.jitter), Cell(rec.max_slider_error),
+                     Cell(rec.max_kinetic_energy),
+                     Cell(static_cast<std::int64_t>(world.solver_messages()))})
+        row.push_back(v);
+      w.row(row);
+    }
+  }
+  w.finish();
+  if (series) {
+    series->finish();
+    series_file->commit();
+  }
+  out.commit();
+}
+
+void run_compare(const RobotOptions& o, std::vector<ModelCase>& cases) {
+  double transient;
+  check_times(o, transient);
+  const Format f = o.output.resolve_format();
+  if (!o.series.empty()) throw InputError("--series does not apply to --compare");
+  (void)steps_in(o.sample, o.dt, "--sample");
+  OutputFile out(o.output.output);
+  TableWriter w(out.stream(), f,
+                {"set", "system", "status", "period_s", "period_jitter", "cycles",
+                 "period_ratio", "xt1_amplitude_m", "waveform_correlation", "best_shift_cycles",
+                 "waveform_rms_m"},
+                o.output.precision);
+  for (const auto& c : cases) {
+    const auto iso_series = isolated_targets(c.params, transient, o.t_end, o.sample);
+    const Oscillation iso = oscillation(iso_series.t, iso_series.xt);
+    auto emit = [&](const std::string& system, const Oscillation& osc) {
+      std::vector<Cell> row{c.label, system, "ok", num(osc.period.period),
+                            num(osc.period.jitter), std::int64_t{osc.period.cycles}};
+      if (!std::isfinite(osc.period.period)) row[2] = "no oscillation";
+      row.push_back(num(osc.period.period / iso.period.period));
+      row.emplace_back(osc.amplitude);
+      if (!osc.cycle[0].empty() && !iso.cycle[0].empty()) {
+        const auto m = match_waveforms(iso.cycle, osc.cycle);
+        for (double v : {m.correlation, m.shift, m.rms}) row.emplace_back(v);
+      } else {
+        row.resize(w.columns().size());
+      }
+      w.row(row);
+    };
+    emit("isolated", iso);
+    for (EnvironmentKind env : {EnvironmentKind::Air, EnvironmentKind::Open}) {
+      const std::string name = env == EnvironmentKind::Air ? "robot-air" : "robot-ground";
+      RobotOptions single = o;
+      single.robots = 1;
+      World world(world_config(single, c.params, env));
+      try {
+        const auto rec = run(world, o.t_end, o.sample);
+        const auto& tr = rec.tracks.front();
+        std::size_t k0 = 0;
+        while (k0 < tr.t.size() && tr.t[k0] < transient - 1e-12) ++k0;
+        const std::vector<double> t(tr.t.begin() + static_cast<long>(k0), tr.t.end());
+        const std::vector<std::array<double, 3>> xt(tr.xt.begin() + static_cast<long>(k0),
+                                                    tr.xt.end());
+        emit(name, oscillation(t, xt));
+      } catch (const NumericalError& e) {
+        std::vector<Cell> row{c.label, name, fmt::format("failed: {}", e.what())};
+        row.resize(w.columns().size());
+        w.row(row);
+      }
+    }
+  }
+  w.finish();
+  out.commit();
+}
+
+}  // namespace
+
+void register_robot(CLI::App& root) {
+  auto o = std::make_shared<RobotOptions>();
+  auto* sub = root.add_subcommand(
+      "robot", "the closed loop: sphere robots on ODE driven by the STSP network");
+  o->model.add_to(*sub, true);
+  o->output.add_to(*sub);
+  sub->add_option("--t-end", o->t_end, "simulated time [s]")->capture_default_str();
+  sub->add_option("--dt", o->dt, "physics and controller step [s]")->capture_default_str();
+  sub->add_option("--sample", o->sample,
+                  "sampling interval of the series and of the statistics [s] (a multiple of --dt)")
+      ->capture_default_str();
+  sub->add_option("--transient", o->transient,
+                  "time discarded before the statistics [s] (default: a tenth of --t-end)");
+  sub->add_option("--msd-tau-min", o->tau_min,
+                  "smallest lag of the MSD fit [s] (default 10, or a 40th of the window if less)");
+  sub->add_option("--msd-tau-max", o->tau_max,
+                  "largest lag of the MSD fit [s] (default: a quarter of the analysed window)");
+  sub->add_option("--series", o->series,
+                  "write the time series of the run to this file (- for standard output)");
+  sub->add_option("--environment", o->environment,
+                  "open (ground), air (no ground, gravity 0), arena (walls), maze (text map)")
+      ->capture_default_str();
+  sub->add_option("--map", o->map, "maze map file (default: data/maze.txt)");
+  sub->add_option("--cell", o->cell, "maze cell size [m]")->capture_default_str();
+  sub->add_option("--arena-width", o->arena_width, "arena size along x [m]")
+      ->capture_default_str();
+  sub->add_option("--arena-height", o->arena_height, "arena size along y [m]")
+      ->capture_default_str();
+  sub->add_option("--blocks", o->blocks, "movable blocks in the arena")->capture_default_str();
+  sub->add_option("--robots", o->robots, "robots in the world (they collide with each other)")
+      ->capture_default_str();
+  sub->add_option("--gravity", o->gravity, "z component of gravity [m/s^2] (default -9.81; air: 0)");
+  sub->add_option("--actuator", o->actuator,
+                  "spring (the paper's damped spring) or servo (LPZRobots' clipped PID)")
+      ->capture_default_str();
+  sub->add_option("--servo-kd", o->servo_kd,
+                  "servo D gain relative to the P gain [s] (default sqrt(4 / 120): critical)");
+  sub->add_option("--servo-ki", o->servo_ki, "servo I gain relative to the P gain [1/s]")
+      ->capture_default_str();
+  sub->add_option("--noise", o->noise, "relative sensor noise sigma: x^a (1 + N(0, sigma))")
+      ->capture_default_str();
+  sub->add_option("--seed", o->seed, "seed of the noise and of the block positions")
+      ->capture_default_str();
+  sub->add_option("--controller-step", o->controller_step,
+                  "network step over one physics step: rk4 or euler")
+      ->capture_default_str();
+  sub->add_option("--quick-step", o->quick,
+                  "use ODE's iterative solver with this many iterations (0: direct dWorldStep)")
+      ->capture_default_str();
+  sub->add_option("--world-limit", o->world_limit,
+                  "a body farther than this from the origin has left the world [m]")
+      ->capture_default_str();
+  sub->add_flag("--compare", o->compare,
+                "isolated network vs robot in air vs robot on the ground: periods, waveforms");
+  sub->callback([o] {
+    auto cases = o->model.resolve(true);
+    if (o->model.model != "stsp")
+      throw InputError(fmt::format("the robot is driven by the stsp model, not '{}'",
+                                   o->model.model));
+    if (o->compare) run_compare(*o, cases);
+    else run_summary(*o, cases);
+  });
+}
+
+}  // namespace stsp::cli
