@@ -15,6 +15,12 @@ add_library(stsp
   robot/environment.cpp
   robot/world.cpp
   robot/summary.cpp
+  orbit_flow.cpp
+  orbit_shooting.cpp
+  orbit_floquet.cpp
+  orbit_transient.cpp
+  orbit_character.cpp
+  orbit_attractor.cpp
 )
 add_library(stsp::stsp ALIAS stsp)
 # Boost 1.74's uBLAS (the state type of odeint's Rosenbrock stepper) calls

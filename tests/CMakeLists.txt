@@ -30,3 +30,4 @@ if(STSP_SYSTEM_PYTHON)
   set_tests_properties(notebooks PROPERTIES LABELS notebooks TIMEOUT 600
                        ENVIRONMENT "STSP_BIN=$<TARGET_FILE:stsp_tool>;STSP_FIGURES=${PROJECT_BINARY_DIR}/figures")
 endif()
+stsp_test(test_orbit test_orbit.cpp)

@@ -1,0 +1,191 @@
+// The flow map and its derivatives, the building block of shooting.
+#include <boost/numeric/odeint.hpp>
+#include <algorithm>
+#include <cmath>
+#include <fmt/format.h>
+
+#include "stsp/cvode_integrator.hpp"
+#include "stsp/error.hpp"
+#include "stsp/orbit.hpp"
+
+namespace stsp {
+
+namespace odeint = boost::numeric::odeint;
+
+struct FlowMap::Backend {
+  virtual ~Backend() = default;
+  // Returns the internal steps taken.
+  virtual long run(ConstVecRef x0, double tau, VecRef out, Mat* dx0, Vec* dp) = 0;
+};
+
+namespace {
+
+// Two CVODES instances, so switching between plain and sensitivity runs never
+// rebuilds the solver memory.
+class CvodesFlow final : public FlowMap::Backend {
+ public:
+  CvodesFlow(const Model& m, const IntegratorOptions& o, const std::string& parameter)
+      : n_(m.dim()), has_param_(!parameter.empty()), plain_(m, o), sens_(m, o) {
+    const int cols = n_ + (has_param_ ? 1 : 0);
+    sens_.enable_sensitivities(cols, has_param_ ? std::vector<std::string>{parameter}
+                                                : std::vector<std::string>{});
+    S0_ = Mat::Zero(n_, cols);
+    S0_.leftCols(n_).setIdentity();
+  }
+  long run(ConstVecRef x0, double tau, VecRef out, Mat* dx0, Vec* dp) override {
+    if (!dx0 && !dp) {
+      plain_.reset(0.0, x0);  // CVodeReInit also zeroes the step counter
+      plain_.advance(tau);
+      out = plain_.state();
+      return plain_.stats().steps;
+    }
+    sens_.reset(0.0, x0, S0_);
+    sens_.advance(tau);
+    out = sens_.state();
+    const Mat& S = sens_.sensitivities();
+    if (dx0) *dx0 = S.leftCols(n_);
+    if (dp) *dp = S.col(n_);
+    return sens_.stats().steps;
+  }
+
+ private:
+  int n_;
+  bool has_param_;
+  CvodeIntegrator plain_, sens_;
+  Mat S0_;
+};
+
+// odeint's default error norm, restricted to the first n components: the
+// step size follows the state alone, and the sensitivities ride along on the
+// same steps (as CVODES does with sensitivity error control off). The
+// accuracy of the result is checked where it matters, by the trivial Floquet
+// multiplier and by comparison with CVODES in the tests.
+class StateErrorChecker {
+ public:
+  using value_type = double;
+  StateErrorChecker(double eps_abs, double eps_rel, std::size_t n)
+      : abs_(eps_abs), rel_(eps_rel), n_(n) {}
+  template <class Algebra, class State, class Deriv, class Err, class Time>
+  double error(Algebra&, const State& x_old, const Deriv& dxdt_old, Err& x_err, Time dt) const {
+    double e = 0;
+    for (std::size_t i = 0; i < n_; ++i)
+      e = std::max(e, std::abs(x_err[i]) /
+                          (abs_ + rel_ * (std::abs(x_old[i]) + std::abs(dt) * std::abs(dxdt_old[i]))));
+    return e;
+  }
+
+ private:
+  double abs_, rel_;
+  std::size_t n_;
+};
+
+// State, n x n sensitivity matrix and the parameter column in one vector.
+// N is the state dimension when known at compile time: the sensitivity
+// right-hand side J S is then a fixed-size product the compiler unrolls,
+// which is most of the cost of a step for the toolkit's small models.
+template <int N>
+class Dopri5Flow final : public FlowMap::Backend {
+ public:
+  using State = std::vector<double>;
+  using Stepper = odeint::runge_kutta_dopri5<State>;
+  using Controlled =
+      odeint::controlled_runge_kutta<Stepper, StateErrorChecker,
+                                     odeint::default_step_adjuster<double, double>>;
+  using JacMat = Eigen::Matrix<double, N, N>;
+  using SensMat = Eigen::Matrix<double, N, Eigen::Dynamic>;
+  using ColVec = Eigen::Matrix<double, N, 1>;
+
+  Dopri5Flow(const Model& m, const IntegratorOptions& o, std::string parameter)
+      : model_(m), n_(m.dim()), opts_(o), parameter_(std::move(parameter)), J_(n_, n_),
+        dfdp_(n_) {}
+
+  long run(ConstVecRef x0, double tau, VecRef out, Mat* dx0, Vec* dp) override {
+    const bool sens = dx0 || dp;
+    const bool with_p = dp != nullptr;
+    const int n = n_;
+    const long cols = sens ? n + (with_p ? 1 : 0) : 0;
+    State s(static_cast<std::size_t>(n + n * cols), 0.0);
+    Eigen::Map<Vec>(s.data(), n) = x0;
+    if (sens) Eigen::Map<Mat>(s.data() + n, n, n).setIdentity();
+    auto rhs = [&](const State& y, State& dy, double t) {
+      Eigen::Map<const Vec> x(y.data(), n);
+      Eigen::Map<Vec> f(dy.data(), n);
+      model_.rhs(t, x, f);
+      if (!f.allFinite())
+        throw NumericalError(fmt::format("Dopri5 flow: non-finite derivative at t = {:.10g}", t));
+      if (!sens) return;
+      model_.jacobian(t, x, J_);
+      Eigen::Map<const SensMat> S(y.data() + n, n, cols);
+      Eigen::Map<SensMat> dS(dy.data() + n, n, cols);
+      // Coefficient-based: for matrices this small Eigen's blocked GEMM
+      // costs more than the arithmetic.
+      dS.noalias() = J_.lazyProduct(S);
+      if (with_p) {
+        model_.parameter_derivative(parameter_, t, x, dfdp_);
+        dS.col(n) += dfdp_;
+      }
+    };
+    Controlled stepper(StateErrorChecker(opts_.atol, opts_.rtol, static_cast<std::size_t>(n)),
+                       odeint::default_step_adjuster<double, double>(opts_.max_step));
+    std::size_t steps = 0;
+    try {
+      steps = odeint::integrate_adaptive(stepper, rhs, s, 0.0, tau, tau / 100.0);
+    } catch (const odeint::step_adjustment_error& e) {
+      throw NumericalError(fmt::format("Dopri5 flow: {}", e.what()));
+    } catch (const odeint::no_progress_error& e) {
+      throw NumericalError(fmt::format("Dopri5 flow: {}", e.what()));
+    }
+    out = Eigen::Map<const Vec>(s.data(), n);
+    if (!out.allFinite()) throw NumericalError("Dopri5 flow: state became non-finite");
+    if (dx0) *dx0 = Eigen::Map<const Mat>(s.data() + n, n, n);
+    if (dp) *dp = Eigen::Map<const Vec>(s.data() + n + n * n, n);
+    return static_cast<long>(steps);
+  }
+
+ private:
+  const Model& model_;
+  int n_;
+  IntegratorOptions opts_;
+  std::string parameter_;
+  JacMat J_;
+  ColVec dfdp_;
+};
+
+std::unique_ptr<FlowMap::Backend> make_dopri5_flow(const Model& m, const IntegratorOptions& o,
+                                                   const std::string& parameter) {
+  switch (m.dim()) {  // the dimensions of the STSP network (N = 3) and reference systems
+    case 2: return std::make_unique<Dopri5Flow<2>>(m, o, parameter);
+    case 3: return std::make_unique<Dopri5Flow<3>>(m, o, parameter);
+    case 9: return std::make_unique<Dopri5Flow<9>>(m, o, parameter);
+    default: return std::make_unique<Dopri5Flow<Eigen::Dynamic>>(m, o, parameter);
+  }
+}
+
+}  // namespace
+
+FlowMap::FlowMap(const Model& m, const IntegratorOptions& opts, std::string parameter)
+    : model_(m), parameter_(std::move(parameter)) {
+  opts.validate();
+  if (!parameter_.empty()) (void)m.parameter(parameter_);  // rejects unknown names
+  switch (opts.method) {
+    case Method::Bdf:
+    case Method::Adams: backend_ = std::make_unique<CvodesFlow>(m, opts, parameter_); break;
+    case Method::Dopri5: backend_ = make_dopri5_flow(m, opts, parameter_); break;
+    case Method::Rosenbrock4:
+      throw InputError(
+          "integrator 'rosenbrock4' cannot give the flow's derivatives; use bdf, adams or dopri5");
+  }
+}
+
+FlowMap::~FlowMap() = default;
+
+void FlowMap::evaluate(ConstVecRef x0, double tau, VecRef out, Mat* dx0, Vec* dp) {
+  model_.check_state(x0, "flow-map start");
+  if (!(std::isfinite(tau) && tau > 0))
+    throw NumericalError(fmt::format("flow map asked for a time span {} (must be > 0)", tau));
+  if (dp && parameter_.empty())
+    throw InputError("flow map: d/dp requested but no parameter was named");
+  steps_ += backend_->run(x0, tau, out, dx0, dp);
+}
+
+}  // namespace stsp

@@ -1,0 +1,321 @@
+// Periodic orbits: shooting, monodromy, Floquet multipliers, character and
+// the attractor census, validated on systems with known answers first.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
+
+#include "stsp/error.hpp"
+#include "stsp/model_factory.hpp"
+#include "stsp/orbit.hpp"
+#include "stsp/presets.hpp"
+#include "stsp/reference_models.hpp"
+
+using namespace stsp;
+
+namespace {
+
+std::unique_ptr<Model> preset_model(const std::string& name, bool static_synapses = false) {
+  StspParameters p = select_presets(load_presets(), name).at(0).apply();
+  p.static_synapses = static_synapses;
+  return make_model("stsp", p);
+}
+
+OrbitOptions options(Method shooting = Method::Dopri5, int segments = 1, double rtol = 1e-10) {
+  OrbitOptions o;
+  o.shooting.integrator.method = shooting;
+  o.shooting.integrator.rtol = rtol;
+  o.shooting.integrator.atol = rtol * 1e-2;
+  o.shooting.segments = segments;
+  return o;
+}
+
+double rel(double a, double b) { return std::abs(a - b) / std::abs(b); }
+
+// Central differences of the residual, one unknown at a time.
+Mat fd_jacobian(ShootingProblem& p, const Vec& z, double h) {
+  Mat J(p.size(), p.size());
+  Vec rp(p.size()), rm(p.size());
+  for (int j = 0; j < p.size(); ++j) {
+    Vec zp = z, zm = z;
+    const double dz = h * (1.0 + std::abs(z[j]));
+    zp[j] += dz;
+    zm[j] -= dz;
+    p.evaluate(zp, rp);
+    p.evaluate(zm, rm);
+    J.col(j) = (rp - rm) / (2 * dz);
+  }
+  return J;
+}
+
+}  // namespace
+
+TEST(Orbit, StuartLandauPeriodAndMultiplier) {
+  const double lambda = 0.1, omega = 1.7;
+  StuartLandau m(lambda, omega);
+  const double T = 2 * std::numbers::pi / omega;
+  for (Method meth : {Method::Dopri5, Method::Bdf}) {
+    for (int seg : {1, 3}) {
+      SCOPED_TRACE(method_name(meth) + " segments " + std::to_string(seg));
+      const auto a = find_attractor(m, m.default_initial_state(), options(meth, seg, 1e-12));
+      ASSERT_EQ(a.kind, AttractorKind::Cycle) << a.message;
+      EXPECT_LT(rel(a.orbit.period, T), 1e-9);
+      const auto& f = a.floquet;
+      ASSERT_EQ(f.multipliers.size(), 2);
+      EXPECT_LT(rel(f.modulus[f.leading], std::exp(-2 * lambda * T)), 1e-9);
+      EXPECT_EQ(f.leading_kind, "real positive");
+      EXPECT_LT(f.trivial_distance, 1e-9);
+      EXPECT_GT(f.trivial_alignment, 1 - 1e-9);
+      EXPECT_EQ(f.stability, Stability::Stable);
+      EXPECT_NEAR(a.orbit.x0().norm(), std::sqrt(lambda), 1e-9);
+    }
+  }
+}
+
+TEST(Orbit, VanDerPolPeriod) {
+  VanDerPol m(1.0);
+  for (Method meth : {Method::Dopri5, Method::Bdf}) {
+    SCOPED_TRACE(method_name(meth));
+    const auto a = find_attractor(m, m.default_initial_state(), options(meth, 1, 1e-12));
+    ASSERT_EQ(a.kind, AttractorKind::Cycle) << a.message;
+    EXPECT_LT(rel(a.orbit.period, 6.663286859323130), 1e-9);
+    EXPECT_LT(a.floquet.trivial_distance, 1e-8);
+    EXPECT_EQ(a.floquet.stability, Stability::Stable);
+    // Liouville: the product of the multipliers is exp(∫ div f dt) = exp(∫ μ(1 - x²) dt).
+    double integral = 0;
+    const auto& s = a.character.samples;
+    for (std::size_t k = 0; k + 1 < s.t.size(); ++k) {
+      const double x0 = s.x(0, k), x1 = s.x(0, k + 1);
+      integral += 0.5 * ((1 - x0 * x0) + (1 - x1 * x1)) * (s.t[k + 1] - s.t[k]);
+    }
+    EXPECT_NEAR(std::log(std::abs(a.floquet.multipliers.prod())), integral, 1e-4);
+  }
+}
+
+TEST(Orbit, TrivialMultiplierOfEveryPreset) {
+  for (const auto& pr : load_presets()) {
+    SCOPED_TRACE(pr.name);
+    const auto m = preset_model(pr.name);
+    const auto a = find_attractor(*m, m->default_initial_state(), options());
+    ASSERT_EQ(a.kind, AttractorKind::Cycle) << a.message;
+    EXPECT_LT(a.floquet.trivial_distance, 1e-6);
+    EXPECT_GT(a.floquet.trivial_alignment, 0.999);
+    EXPECT_LT(a.orbit.residual_norm, a.orbit.tolerance_used);
+  }
+}
+
+TEST(Orbit, SingleAndMultipleShootingAgree) {
+  const auto m = preset_model("C1");
+  const auto tr = detect_oscillation(*m, m->default_initial_state(), TransientOptions{});
+  ASSERT_EQ(tr.kind, TransientKind::Cycle) << tr.message;
+  // A deliberately poor guess, so that the solver has to iterate.
+  Vec guess = tr.x;
+  guess.head(3).array() += 0.05;
+  std::vector<ShootingResult> res;
+  for (int seg : {1, 2, 5}) {
+    ShootingOptions so;
+    so.segments = seg;
+    res.push_back(shoot(*m, guess, tr.period * 1.001, so));
+    ASSERT_TRUE(res.back().converged) << res.back().message;
+    EXPECT_GE(res.back().iterations, 1);
+  }
+  for (std::size_t k = 1; k < res.size(); ++k) {
+    EXPECT_LT(rel(res[k].period, res[0].period), 1e-9);
+    EXPECT_LT((res[k].x0() - res[0].x0()).lpNorm<Eigen::Infinity>(), 1e-7);
+    const auto f0 = floquet_analysis(*m, res[0].x0(), res[0].period, res[0].monodromy);
+    const auto fk = floquet_analysis(*m, res[k].x0(), res[k].period, res[k].monodromy);
+    for (int i = 0; i < 3; ++i) EXPECT_NEAR(fk.modulus[i], f0.modulus[i], 1e-7);
+  }
+}
+
+TEST(Orbit, ShootingJacobianMatchesFiniteDifferences) {
+  const auto m = preset_model("S2");
+  const auto tr = detect_oscillation(*m, m->default_initial_state(), TransientOptions{});
+  ASSERT_EQ(tr.kind, TransientKind::Cycle) << tr.message;
+  for (Method meth : {Method::Dopri5, Method::Bdf}) {
+    SCOPED_TRACE(method_name(meth));
+    IntegratorOptions io = ShootingOptions::default_integrator();
+    io.method = meth;
+    io.rtol = 1e-12;
+    io.atol = 1e-14;
+    ShootingProblem p(*m, 2, io, "z0");
+    Vec f(m->dim());
+    m->rhs(0, tr.x, f);
+    p.set_phase_anchor(tr.x, f);
+    Mat states(m->dim(), 2);
+    states.col(0) = tr.x;
+    FlowMap flow(*m, io);
+    Vec half(m->dim());
+    flow.evaluate(tr.x, tr.period / 2, half);
+    states.col(1) = half;
+    Vec z = p.pack(states, tr.period);
+    z.head(m->dim()).array() += 0.01;  // off the orbit: a generic point
+    Vec r(p.size()), drdp;
+    Mat J;
+    p.evaluate(z, r, &J, &drdp);
+    const Mat Jfd = fd_jacobian(p, z, 1e-5);
+    EXPECT_LT((J - Jfd).cwiseAbs().maxCoeff() / J.cwiseAbs().maxCoeff(), 1e-6);
+    // d r / d z0 against a central difference in the parameter.
+    auto mp = m->clone(), mm = m->clone();
+    const double dz0 = 1e-3;
+    mp->set_parameter("z0", m->parameter("z0") + dz0);
+    mm->set_parameter("z0", m->parameter("z0") - dz0);
+    ShootingProblem pp(*mp, 2, io), pm(*mm, 2, io);
+    pp.set_phase_anchor(tr.x, f);
+    pm.set_phase_anchor(tr.x, f);
+    Vec rp(p.size()), rm(p.size());
+    pp.evaluate(z, rp);
+    pm.evaluate(z, rm);
+    const Vec fd = (rp - rm) / (2 * dz0);
+    EXPECT_LT((drdp - fd).cwiseAbs().maxCoeff() / drdp.cwiseAbs().maxCoeff(), 1e-5);
+  }
+}
+
+TEST(Orbit, CvodesAndVariationalMonodromyAgree) {
+  const auto m = preset_model("T1");
+  const auto a = find_attractor(*m, m->default_initial_state(), options(Method::Dopri5));
+  ASSERT_EQ(a.kind, AttractorKind::Cycle) << a.message;
+  IntegratorOptions io = ShootingOptions::default_integrator();
+  io.method = Method::Bdf;
+  FlowMap flow(*m, io);
+  Vec end(m->dim());
+  Mat M;
+  flow.evaluate(a.orbit.x0(), a.orbit.period, end, &M);
+  EXPECT_LT((M - a.orbit.monodromy).cwiseAbs().maxCoeff(), 1e-6 * M.cwiseAbs().maxCoeff());
+}
+
+TEST(Orbit, ParameterTangentMatchesNeighbouringOrbit) {
+  const auto m = preset_model("C1");
+  ShootingOptions so;
+  so.parameter = "z0";
+  const auto tr = detect_oscillation(*m, m->default_initial_state(), TransientOptions{});
+  const auto base = shoot(*m, tr.x, tr.period, so);
+  ASSERT_TRUE(base.converged) << base.message;
+  auto m2 = m->clone();
+  const double dp = 0.5;
+  m2->set_parameter("z0", m->parameter("z0") + dp);
+  ShootingOptions s2;
+  const auto next =
+      shoot(*m2, base.states, base.period, base.anchor_point, base.anchor_normal, s2);
+  ASSERT_TRUE(next.converged) << next.message;
+  EXPECT_NEAR((next.period - base.period) / dp, base.dperiod_dparam,
+              1e-3 * std::abs(base.dperiod_dparam) + 1e-9);
+}
+
+TEST(Orbit, C1IsARotatingWave) {
+  const auto m = preset_model("C1");
+  const auto a = find_attractor(*m, m->default_initial_state(), options());
+  ASSERT_EQ(a.kind, AttractorKind::Cycle) << a.message;
+  EXPECT_TRUE(a.character.rotating_wave);
+  EXPECT_EQ(a.character.symmetry, "rotating wave Z3");
+  EXPECT_LT(a.character.rotating_wave_deviation, 1e-6);
+  ASSERT_EQ(a.character.peak_order.size(), 3u);
+  EXPECT_EQ(a.character.peak_order[0], 0);
+  // Rotating wave: equal means and amplitudes, peaks a third of a period apart.
+  EXPECT_NEAR(a.character.mean[1], a.character.mean[0], 1e-6 * std::abs(a.character.mean[0]));
+  EXPECT_NEAR(a.character.amplitude[2], a.character.amplitude[0], 1e-6 * a.character.amplitude[0]);
+  for (int i = 1; i < 3; ++i) {
+    double d = a.character.peak_phase[a.character.peak_order[i]] - a.character.peak_phase[0];
+    d -= std::floor(d);
+    EXPECT_NEAR(d, i / 3.0, 1e-3);
+  }
+}
+
+TEST(Orbit, C1OneWinnerStartsReachAStableEquilibrium) {
+  // The second attractor at C1 (README Findings): neuron 1 wins, 2 and 3 stay
+  // equal, and the oscillation about it decays slowly (a stable focus).
+  const auto m = preset_model("C1");
+  Vec x0(9);
+  x0 << 2.0, 1.33, 0.67, 1, 1, 1, 1, 1, 1;
+  const auto a = find_attractor(*m, x0, options());
+  ASSERT_EQ(a.kind, AttractorKind::Equilibrium) << a.message;
+  const auto& e = a.equilibrium;
+  EXPECT_EQ(e.stability, Stability::Stable);
+  EXPECT_EQ(e.symmetry, "(2 3)");
+  EXPECT_GT(e.x[0], 0);
+  EXPECT_LT(e.x[1], 0);
+  EXPECT_LT(e.eigenvalues[0].real(), 0);
+  EXPECT_GT(std::abs(e.eigenvalues[0].imag()), 1.0);  // a focus: the decaying oscillation
+  const auto b = find_attractor(*m, m->default_initial_state(), options());
+  EXPECT_FALSE(same_attractor(*m, a, b));
+  EXPECT_TRUE(same_attractor(*m, a, a));
+}
+
+TEST(Orbit, StaticSynapsesGiveOnlyEquilibria) {
+  const auto m = preset_model("C1", true);
+  // Generic starts: stable equilibria, no cycle.
+  for (const auto& start : random_initial_states(*m, 4, 1)) {
+    const auto a = find_attractor(*m, start, options());
+    ASSERT_EQ(a.kind, AttractorKind::Equilibrium) << a.message;
+    EXPECT_EQ(a.equilibrium.stability, Stability::Stable);
+    Vec f(m->dim());
+    m->rhs(0, a.equilibrium.x, f);
+    EXPECT_LT(f.lpNorm<Eigen::Infinity>(), 1e-8);
+  }
+  // The default start has equal potentials, which static synapses keep equal:
+  // it can only reach the synchronous equilibrium, a saddle.
+  const auto d = find_attractor(*m, m->default_initial_state(), options());
+  ASSERT_EQ(d.kind, AttractorKind::Equilibrium) << d.message;
+  EXPECT_EQ(d.equilibrium.symmetry, "synchronous S3");
+  EXPECT_EQ(d.equilibrium.stability, Stability::Unstable);
+}
+
+TEST(Orbit, FailuresAreExplicit) {
+  // Chaos: no periodic return.
+  Lorenz lorenz;
+  OrbitOptions o = options();
+  o.transient.t_max = 60;
+  const auto a = find_attractor(lorenz, lorenz.default_initial_state(), o);
+  EXPECT_EQ(a.kind, AttractorKind::Unresolved);
+  EXPECT_NE(a.message.find("no periodic return"), std::string::npos) << a.message;
+  // Too few iterations from a poor guess: not converged, with the residual.
+  VanDerPol vdp(1.0);
+  ShootingOptions so;
+  so.max_iterations = 1;
+  Vec guess(2);
+  guess << 1.5, 0.5;
+  const auto s = shoot(vdp, guess, 7.5, so);
+  EXPECT_FALSE(s.converged);
+  EXPECT_GT(s.residual_norm, s.tolerance_used);
+  EXPECT_NE(s.message.find("residual"), std::string::npos) << s.message;
+  // A guess at an equilibrium has no phase condition.
+  EXPECT_THROW(shoot(vdp, Vec::Zero(2), 6.0, so), NumericalError);
+  // Bad options are input errors.
+  so.segments = 0;
+  EXPECT_THROW(shoot(vdp, guess, 6.0, so), InputError);
+  IntegratorOptions ro;
+  ro.method = Method::Rosenbrock4;
+  EXPECT_THROW(FlowMap(vdp, ro), InputError);
+}
+
+TEST(Orbit, RandomStartsAreReproducible) {
+  const auto m = preset_model("C1");
+  const auto a = random_initial_states(*m, 5, 42), b = random_initial_states(*m, 5, 42);
+  const auto c = random_initial_states(*m, 5, 43);
+  ASSERT_EQ(a.size(), 5u);
+  for (int k = 0; k < 5; ++k) {
+    EXPECT_EQ(a[k], b[k]);
+    EXPECT_NE(a[k], c[k]);
+    EXPECT_TRUE((a[k].segment(3, 3).array() == 1.0).all());  // U_max = 1: u stays 1
+    EXPECT_TRUE((a[k].tail(3).array() >= 0).all() && (a[k].tail(3).array() <= 1).all());
+  }
+}
+
+TEST(Orbit, CensusGroupsSymmetricCopies) {
+  // Van der Pol has one cycle: every start lands on it.
+  VanDerPol m(1.0);
+  const auto classes = attractor_census(m, random_initial_states(m, 4, 7), options());
+  ASSERT_EQ(classes.size(), 1u);
+  EXPECT_EQ(classes[0].starts.size(), 4u);
+  // At C1 the one-winner states of neuron 1 and of neuron 2 are one class.
+  const auto net = preset_model("C1");
+  Vec s1(9), s2(9);
+  s1 << 2.0, 1.33, 0.67, 1, 1, 1, 1, 1, 1;
+  s2 << 1.33, 2.0, 0.67, 1, 1, 1, 1, 1, 1;
+  const auto c = attractor_census(*net, {s1, s2, net->default_initial_state()}, options());
+  ASSERT_EQ(c.size(), 2u);
+  EXPECT_EQ(c[0].representative.kind, AttractorKind::Equilibrium);
+  EXPECT_EQ(c[1].representative.kind, AttractorKind::Cycle);
+  EXPECT_EQ(c[0].starts, (std::vector<int>{0, 1}));
+  EXPECT_EQ(c[1].starts, (std::vector<int>{2}));
+}
