@@ -21,6 +21,7 @@ add_library(stsp
   orbit_transient.cpp
   orbit_character.cpp
   orbit_attractor.cpp
+  scan.cpp
 )
 add_library(stsp::stsp ALIAS stsp)
 # Boost 1.74's uBLAS (the state type of odeint's Rosenbrock stepper) calls
