@@ -11,6 +11,7 @@ add_library(stsp
   odeint_integrator.cpp
   table.cpp
   equilibria.cpp
+  arclength.cpp
   continuation.cpp
   robot/environment.cpp
   robot/world.cpp

@@ -5,6 +5,7 @@
 #include <fmt/format.h>
 #include <optional>
 
+#include "arclength.hpp"
 #include "stsp/error.hpp"
 
 namespace stsp {
@@ -96,59 +97,15 @@ class Extended {
     return F.allFinite() && (!A || A->allFinite());
   }
 
-  // Unit tangent at y (null vector of [F_x F_p]) oriented along `ref`.
-  std::optional<Vec> tangent(const Vec& y, const Vec& ref) {
-    Vec F;
-    Mat A;
-    if (!eval(y, F, &A)) return std::nullopt;
-    Mat B(n_ + 1, n_ + 1);
-    B.topRows(n_) = A;
-    B.row(n_) = ref.transpose();
-    Vec rhs = Vec::Zero(n_ + 1);
-    rhs[n_] = 1.0;
-    Eigen::FullPivLU<Mat> lu(B);
-    if (lu.rank() < n_ + 1) return std::nullopt;
-    Vec t = lu.solve(rhs);
-    if (!t.allFinite() || t.norm() == 0) return std::nullopt;
-    t.normalize();
-    if (t.dot(ref) < 0) t = -t;
-    return t;
+  detail::ArcEval evaluator() {
+    return [this](const Vec& y, Vec& F, Mat* A) { return eval(y, F, A); };
   }
-
-  struct Corrected {
-    Vec y;
-    int iterations = 0;
-    double residual = 0;
-  };
-  // Newton on F(y) = 0, t·(y - base) = s, from base + s t.
-  std::optional<Corrected> correct(const Vec& base, const Vec& t, double s, double tol,
-                                   int max_it) {
-    Corrected c;
-    c.y = base + s * t;
-    Vec F;
-    Mat A;
-    Mat B(n_ + 1, n_ + 1);
-    Vec r(n_ + 1);
-    for (c.iterations = 1; c.iterations <= max_it; ++c.iterations) {
-      if (!eval(c.y, F, &A)) return std::nullopt;
-      B.topRows(n_) = A;
-      B.row(n_) = t.transpose();
-      r.head(n_) = -F;
-      r[n_] = s - t.dot(c.y - base);
-      Eigen::PartialPivLU<Mat> lu(B);
-      const Vec dy = lu.solve(r);
-      if (!dy.allFinite()) return std::nullopt;
-      c.y += dy;
-      if (dy.lpNorm<Eigen::Infinity>() <= 1e-10 * (1.0 + c.y.lpNorm<Eigen::Infinity>())) {
-        if (!eval(c.y, F, nullptr)) return std::nullopt;
-        c.residual = F.lpNorm<Eigen::Infinity>();
-        if (c.residual <= tol) return c;
-      }
-    }
-    if (!eval(c.y, F, nullptr)) return std::nullopt;
-    c.residual = F.lpNorm<Eigen::Infinity>();
-    if (c.residual <= tol) return c;
-    return std::nullopt;
+  std::optional<Vec> tangent(const Vec& y, const Vec& ref) {
+    return detail::arclength_tangent(evaluator(), y, ref);
+  }
+  std::optional<detail::Corrected> correct(const Vec& base, const Vec& t, double s, double tol,
+                                           int max_it) {
+    return detail::arclength_correct(evaluator(), base, t, s, tol, max_it);
   }
 
   EquilibriumPoint point(const Vec& y, double residual, const Vec& tangent, int iterations) {
@@ -205,17 +162,7 @@ std::complex<double> critical_eigenvalue(const Spectrum& s) {
   return best;
 }
 
-// Bisection for the first s in (lo, hi] where `same(s)` turns false, given
-// same(lo) and !same(hi). Returns the final bracket.
-template <class Same>
-std::pair<double, double> bisect(double lo, double hi, double tol, Same same) {
-  for (int k = 0; k < 200 && hi - lo > tol; ++k) {
-    const double mid = 0.5 * (lo + hi);
-    if (same(mid)) lo = mid;
-    else hi = mid;
-  }
-  return {lo, hi};
-}
+using detail::bisect;
 
 // Special points between accepted branch points a and b (b = a's corrector at s_b).
 void detect(Extended& ext, const ContinuationOptions& o, const EquilibriumPoint& a,
