@@ -24,6 +24,8 @@ add_library(stsp
   orbit_attractor.cpp
   scan.cpp
 )
+# Continuation, cycle continuation and phase-diagram scans (issue 5).
+target_sources(stsp PRIVATE cycle_continuation.cpp phase_scan.cpp)
 add_library(stsp::stsp ALIAS stsp)
 # Boost 1.74's uBLAS (the state type of odeint's Rosenbrock stepper) calls
 # std::allocator::construct, which C++20 removed; this one file is C++17.

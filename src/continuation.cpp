@@ -220,7 +220,7 @@ void detect(Extended& ext, const ContinuationOptions& o, const EquilibriumPoint&
     const bool complex = std::abs(crit.imag()) > 1e-7 * std::max(1.0, radius);
     if (complex) {
       emit("H", s_star, std::max(1, change / 2));
-    } else if (!(s_fold && std::abs(*s_fold - s_star) <= 1e3 * tol)) {
+    } else if (!s_fold) {  // a real eigenvalue through 0 next to a fold is the fold's
       emit("BP", s_star, change);
     }
     lo = h;

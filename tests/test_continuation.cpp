@@ -244,3 +244,108 @@ TEST(Continuation, StspSymmetricEquilibriumBranchInZ0) {
     }
   }
 }
+
+// ---------------------------------------------------------------- cycles
+
+#include "stsp/cycle_continuation.hpp"
+
+namespace {
+
+std::vector<const CycleSpecialPoint*> of_type(const CycleBranch& b, const std::string& type) {
+  std::vector<const CycleSpecialPoint*> out;
+  for (const auto& s : b.special)
+    if (s.type == type) out.push_back(&s);
+  return out;
+}
+
+}  // namespace
+
+TEST(CycleContinuation, BautinFoldOfCyclesAtMinusOneQuarter) {
+  // Stable outer cycle r^2 = (1 + sqrt(1 + 4λ)) / 2 at λ = -0.1, continued
+  // down: it meets the unstable inner cycle in a fold at λ = -1/4 (r^2 = 1/2)
+  // and the branch returns along the inner cycle.
+  Bautin m(-0.1, 1.0);
+  CycleContinuationOptions o;
+  o.base.parameter = "lambda";
+  o.base.target = -0.5;
+  o.base.max_points = 60;
+  const double r = std::sqrt((1 + std::sqrt(0.6)) / 2);
+  const auto br = continue_cycle(m, (Vec(2) << r, 0.0).finished(), 2 * M_PI, o);
+  ASSERT_FALSE(br.failed) << br.status;
+  const auto lpc = of_type(br, "LPC");
+  ASSERT_EQ(lpc.size(), 1u) << br.status;
+  EXPECT_NEAR(lpc[0]->point.p, -0.25, 1e-6);
+  EXPECT_NEAR(lpc[0]->point.amplitude, std::sqrt(0.5), 1e-4);
+  EXPECT_NEAR(std::abs(lpc[0]->critical), 1.0, 1e-5);
+  for (const auto& pt : br.points) {
+    // Every point lies on one of the two known cycles with the known multiplier.
+    const double r2 = pt.amplitude * pt.amplitude;
+    EXPECT_NEAR(pt.p + r2 - r2 * r2, 0.0, 1e-5) << "lambda = " << pt.p;
+    EXPECT_NEAR(pt.period, 2 * M_PI, 1e-6);
+    const double mu = std::exp(2 * r2 * (1 - 2 * r2) * 2 * M_PI);
+    const auto& fl = pt.floquet;
+    EXPECT_NEAR(std::abs(fl.multipliers[fl.leading]), mu, 1e-4 * (1 + mu)) << "lambda = " << pt.p;
+    EXPECT_EQ(pt.outside, r2 < 0.5 - 1e-3 ? 1 : r2 > 0.5 + 1e-3 ? 0 : pt.outside);
+  }
+  EXPECT_LT(br.points.back().amplitude * br.points.back().amplitude, 0.5);  // on the inner cycle
+}
+
+TEST(CycleContinuation, StuartLandauCycleFromItsHopfPoint) {
+  StuartLandau m(-0.5, 1.0);
+  const auto eq = continue_equilibrium(m, Vec::Zero(2), towards("lambda", 0.5));
+  ASSERT_EQ(of_type(eq, "H").size(), 1u);
+  const SpecialPoint& h = *of_type(eq, "H")[0];
+  StuartLandau near(0.01, 1.0);
+  CycleContinuationOptions o;
+  o.base.parameter = "lambda";
+  o.base.target = 1.0;
+  const auto br = continue_cycle(near, hopf_cycle_guess(m, h, 0.1), 2 * M_PI / h.omega, o);
+  ASSERT_TRUE(br.completed) << br.status;
+  EXPECT_TRUE(br.special.empty());
+  for (const auto& pt : br.points) {
+    EXPECT_NEAR(pt.amplitude, std::sqrt(pt.p), 1e-6);
+    EXPECT_NEAR(std::abs(pt.floquet.multipliers[pt.floquet.leading]),
+                std::exp(-2 * pt.p * 2 * M_PI), 1e-6);
+  }
+  EXPECT_NEAR(br.points.back().p, 1.0, 1e-12);
+}
+
+TEST(CycleContinuation, StspRotatingWaveThroughC1LosesStabilityAtItsFold) {
+  // The C1 rotating wave continued in z0 upwards: it is stable at C1 and
+  // turns back in a fold of cycles; the verdict flips exactly there, where
+  // the critical multiplier sits on the unit circle.
+  StspParameters p;
+  for (const auto& pr : load_presets())
+    if (pr.name == "C1") p = pr.apply();
+  IsolatedNetwork m(p);
+  const AttractorResult a = find_attractor(m, m.default_initial_state(), OrbitOptions{});
+  ASSERT_EQ(a.kind, AttractorKind::Cycle) << a.message;
+  CycleContinuationOptions o;
+  o.base.parameter = "z0";
+  o.base.target = 1500;
+  o.base.max_points = 22;
+  const auto br = continue_cycle(m, a.orbit.x0(), a.orbit.period, o);
+  ASSERT_FALSE(br.failed) << br.status;
+  const auto lpc = of_type(br, "LPC");
+  ASSERT_EQ(lpc.size(), 1u) << br.status;
+  EXPECT_TRUE(of_type(br, "BPC").empty());
+  EXPECT_NEAR(std::abs(lpc[0]->critical), 1.0, 2e-3);
+  EXPECT_GT(lpc[0]->point.p, 700);
+  EXPECT_LT(lpc[0]->point.p, 800);
+  EXPECT_LT(std::abs(lpc[0]->point.tangent_p), 1e-3);
+  bool before = true;
+  for (const auto& pt : br.points) {
+    if (pt.type == "LPC") {
+      before = false;
+      continue;
+    }
+    // Stable with no multiplier outside before the fold, one outside after.
+    EXPECT_EQ(pt.outside, before ? 0 : 1) << "z0 = " << pt.p;
+    EXPECT_EQ(stability_name(pt.floquet.stability), before ? "stable" : "unstable") << pt.p;
+    // Next to the fold two multipliers approach 1 (a Jordan block), which
+    // costs the trivial one accuracy.
+    EXPECT_LT(pt.floquet.trivial_distance, std::abs(pt.p - lpc[0]->point.p) < 1 ? 1e-4 : 1e-6)
+        << pt.p;
+  }
+  EXPECT_FALSE(before);
+}

@@ -6,6 +6,8 @@
 
 #include "cli_common.hpp"
 #include "stsp/continuation.hpp"
+#include "stsp/cycle_continuation.hpp"
+#include "stsp/orbit.hpp"
 #include "stsp/equilibria.hpp"
 #include "stsp/error.hpp"
 
@@ -18,7 +20,8 @@ struct ContinueCliOptions {
   OutputOptions output;
   std::string parameter;
   double to = 0;
-  std::string branch = "equilibrium";
+  std::string branch = "cycle";
+  int segments = 1;
   std::string x0;
   double ds = 0, ds_max = 0;
   int max_points = 5000;
@@ -74,6 +77,61 @@ void write_equilibrium_branch(const ContinueCliOptions& o, const Model& m,
   out.commit();
 }
 
+void write_cycle_branch(const ContinueCliOptions& o, const Model& m, const CycleBranch& br) {
+  const Format f = o.output.resolve_format();
+  std::vector<std::string> cols{"index",   "type",     o.parameter, "period",     "amplitude",
+                                "stability", "outside", "mult1_abs", "mult1_arg", "mult2_abs",
+                                "mult2_arg", "trivial_dist", "residual"};
+  for (const auto& s : m.state_names()) cols.push_back(s);
+  OutputFile out(o.output.output);
+  TableWriter w(out.stream(), f, cols, o.output.precision);
+  for (std::size_t k = 0; k < br.points.size(); ++k) {
+    const auto& pt = br.points[k];
+    if (o.special_only && pt.type.empty()) continue;
+    const auto& fl = pt.floquet;
+    // The two largest nontrivial multipliers.
+    std::vector<Cell> mult;
+    for (Eigen::Index i = 0; i < fl.multipliers.size() && mult.size() < 4; ++i) {
+      if (i == fl.trivial) continue;
+      mult.emplace_back(std::abs(fl.multipliers[i]));
+      mult.emplace_back(std::arg(fl.multipliers[i]));
+    }
+    while (mult.size() < 4) mult.emplace_back();
+    std::vector<Cell> row{static_cast<std::int64_t>(k), pt.type, pt.p, pt.period, pt.amplitude,
+                          stability_name(fl.stability), static_cast<std::int64_t>(pt.outside),
+                          mult[0], mult[1], mult[2], mult[3], fl.trivial_distance, pt.residual};
+    for (Eigen::Index i = 0; i < pt.x0.size(); ++i) row.emplace_back(pt.x0[i]);
+    w.row(row);
+  }
+  w.finish();
+  out.commit();
+}
+
+void run_cycle_continue(const ContinueCliOptions& o, const Model& m, const ContinuationOptions& co) {
+  // The start orbit: the attractor reached from --x0 or the default start.
+  const Vec start = o.x0.empty() ? m.default_initial_state() : parse_state(o.x0, m, "--x0");
+  const AttractorResult a = find_attractor(m, start, OrbitOptions{});
+  if (a.kind != AttractorKind::Cycle)
+    throw NumericalError(fmt::format("the start does not reach a periodic orbit ({}: {}); give "
+                                     "another --x0 or use --branch equilibrium",
+                                     attractor_kind_name(a.kind), a.message));
+  std::cerr << fmt::format("starting from the cycle with period {:.10g} ({})\n", a.orbit.period,
+                           a.character.symmetry);
+  CycleContinuationOptions cc;
+  cc.base = co;
+  cc.segments = o.segments;
+  const CycleBranch br = continue_cycle(m, a.orbit.x0(), a.orbit.period, cc);
+  if (br.points.empty()) throw NumericalError(br.status);
+  write_cycle_branch(o, m, br);
+  std::cerr << fmt::format("{} points, {} special; {}\n", br.points.size(), br.special.size(),
+                           br.status);
+  for (const auto& s : br.special)
+    std::cerr << fmt::format("  {} at {} = {:.10g} (critical multiplier |mu| = {:.8f}, arg = {:.6f})\n",
+                             s.type, o.parameter, s.point.p, std::abs(s.critical),
+                             std::arg(s.critical));
+  if (br.failed) throw NumericalError("branch incomplete: " + br.status);
+}
+
 void run_continue(const ContinueCliOptions& o) {
   auto cases = o.model.resolve(false);
   const Model& m = *cases.front().model;
@@ -86,8 +144,9 @@ void run_continue(const ContinueCliOptions& o) {
   co.max_points = o.max_points;
   co.validate();
   (void)o.output.resolve_format();
+  if (o.branch == "cycle") return run_cycle_continue(o, m, co);
   if (o.branch != "equilibrium")
-    throw InputError(fmt::format("--branch '{}' is not one of: equilibrium", o.branch));
+    throw InputError(fmt::format("--branch '{}' is not one of: cycle, equilibrium", o.branch));
   const auto br = continue_equilibrium(m, equilibrium_start(m, o.x0), co);
   if (br.points.empty()) throw NumericalError(br.status);
   write_equilibrium_branch(o, m, br);
@@ -114,7 +173,12 @@ void register_continue(CLI::App& root) {
   sub->add_option("--param", opts->parameter, "parameter to continue in (e.g. z0, w0, umax)")
       ->required();
   sub->add_option("--to", opts->to, "final value of the parameter")->required();
-  sub->add_option("--branch", opts->branch, "equilibrium")->capture_default_str();
+  sub->add_option("--branch", opts->branch,
+                  "cycle (the periodic orbit reached from --x0 or the default start) or "
+                  "equilibrium")
+      ->capture_default_str();
+  sub->add_option("--segments", opts->segments, "shooting segments (cycle branch)")
+      ->capture_default_str();
   sub->add_option("--x0", opts->x0, "start state (default: found by the equilibrium search)");
   sub->add_option("--ds", opts->ds, "first arclength step (0: |to - from| / 200)");
   sub->add_option("--ds-max", opts->ds_max, "largest arclength step (0: |to - from| / 20)");

@@ -1,0 +1,130 @@
+// `stsp scan`: the phase diagram of the isolated network on a (w0, z0) grid,
+// threaded, resumable, shardable; `stsp scan --merge` joins shard files.
+#include <fmt/format.h>
+#include <unistd.h>
+
+#include <iostream>
+#include <thread>
+
+#include "cli_common.hpp"
+#include "stsp/error.hpp"
+#include "stsp/parse.hpp"
+#include "stsp/phase_scan.hpp"
+#include "stsp/scan.hpp"
+
+namespace stsp::cli {
+
+namespace {
+
+struct ScanCliOptions {
+  std::string w0 = "150:300:16", z0 = "0:800:17";
+  std::string along = "z0";
+  std::optional<double> umax;
+  std::vector<std::string> set;
+  int neurons = 3;
+  bool static_synapses = false;
+  std::string mode = "continuation";
+  int threads = 0;
+  std::string shard = "1/1";
+  bool resume = false;
+  std::vector<std::string> merge;
+  std::string output;
+  int precision = 10;
+  int starts = 1;
+  std::uint64_t seed = 1;
+  double lyapunov_duration = 200.0, t_max = 300.0;
+  std::string progress = "auto";
+};
+
+void run_scan_command(const ScanCliOptions& o) {
+  if (!o.merge.empty()) {
+    merge_scan_files(o.merge, o.output);
+    return;
+  }
+  if (o.along != "z0" && o.along != "w0")
+    throw InputError(fmt::format("--along '{}' must be w0 or z0", o.along));
+  if (o.precision < 1 || o.precision > 17)
+    throw InputError(fmt::format("--precision {} must lie in 1..17", o.precision));
+  StspParameters base;
+  base.n = o.neurons;
+  base.static_synapses = o.static_synapses;
+  if (o.umax) base.set("umax", *o.umax);
+  for (const auto& kv : o.set) {
+    const auto eq = kv.find('=');
+    if (eq == std::string::npos || eq == 0)
+      throw InputError(fmt::format("--set '{}' must have the form name=value", kv));
+    const std::string name = kv.substr(0, eq);
+    if (name == "w0" || name == "z0")
+      throw InputError(fmt::format("--set {}: {} is a scan axis, use --{}", kv, name, name));
+    base.set(name, parse_double(kv.substr(eq + 1), "--set " + name));
+  }
+  base.validate();
+  const ScanAxis w0 = ScanAxis::parse("w0", o.w0), z0 = ScanAxis::parse("z0", o.z0);
+  PhaseScanOptions po;
+  po.mode = o.mode;
+  po.starts = o.starts;
+  po.seed = o.seed;
+  po.lyapunov_duration = o.lyapunov_duration;
+  po.orbit.transient.t_max = o.t_max;
+  const PhaseScan scan = o.along == "z0" ? PhaseScan(base, w0, z0, po) : PhaseScan(base, z0, w0, po);
+
+  ScanRun run;
+  run.definition = scan.definition();
+  run.columns = scan.columns();
+  run.lines = scan.lines();
+  run.line_length = scan.line_length();
+  run.shard = ShardSpec::parse(o.shard);
+  run.threads = o.threads > 0 ? o.threads
+                              : std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
+  run.precision = o.precision;
+  run.path = o.output;
+  run.resume = o.resume;
+  if (o.progress == "auto") run.progress = ::isatty(STDERR_FILENO) != 0;
+  else if (o.progress == "always") run.progress = true;
+  else if (o.progress != "never")
+    throw InputError(fmt::format("--progress '{}' must be auto, always or never", o.progress));
+  run_scan(run, [&scan](int l) { return scan.line(l); });
+}
+
+}  // namespace
+
+void register_scan(CLI::App& root) {
+  auto opts = std::make_shared<ScanCliOptions>();
+  auto* sub = root.add_subcommand(
+      "scan", "phase diagram of the isolated network on a (w0, z0) grid (CSV rows, resumable)");
+  sub->add_option("--w0", opts->w0, "w0 grid lo:hi:count (or one value)")->capture_default_str();
+  sub->add_option("--z0", opts->z0, "z0 grid lo:hi:count (or one value)")->capture_default_str();
+  sub->add_option("--along", opts->along,
+                  "axis the continuation runs along (grid lines are the other one)")
+      ->capture_default_str();
+  sub->add_option("--umax", opts->umax, "maximal Ca level U_max (default 1)");
+  sub->add_option("--set", opts->set, "name=value for another STSP parameter (repeatable)");
+  sub->add_option("--neurons", opts->neurons, "number of neurons")->capture_default_str();
+  sub->add_flag("--static-synapses", opts->static_synapses, "static synapses: u phi = 1");
+  sub->add_option("--mode", opts->mode,
+                  "continuation (each point from its neighbour, the paper's method) or "
+                  "independent (every point from the default start and --starts - 1 random ones)")
+      ->capture_default_str();
+  sub->add_option("--starts", opts->starts, "starts per point in independent mode")
+      ->capture_default_str();
+  sub->add_option("--seed", opts->seed, "seed of the random starts and kicks")->capture_default_str();
+  sub->add_option("--lyapunov-duration", opts->lyapunov_duration,
+                  "averaging time [s] of the Lyapunov spectrum for aperiodic points (0: off)")
+      ->capture_default_str();
+  sub->add_option("--t-max", opts->t_max, "longest transient per point [s]")->capture_default_str();
+  sub->add_option("--threads", opts->threads, "worker threads (0: all cores)")
+      ->capture_default_str();
+  sub->add_option("--shard", opts->shard, "compute shard i of n (grid lines l with l % n == i-1)")
+      ->capture_default_str();
+  sub->add_flag("--resume", opts->resume, "continue an interrupted scan in the --output file");
+  sub->add_option("--merge", opts->merge, "merge these shard files into --output and exit")
+      ->expected(1, -1);
+  sub->add_option("--output,-o", opts->output, "row file (default: standard output)");
+  sub->add_option("--precision", opts->precision, "significant digits")->capture_default_str();
+  sub->add_option("--progress", opts->progress, "progress bar on stderr: auto (if a terminal), "
+                                                "always, never")
+      ->capture_default_str();
+  sub->callback([opts] { run_scan_command(*opts); });
+}
+
+}  // namespace stsp::cli
