@@ -14,6 +14,12 @@ OrbitOptions PhaseScanOptions::default_orbit_options() {
   // settled on an equilibrium or a periodic return within 300 s is handed to
   // the Lyapunov classification instead of running for the default 2000 s.
   o.transient.t_max = 300.0;
+  // Scan accuracy: each orbit still carries its check (the trivial
+  // multiplier's distance from 1, in the table), and 1e-8 keeps it near 1e-7
+  // on the STSP network at 2.5x less cost than the orbit tool's 1e-10.
+  o.shooting.integrator.rtol = 1e-8;
+  o.shooting.integrator.atol = 1e-10;
+  o.shooting.tolerance = 1e-7;
   return o;
 }
 

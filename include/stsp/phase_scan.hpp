@@ -31,7 +31,7 @@ struct PhaseScanOptions {
   // Unresolved transients (no periodic return) get a Lyapunov spectrum of
   // this duration [s] to tell torus from chaos; 0 disables it.
   double lyapunov_duration = 200.0;
-  int character_samples = 240;        // per period, for the symmetry class
+  int character_samples = 120;        // per period, for the symmetry class
   void validate() const;
   // Every option that changes a row, as text for the scan header.
   std::string describe() const;
