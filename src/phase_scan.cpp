@@ -29,8 +29,6 @@ void PhaseScanOptions::validate() const {
   if (starts < 1) throw InputError(fmt::format("--starts {} must be >= 1", starts));
   if (mode == "continuation" && starts != 1)
     throw InputError("--starts applies to --mode independent only");
-  if (!(lyapunov_duration >= 0) || !std::isfinite(lyapunov_duration))
-    throw InputError(fmt::format("--lyapunov-duration {} must be >= 0", lyapunov_duration));
   if (character_samples < 12 || character_samples % 12)
     throw InputError(
         fmt::format("character samples {} must be a positive multiple of 12", character_samples));
@@ -41,9 +39,9 @@ std::string PhaseScanOptions::describe() const {
   const auto& t = orbit.transient;
   const auto& s = orbit.shooting;
   return fmt::format(
-      "mode={} starts={} seed={} lyapunov={:.17g} samples={} transient=({} {:.3g} {:.3g} "
+      "mode={} starts={} seed={} samples={} transient=({} {:.3g} {:.3g} "
       "settle={:.17g} tmax={:.17g} ret={:.3g}) shooting=({} {:.3g} {:.3g} m={} tol={:.3g})",
-      mode, starts, seed, lyapunov_duration, character_samples, method_name(t.integrator.method),
+      mode, starts, seed, character_samples, method_name(t.integrator.method),
       t.integrator.rtol, t.integrator.atol, t.settle, t.t_max, t.return_tolerance,
       method_name(s.integrator.method), s.integrator.rtol, s.integrator.atol, s.segments,
       s.tolerance);
@@ -68,7 +66,7 @@ std::vector<std::string> PhaseScan::columns() const {
   return {outer_.name,   inner_.name, "kind",          "source",        "period",
           "mult_abs",    "mult_arg",  "leading_kind",  "stability",     "trivial_dist",
           "symmetry",    "peak_order", "x_amplitude",  "eq_symmetry",   "eq_max_re",
-          "lyap1",       "lyap2",      "attractors",   "reason"};
+          "attractors",  "reason"};
 }
 
 std::string PhaseScan::definition() const {
@@ -84,8 +82,7 @@ namespace {
 
 enum Col {
   kOuter, kInner, kKind, kSource, kPeriod, kMultAbs, kMultArg, kLeadingKind, kStability,
-  kTrivial, kSymmetry, kPeakOrder, kAmplitude, kEqSymmetry, kEqMaxRe, kLyap1, kLyap2,
-  kAttractors, kReason, kColumns
+  kTrivial, kSymmetry, kPeakOrder, kAmplitude, kEqSymmetry, kEqMaxRe, kAttractors, kReason, kColumns
 };
 
 // What the next point of a line starts from.

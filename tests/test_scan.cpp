@@ -9,6 +9,10 @@
 #include <filesystem>
 #include <fstream>
 #include <sstream>
+#include <sys/wait.h>
+
+#include <algorithm>
+#include <cstdlib>
 #include <thread>
 
 #include "stsp/error.hpp"
@@ -196,4 +200,43 @@ TEST(Scan, AnExceptionStopsTheScanLeavingAResumablePrefix) {
   run_scan(run, [](int l) { return line_rows(l); });
   EXPECT_EQ(slurp(p), full);
   fs::remove(p);
+}
+
+// ---------------------------------------------------------------- stsp scan
+
+namespace {
+
+int run_cli(const std::string& args) {
+  const std::string cmd = std::string(STSP_CLI_PATH) + " " + args + " 2>/dev/null";
+  const int st = std::system(cmd.c_str());
+  return WIFEXITED(st) ? WEXITSTATUS(st) : -1;
+}
+
+const std::string kGrid = "scan --w0 185:195:2 --z0 560:640:3 --progress never";
+
+}  // namespace
+
+TEST(ScanCli, ShardsMergeAndResumeGiveTheUnshardedTable) {
+  const auto whole = temp("cli_whole.csv"), a = temp("cli_a.csv"), b = temp("cli_b.csv"),
+             merged = temp("cli_merged.csv");
+  for (const auto& f : {whole, a, b, merged}) fs::remove(f);
+  ASSERT_EQ(run_cli(kGrid + " --threads 2 -o " + whole.string()), 0);
+  const std::string full = slurp(whole);
+  // Every grid point is a classified row: the C1 neighbourhood oscillates.
+  EXPECT_EQ(std::count(full.begin(), full.end(), '\n'), 2 + 6);
+  EXPECT_EQ(full.find(",failed,"), std::string::npos);
+  EXPECT_NE(full.find(",cycle,continued,"), std::string::npos);
+  ASSERT_EQ(run_cli(kGrid + " --shard 1/2 --threads 2 -o " + a.string()), 0);
+  ASSERT_EQ(run_cli(kGrid + " --shard 2/2 --threads 1 -o " + b.string()), 0);
+  ASSERT_EQ(run_cli("scan --merge " + b.string() + " " + a.string() + " -o " + merged.string()), 0);
+  EXPECT_EQ(slurp(merged), full);
+  // Interrupted in the middle of a row, then resumed.
+  truncate_after(whole, full, 4, 7);
+  EXPECT_EQ(run_cli(kGrid + " -o " + whole.string()), 2);  // refuses to overwrite
+  ASSERT_EQ(run_cli(kGrid + " --resume -o " + whole.string()), 0);
+  EXPECT_EQ(slurp(whole), full);
+  // A resume with another definition is refused and leaves the file alone.
+  EXPECT_EQ(run_cli("scan --w0 185:195:2 --z0 560:650:3 --resume -o " + whole.string()), 2);
+  EXPECT_EQ(slurp(whole), full);
+  for (const auto& f : {whole, a, b, merged}) fs::remove(f);
 }

@@ -1,8 +1,9 @@
 #pragma once
 // Phase diagrams of the isolated STSP network: every point of a 2-D grid of
 // two named parameters classified as equilibrium / limit cycle (period,
-// leading nontrivial Floquet multiplier, symmetry) / torus or chaos (largest
-// Lyapunov exponents) / unresolved / failed, for the scan machinery of
+// leading nontrivial Floquet multiplier, symmetry) / unresolved (no periodic
+// return within the transient: torus or chaos candidates) / failed, for the
+// scan machinery of
 // stsp/scan.hpp.
 //
 // Modes:
@@ -28,9 +29,6 @@ struct PhaseScanOptions {
   OrbitOptions orbit = default_orbit_options();
   int starts = 1;                     // independent mode: starts per point
   std::uint64_t seed = 1;
-  // Unresolved transients (no periodic return) get a Lyapunov spectrum of
-  // this duration [s] to tell torus from chaos; 0 disables it.
-  double lyapunov_duration = 200.0;
   int character_samples = 120;        // per period, for the symmetry class
   void validate() const;
   // Every option that changes a row, as text for the scan header.
