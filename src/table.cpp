@@ -141,7 +141,7 @@ OutputFile::OutputFile(const std::string& path) {
   if (std::filesystem::is_directory(path_))
     throw InputError(fmt::format("cannot write output file '{}': it is a directory", path));
   const auto dir = path_.has_parent_path() ? path_.parent_path() : std::filesystem::path(".");
-  std::string templ = (dir / ("." + path_.filename().string() + ".tmp-XXXXXX")).string();
+  std::string templ = (dir / fmt::format(".{}.tmp-XXXXXX", path_.filename().string())).string();
   const int fd = mkstemp(templ.data());
   if (fd < 0)
     throw InputError(fmt::format("cannot write output file '{}': {}", path, std::strerror(errno)));
