@@ -6,3 +6,4 @@ function(stsp_benchmark name)
 endfunction()
 
 stsp_benchmark(bench_integrate bench_integrate.cpp)
+stsp_benchmark(bench_robot bench_robot.cpp)

@@ -203,9 +203,12 @@ struct World::Impl {
   ContactParameters contact;
   double k_spring, gamma_spring, servo_kd, stop;
   // Declaration order is destruction order reversed: robots, blocks and
-  // static geoms go before the contact group, the space and the world.
+  // static geoms go before the contact group, the spaces and the world.
   ode::World world;
-  ode::Space space;
+  // Moving geoms (shells, blocks) and static ones (ground, walls) live in two
+  // spaces, so a step tests moving against moving and moving against static
+  // but never the many static pairs (walls touching walls and the plane).
+  ode::Space space, static_space;
   ode::JointGroup contacts;
   std::vector<ode::Geom> static_geoms;
   std::vector<BlockBody> blocks;
@@ -225,17 +228,16 @@ struct World::Impl {
     world.reset(dWorldCreate());
     dWorldSetGravity(world.get(), 0, 0, cfg.gravity);
     if (cfg.quick_iterations > 0) dWorldSetQuickStepNumIterations(world.get(), cfg.quick_iterations);
-    // A hash space pays off only when there are many geoms (a maze); for a
-    // few the simple space's all-pairs test is cheaper.
-    const auto geoms = cfg.layout.walls.size() + cfg.layout.blocks.size() + cfg.robots.size();
-    space.reset(geoms > 16 ? dHashSpaceCreate(nullptr) : dSimpleSpaceCreate(nullptr));
+    space.reset(dSimpleSpaceCreate(nullptr));
     dSpaceSetCleanup(space.get(), 0);
+    static_space.reset(dSimpleSpaceCreate(nullptr));
+    dSpaceSetCleanup(static_space.get(), 0);
     contacts.reset(dJointGroupCreate(0));
 
     const auto& L = cfg.layout;
-    if (L.ground) static_geoms.emplace_back(dCreatePlane(space.get(), 0, 0, 1, 0));
+    if (L.ground) static_geoms.emplace_back(dCreatePlane(static_space.get(), 0, 0, 1, 0));
     for (const auto& w : L.walls) {
-      static_geoms.emplace_back(dCreateBox(space.get(), w.sx, w.sy, L.wall_height));
+      static_geoms.emplace_back(dCreateBox(static_space.get(), w.sx, w.sy, L.wall_height));
       dGeomSetPosition(static_geoms.back().get(), w.cx, w.cy, 0.5 * L.wall_height);
     }
     for (const auto& p : L.blocks) {
@@ -245,6 +247,10 @@ struct World::Impl {
       dMassSetBoxTotal(&m, L.block_mass, L.block_size, L.block_size, L.block_size);
       dBodySetMass(bb.body.get(), &m);
       dBodySetPosition(bb.body.get(), p[0], p[1], 0.5 * L.block_size);
+      // A block at rest is taken out of the solver until something touches
+      // it (ODE's auto-disable; deterministic): four resting box contacts
+      // would otherwise triple the constraint rows of every step.
+      dBodySetAutoDisableFlag(bb.body.get(), 1);
       bb.geom.reset(dCreateBox(space.get(), L.block_size, L.block_size, L.block_size));
       dGeomSetBody(bb.geom.get(), bb.body.get());
       blocks.push_back(std::move(bb));
@@ -317,7 +323,9 @@ struct World::Impl {
   static void near_callback(void* data, dGeomID a, dGeomID b) {
     auto* self = static_cast<Impl*>(data);
     dBodyID ba = dGeomGetBody(a), bb = dGeomGetBody(b);
-    if (!ba && !bb) return;
+    // Nothing to do between static geoms and bodies at rest (auto-disabled
+    // blocks): a contact would only join them to the solver again.
+    if ((!ba || !dBodyIsEnabled(ba)) && (!bb || !dBodyIsEnabled(bb))) return;
     constexpr int max_contacts = 4;
     dContact c[max_contacts];
     const int n = dCollide(a, b, max_contacts, &c[0].geom, sizeof(dContact));
@@ -422,6 +430,8 @@ struct World::Impl {
   void step() {
     for (auto& r : robots) control_and_apply(r);
     dSpaceCollide(space.get(), this, &Impl::near_callback);
+    dSpaceCollide2(reinterpret_cast<dGeomID>(space.get()),
+                   reinterpret_cast<dGeomID>(static_space.get()), this, &Impl::near_callback);
     const long before = ode::messages();
     if (cfg.quick_iterations > 0) dWorldQuickStep(world.get(), cfg.dt);
     else dWorldStep(world.get(), cfg.dt);

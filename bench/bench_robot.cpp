@@ -1,0 +1,73 @@
+// Issue 6 benchmarks: simulated seconds per CPU second of the closed loop (C1
+// on open ground; chaos-U4 in the maze, as in the paper's maze run), and, as
+// the in-process baseline, the same physics with the controller off (targets
+// held, the sphere rolling from a push). bench/bench_robot.py prints the
+// real-time factors and their ratios.
+#include <benchmark/benchmark.h>
+
+#include "stsp/presets.hpp"
+#include "stsp/robot/world.hpp"
+
+namespace {
+
+using namespace stsp::robot;
+
+constexpr double kSimulated = 10.0;  // seconds of simulated time per iteration
+
+stsp::StspParameters preset(const char* name) {
+  return stsp::select_presets(stsp::load_presets(), name).at(0).apply();
+}
+
+void run_world(benchmark::State& state, const WorldConfig& c) {
+  long steps = 0;
+  for (auto _ : state) {
+    World w(c);
+    while (w.time() < kSimulated - 1e-12) w.step();
+    steps = w.steps();
+    benchmark::DoNotOptimize(w.robot(0).position);
+  }
+  // Rates are per CPU second (Google Benchmark's default clock): the machine
+  // is shared, so wall-clock time would measure the neighbours.
+  state.counters["realtime_factor"] =
+      benchmark::Counter(kSimulated * static_cast<double>(state.iterations()),
+                         benchmark::Counter::kIsRate);
+  state.counters["steps"] = static_cast<double>(steps);
+}
+
+void BM_OpenGroundC1(benchmark::State& state) {
+  WorldConfig c;
+  c.robots.front().network = preset("C1");
+  run_world(state, c);
+}
+BENCHMARK(BM_OpenGroundC1)->Unit(benchmark::kMillisecond);
+
+void BM_MazeChaosU4(benchmark::State& state) {
+  WorldConfig c;
+  c.layout = load_maze(default_maze_path());
+  c.robots.front().network = preset("chaos-U4");
+  run_world(state, c);
+}
+BENCHMARK(BM_MazeChaosU4)->Unit(benchmark::kMillisecond);
+
+void BM_OpenGroundPhysicsOnly(benchmark::State& state) {
+  WorldConfig c;
+  c.robots.front().controller = Controller::Fixed;
+  c.robots.front().velocity = {1.0, 0.0, 0.0};
+  c.robots.front().angular_velocity = {0.0, 4.0, 0.0};
+  run_world(state, c);
+}
+BENCHMARK(BM_OpenGroundPhysicsOnly)->Unit(benchmark::kMillisecond);
+
+void BM_MazePhysicsOnly(benchmark::State& state) {
+  WorldConfig c;
+  c.layout = load_maze(default_maze_path());
+  c.robots.front().controller = Controller::Fixed;
+  c.robots.front().velocity = {1.0, 0.0, 0.0};
+  c.robots.front().angular_velocity = {0.0, 4.0, 0.0};
+  run_world(state, c);
+}
+BENCHMARK(BM_MazePhysicsOnly)->Unit(benchmark::kMillisecond);
+
+}  // namespace
+
+BENCHMARK_MAIN();
