@@ -44,7 +44,8 @@ CliRun run(const std::string& args) {
 
 int lines(const std::string& s) { return static_cast<int>(std::count(s.begin(), s.end(), '\n')); }
 
-// Parses CSV output into columns by name.
+// Parses CSV output into columns by name; text cells (names, status) and
+// empty cells become NaN.
 std::map<std::string, std::vector<double>> columns(const std::string& csv) {
   std::istringstream in(csv);
   std::string line;
@@ -53,7 +54,11 @@ std::map<std::string, std::vector<double>> columns(const std::string& csv) {
   std::map<std::string, std::vector<double>> out;
   while (std::getline(in, line)) {
     const auto f = stsp::split(line, ',');
-    for (std::size_t i = 0; i < names.size(); ++i) out[names[i]].push_back(std::stod(f[i]));
+    for (std::size_t i = 0; i < names.size(); ++i) {
+      char* end = nullptr;
+      const double v = i < f.size() ? std::strtod(f[i].c_str(), &end) : NAN;
+      out[names[i]].push_back(i < f.size() && !f[i].empty() && *end == 0 ? v : NAN);
+    }
   }
   return out;
 }
@@ -158,26 +163,6 @@ TEST(Cli, JsonAndOtherModelsAndNetworkSizes) {
 }
 
 // `stsp robot` (issue 6).
-namespace {
-// Like columns(), but text cells (set names, status) become NaN.
-std::map<std::string, std::vector<double>> mixed_columns(const std::string& csv) {
-  std::istringstream in(csv);
-  std::string line;
-  std::getline(in, line);
-  const auto names = stsp::split(line, ',');
-  std::map<std::string, std::vector<double>> out;
-  while (std::getline(in, line)) {
-    const auto f = stsp::split(line, ',');
-    for (std::size_t i = 0; i < names.size(); ++i) {
-      char* end = nullptr;
-      const double v = i < f.size() ? std::strtod(f[i].c_str(), &end) : NAN;
-      out[names[i]].push_back(i < f.size() && end && *end == 0 && !f[i].empty() ? v : NAN);
-    }
-  }
-  return out;
-}
-}  // namespace
-
 TEST(CliRobot, SummaryRowAndSeries) {
   const fs::path dir = fs::temp_directory_path() / ("stsp_cli_robot_" + std::to_string(::getpid()));
   fs::create_directories(dir);
@@ -185,13 +170,13 @@ TEST(CliRobot, SummaryRowAndSeries) {
   const auto r = run("robot --preset C1 --t-end 4 --sample 0.02 --format csv --series " +
                      series.string());
   ASSERT_EQ(r.status, 0) << r.err;
-  auto summary = mixed_columns(r.out);
+  auto summary = columns(r.out);
   ASSERT_EQ(lines(r.out), 2);
   EXPECT_GT(summary["distance_m"][0], 0.5);
   std::ifstream in(series);
   std::stringstream ss;
   ss << in.rdbuf();
-  auto s = mixed_columns(ss.str());
+  auto s = columns(ss.str());
   ASSERT_EQ(s["t"].size(), 201u);  // 0, 0.02, ..., 4
   EXPECT_DOUBLE_EQ(s["t"].back(), 4.0);
   EXPECT_EQ(s.count("xa3") + s.count("phi3") + s.count("qw"), 3u);
@@ -247,7 +232,7 @@ TEST(CliRobot, BadInputAndBlowUp) {
 TEST(CliRobot, CompareIsolatedAirGround) {
   const auto r = run("robot --preset C1 --compare --t-end 40 --transient 20 --format csv");
   ASSERT_EQ(r.status, 0) << r.err;
-  auto c = mixed_columns(r.out);
+  auto c = columns(r.out);
   ASSERT_EQ(c["period_s"].size(), 3u);
   // The isolated cycle and the suspended robot's weights share their period
   // to within a few per cent and their waveforms closely.
