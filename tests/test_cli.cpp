@@ -238,4 +238,8 @@ TEST(CliRobot, CompareIsolatedAirGround) {
   // to within a few per cent and their waveforms closely.
   EXPECT_NEAR(c["period_ratio"][1], 1.0, 0.05);
   EXPECT_GT(c["waveform_correlation"][1], 0.9);
+  // Two methods for the isolated period: crossings of the sampled run and
+  // shooting, whose trivial Floquet multiplier checks it.
+  EXPECT_NEAR(c["shooting_period_s"][0], c["period_s"][0], 1e-4 * c["period_s"][0]);
+  EXPECT_LT(c["trivial_multiplier_distance"][0], 1e-6);
 }

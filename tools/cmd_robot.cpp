@@ -7,6 +7,7 @@
 
 #include "cli_common.hpp"
 #include "stsp/error.hpp"
+#include "stsp/orbit.hpp"
 #include "stsp/robot/summary.hpp"
 
 namespace stsp::cli {
@@ -166,7 +167,6 @@ void run_summary(const RobotOptions& o, std::vector<ModelCase>& cases) {
                 [&](const World& wd) { series_rows(*series, wd); });
     } catch (const NumericalError& e) {
       if (series) throw;  // a single run: fail as a whole, nothing written
-      head[1] = std::int64_t{0};
       head.emplace_back(fmt::format("failed: {}", e.what()));
       head.resize(w.columns().size());
       w.row(head);
@@ -206,11 +206,16 @@ void run_compare(const RobotOptions& o, std::vector<ModelCase>& cases) {
   TableWriter w(out.stream(), f,
                 {"set", "system", "status", "period_s", "period_jitter", "cycles",
                  "period_ratio", "xt1_amplitude_m", "waveform_correlation", "best_shift_cycles",
-                 "waveform_rms_m"},
+                 "waveform_rms_m", "shooting_period_s", "trivial_multiplier_distance"},
                 o.output.precision);
   for (const auto& c : cases) {
     const auto iso_series = isolated_targets(c.params, transient, o.t_end, o.sample);
     const Oscillation iso = oscillation(iso_series.t, iso_series.xt);
+    // The isolated cycle once more by shooting (issue 3's orbit code), with
+    // its own check: the trivial Floquet multiplier's distance from 1.
+    const IsolatedNetwork net(c.params);
+    const AttractorResult cycle = find_attractor(net, net.default_initial_state(), OrbitOptions{});
+    const bool shot = cycle.kind == AttractorKind::Cycle;
     auto emit = [&](const std::string& system, const Oscillation& osc) {
       std::vector<Cell> row{c.label, system, "ok", num(osc.period.period),
                             num(osc.period.jitter), std::int64_t{osc.period.cycles}};
@@ -220,9 +225,13 @@ void run_compare(const RobotOptions& o, std::vector<ModelCase>& cases) {
       if (!osc.cycle[0].empty() && !iso.cycle[0].empty()) {
         const auto m = match_waveforms(iso.cycle, osc.cycle);
         for (double v : {m.correlation, m.shift, m.rms}) row.emplace_back(v);
-      } else {
-        row.resize(w.columns().size());
       }
+      row.resize(w.columns().size() - 2);
+      if (system == "isolated" && shot) {
+        row.emplace_back(cycle.orbit.period);
+        row.emplace_back(cycle.floquet.trivial_distance);
+      }
+      row.resize(w.columns().size());
       w.row(row);
     };
     emit("isolated", iso);
