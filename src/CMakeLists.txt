@@ -23,6 +23,9 @@ add_library(stsp
   orbit_character.cpp
   orbit_attractor.cpp
   scan.cpp
+  lyapunov.cpp
+  lyapunov_cvode.cpp
+  lyapunov_odeint.cpp
 )
 # Continuation, cycle continuation and phase-diagram scans (issue 5).
 target_sources(stsp PRIVATE cycle_continuation.cpp phase_scan.cpp)
