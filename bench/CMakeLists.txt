@@ -7,3 +7,4 @@ endfunction()
 
 stsp_benchmark(bench_integrate bench_integrate.cpp)
 stsp_benchmark(bench_robot bench_robot.cpp)
+stsp_benchmark(bench_lyapunov bench_lyapunov.cpp)

@@ -22,6 +22,7 @@ stsp_test(test_lyapunov test_lyapunov.cpp)
 stsp_test(test_cli test_cli.cpp)
 stsp_test(test_robot test_robot.cpp)
 add_dependencies(test_cli stsp_tool)
+add_dependencies(test_lyapunov stsp_tool)
 
 # The notebooks are executed headless as a test that every figure can still be
 # drawn from the tools' output. Debian's python3 carries numpy and matplotlib

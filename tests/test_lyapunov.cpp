@@ -3,15 +3,23 @@
 // C1 limit cycle of the STSP network against its Floquet exponents, computed
 // here independently from segment monodromies of the periodic orbit.
 #include <gtest/gtest.h>
+#include <sys/wait.h>
+#include <unistd.h>
 
 #include <Eigen/Eigenvalues>
 #include <algorithm>
+#include <array>
 #include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
 
 #include "stsp/cvode_integrator.hpp"
 #include "stsp/error.hpp"
 #include "stsp/lyapunov.hpp"
 #include "stsp/model_factory.hpp"
+#include "stsp/parse.hpp"
 #include "stsp/presets.hpp"
 #include "stsp/reference_models.hpp"
 
@@ -275,4 +283,75 @@ TEST(Lyapunov, RejectsBadOptions) {
   nan[1] = NAN;
   EXPECT_THROW(lyapunov_spectrum(m, nan, options(Method::Dopri5, 10)), InputError);
   EXPECT_THROW(floquet_exponents_product_qr({}, 1.0), InputError);
+}
+
+namespace {
+
+struct CliRun {
+  int status = -1;
+  std::string out, err;
+};
+
+CliRun run_cli(const std::string& args) {
+  namespace fs = std::filesystem;
+  const fs::path err_file =
+      fs::temp_directory_path() / ("stsp_lyap_err_" + std::to_string(::getpid()));
+  const std::string cmd = std::string(STSP_CLI_PATH) + " " + args + " 2>" + err_file.string();
+  CliRun r;
+  FILE* p = ::popen(cmd.c_str(), "r");
+  std::array<char, 4096> buf{};
+  std::size_t n;
+  while ((n = std::fread(buf.data(), 1, buf.size(), p)) > 0) r.out.append(buf.data(), n);
+  const int st = ::pclose(p);
+  r.status = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
+  std::ifstream e(err_file);
+  std::stringstream ss;
+  ss << e.rdbuf();
+  r.err = ss.str();
+  fs::remove(err_file);
+  return r;
+}
+
+}  // namespace
+
+TEST(LyapunovCli, LorenzCsvWithRunningEstimate) {
+  namespace fs = std::filesystem;
+  const fs::path dir = fs::temp_directory_path() / ("stsp_lyap_" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  const auto r = run_cli("lyapunov --model lorenz --transient 10 --duration 100 --format csv "
+                         "--running " + (dir / "run.csv").string());
+  ASSERT_EQ(r.status, 0) << r.err;
+  std::istringstream in(r.out);
+  std::string header, row;
+  std::getline(in, header);
+  std::getline(in, row);
+  const auto h = split(header, ','), v = split(row, ',');
+  ASSERT_EQ(h.size(), v.size());
+  auto col = [&](const std::string& name) {
+    return v[static_cast<std::size_t>(std::find(h.begin(), h.end(), name) - h.begin())];
+  };
+  EXPECT_EQ(col("status"), "ok");
+  EXPECT_EQ(col("verdict"), "chaos");
+  EXPECT_NEAR(std::stod(col("lambda1")), 0.9056, 0.1);
+  EXPECT_NEAR(std::stod(col("sum")), -(10.0 + 1.0 + 8.0 / 3.0), 1e-6);
+  EXPECT_NE(r.err.find("verdict rule"), std::string::npos);
+  std::ifstream run(dir / "run.csv");
+  std::string line;
+  int lines = 0;
+  while (std::getline(run, line)) ++lines;
+  EXPECT_EQ(lines, 1 + 100);  // header + every duration / 100
+  fs::remove_all(dir);
+}
+
+TEST(LyapunovCli, BadInputWritesNothing) {
+  namespace fs = std::filesystem;
+  const fs::path outp = fs::temp_directory_path() / ("stsp_lyap_bad_" + std::to_string(::getpid()));
+  for (const std::string args :
+       {"--model lorenz --exponents 4", "--model lorenz --blocks 1", "--preset C1 --duration -5",
+        "--model lorenz --integrator rosenbrock4", "--preset nope", "--model lorenz --x0 1,2"}) {
+    const auto r = run_cli("lyapunov " + args + " --output " + outp.string());
+    EXPECT_EQ(r.status, 2) << args << ": " << r.err;
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << args << ": " << r.err;
+    EXPECT_FALSE(fs::exists(outp)) << args;
+  }
 }

@@ -65,5 +65,6 @@ void register_equilibria(CLI::App& root);
 void register_continue(CLI::App& root);
 void register_scan(CLI::App& root);
 void register_robot(CLI::App& root);
+void register_lyapunov(CLI::App& root);
 
 }  // namespace stsp::cli

@@ -7,6 +7,7 @@
 
 #include "cli_common.hpp"
 #include "stsp/error.hpp"
+#include "stsp/lyapunov.hpp"
 #include "stsp/model_factory.hpp"
 
 namespace stsp::cli {
@@ -18,7 +19,31 @@ struct AnalyseOptions {
   IntegratorCliOptions integrator;
   OutputOptions output;
   double transient = 30.0, window = 30.0;
+  double lyapunov_duration = 200.0;  // 0: no Lyapunov columns
 };
+
+// Leading Lyapunov exponent and verdict, by the fast (Dopri5) tangent flow
+// at the `stsp lyapunov` defaults except the shorter averaging time.
+struct LyapunovColumns {
+  Cell leading, leading_se, verdict;
+};
+
+LyapunovColumns lyapunov_columns(const Model& m, double duration) {
+  LyapunovColumns c;
+  if (duration <= 0) return c;
+  LyapunovOptions lo;
+  lo.integrator.method = Method::Dopri5;
+  lo.duration = duration;
+  try {
+    const auto r = lyapunov_spectrum(m, m.default_initial_state(), lo);
+    c.leading = r.exponents.front();
+    c.leading_se = r.standard_errors.front();
+    c.verdict = r.verdict;
+  } catch (const NumericalError& e) {
+    c.verdict = fmt::format("failed: {}", e.what());
+  }
+  return c;
+}
 
 // Oscillation estimate from a sampled run: the upward crossings of x_1
 // through the middle of its range give the return times.
@@ -70,6 +95,8 @@ SimulationSummary summarise(const Model& m, double transient, double window,
 }
 
 void run_analyse(const AnalyseOptions& o) {
+  if (!(o.lyapunov_duration >= 0))
+    throw InputError(fmt::format("--lyapunov-duration {} must be >= 0 s", o.lyapunov_duration));
   if (!(o.transient >= 0 && o.window > 1))
     throw InputError(fmt::format("--transient {} must be >= 0 and --window {} > 1 s", o.transient,
                                  o.window));
@@ -79,7 +106,8 @@ void run_analyse(const AnalyseOptions& o) {
   OutputFile out(o.output.output);
   TableWriter w(out.stream(), f,
                 {"set", "umax", "w0", "z0", "paper_mode", "sim_period_s", "period_jitter",
-                 "x1_range", "peak_order", "static_x1_range"},
+                 "x1_range", "peak_order", "static_x1_range", "lyap_leading", "lyap_leading_se",
+                 "lyap_verdict"},
                 o.output.precision);
   for (auto& c : cases) {
     const auto s = summarise(*c.model, o.transient, o.window, io);
@@ -90,11 +118,12 @@ void run_analyse(const AnalyseOptions& o) {
       static_range = summarise(*make_model("stsp", q), o.transient, o.window, io).x_range;
     }
     auto num = [](double v) -> Cell { return std::isfinite(v) ? Cell(v) : Cell(); };
+    const auto ly = lyapunov_columns(*c.model, o.lyapunov_duration);
     w.row({c.label, c.model->name() == "stsp" ? Cell(c.params.umax) : Cell(),
            c.model->name() == "stsp" ? Cell(c.params.w0) : Cell(),
            c.model->name() == "stsp" ? Cell(c.params.z0) : Cell(),
            c.preset ? Cell(c.preset->ground_mode) : Cell(), num(s.period), num(s.period_jitter),
-           s.x_range, s.order, static_range});
+           s.x_range, s.order, static_range, ly.leading, ly.leading_se, ly.verdict});
   }
   w.finish();
   out.commit();
@@ -111,6 +140,9 @@ void register_analyse(CLI::App& root) {
   opts->output.add_to(*sub);
   sub->add_option("--transient", opts->transient, "transient discarded [s]")->capture_default_str();
   sub->add_option("--window", opts->window, "simulated window analysed [s]")->capture_default_str();
+  sub->add_option("--lyapunov-duration", opts->lyapunov_duration,
+                  "averaging time of the Lyapunov columns [s] (0: skip them)")
+      ->capture_default_str();
   sub->callback([opts] { run_analyse(*opts); });
 }
 

@@ -16,6 +16,7 @@ int main(int argc, char** argv) {
   stsp::cli::register_continue(app);
   stsp::cli::register_robot(app);
   stsp::cli::register_scan(app);
+  stsp::cli::register_lyapunov(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
