@@ -2,11 +2,14 @@
 #include <fmt/format.h>
 #include <unistd.h>
 
+#include <algorithm>
+#include <cmath>
 #include <iostream>
 
 #include "cli_common.hpp"
 #include "stsp/error.hpp"
 #include "stsp/lyapunov.hpp"
+#include "stsp/orbit.hpp"
 
 namespace stsp::cli {
 
@@ -18,8 +21,48 @@ struct LyapunovCliOptions {
   OutputOptions output;
   LyapunovOptions lyap;
   std::string x0, running;
-  bool progress = false;
+  bool progress = false, floquet = false;
 };
+
+// The cross-check of item 5: the cycle found by `stsp orbit`'s machinery
+// (transient + shooting) from the same start, and its Floquet exponents by
+// product QR over short segments of it: the monodromy's own eigenvalues
+// cannot resolve multipliers like e^{-30 T} next to the trivial one.
+struct FloquetCheck {
+  std::string status;  // "cycle", or why there is no cycle to compare with
+  double period = NAN;
+  std::vector<double> exponents;
+};
+
+FloquetCheck floquet_check(const Model& m, ConstVecRef start) {
+  FloquetCheck c;
+  const AttractorResult a = find_attractor(m, start, OrbitOptions{});
+  if (a.kind != AttractorKind::Cycle) {
+    c.status = fmt::format("{}: {}", attractor_kind_name(a.kind), a.message);
+    return c;
+  }
+  c.period = a.orbit.period;
+  FlowMap flow(m, ShootingOptions::default_integrator());
+  // Segments short enough that none contracts a direction by more than ~e^3
+  // relative to another at the rates of the toolkit's models (|lambda| < 30).
+  const int segments = std::max(8, static_cast<int>(std::ceil(c.period / 0.1)));
+  std::vector<Mat> segs;
+  Vec x = a.orbit.x0(), next(m.dim());
+  try {
+    for (int i = 0; i < segments; ++i) {
+      Mat A;
+      flow.evaluate(x, c.period / segments, next, &A);
+      segs.push_back(std::move(A));
+      x = next;
+    }
+    c.exponents = floquet_exponents_product_qr(segs, c.period);
+  } catch (const NumericalError& e) {
+    c.status = fmt::format("failed: {}", e.what());
+    return c;
+  }
+  c.status = "cycle";
+  return c;
+}
 
 Cell num(double v) { return std::isfinite(v) ? Cell(v) : Cell(); }
 
@@ -51,6 +94,14 @@ void run_lyapunov(LyapunovCliOptions& o) {
                         "kaplan_yorke", "verdict", "zero_tolerance", "intervals",
                         "mean_interval", "steps"})
     cols.emplace_back(c);
+  if (o.floquet) {
+    cols.emplace_back("orbit");
+    cols.emplace_back("orbit_period");
+    for (int i = 1; i <= k; ++i) cols.push_back(fmt::format("floquet{}", i));
+    // Lyapunov exponents sorted descending minus the Floquet exponents.
+    for (int i = 1; i <= k; ++i) cols.push_back(fmt::format("diff{}", i));
+    cols.emplace_back("max_abs_diff");
+  }
   TableWriter w(out.stream(), f, cols, o.output.precision);
   std::unique_ptr<TableWriter> rw;
   if (running_out) {
@@ -88,6 +139,25 @@ void run_lyapunov(LyapunovCliOptions& o) {
       row.emplace_back(static_cast<std::int64_t>(r.intervals));
       row.emplace_back(r.mean_interval);
       row.emplace_back(static_cast<std::int64_t>(r.stats.steps));
+      if (o.floquet) {
+        const auto fc = floquet_check(*c.model, starts[ci]);
+        row.emplace_back(fc.status);
+        row.push_back(num(fc.period));
+        if (fc.exponents.empty()) {
+          row.resize(cols.size());
+        } else {
+          std::vector<double> lam = r.exponents;
+          std::sort(lam.rbegin(), lam.rend());
+          double worst = 0;
+          for (int i = 0; i < k; ++i) row.emplace_back(fc.exponents[static_cast<std::size_t>(i)]);
+          for (int i = 0; i < k; ++i) {
+            const double d = lam[static_cast<std::size_t>(i)] - fc.exponents[static_cast<std::size_t>(i)];
+            worst = std::max(worst, std::abs(d));
+            row.emplace_back(d);
+          }
+          row.emplace_back(worst);
+        }
+      }
       if (rw)
         for (const auto& p : r.running) {
           std::vector<Cell> rr{c.label, p.t};
@@ -155,6 +225,9 @@ void register_lyapunov(CLI::App& root) {
                   "also write the running estimate (CSV: set, t, lambda...) to this file");
   sub->add_option("--running-every", l.running_every,
                   "spacing of the running estimate [s] (default: duration / 100)");
+  sub->add_flag("--floquet", o->floquet,
+                "cross-check: find the cycle by shooting from the same start and add its "
+                "Floquet exponents ln|mu|/T and their differences from the spectrum");
   sub->add_flag("--progress", o->progress,
                 "progress on stderr even when it is not a terminal");
   sub->callback([o] { run_lyapunov(*o); });
