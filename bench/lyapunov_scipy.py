@@ -119,9 +119,9 @@ def spectrum():
     return lam, se, div / DURATION, intervals
 
 
-t0 = time.perf_counter()
+t0, c0 = time.perf_counter(), time.process_time()
 lam, se, mean_div, intervals = spectrum()
-scipy_s = time.perf_counter() - t0
+scipy_s, scipy_cpu = time.perf_counter() - t0, time.process_time() - c0
 
 out = subprocess.run([str(build / "bench" / "bench_lyapunov"), "--benchmark_format=json",
                       "--benchmark_filter=BM_LyapunovC1/dopri5"],
@@ -131,11 +131,13 @@ ours_s = b["real_time"] / 1e3 if b["time_unit"] == "ms" else b["real_time"] / 1e
 ours_cpu = b["cpu_time"] / 1e3 if b["time_unit"] == "ms" else b["cpu_time"] / 1e9
 ours = np.array([b[f"lambda{i + 1}"] for i in range(n)])
 
-print(f"SciPy RK45 + numpy QR, C1, {DURATION:g} s averaging: {scipy_s:8.2f} s "
-      f"({intervals} intervals)")
+print(f"SciPy RK45 + numpy QR, C1, {DURATION:g} s averaging: {scipy_s:8.2f} s wall, "
+      f"{scipy_cpu:.2f} s CPU ({intervals} intervals)")
 print(f"toolkit Dopri5 (bench_lyapunov), 1000 s averaging:  {ours_s:8.3f} s wall, "
       f"{ours_cpu:.3f} s CPU ({int(b['intervals'])} intervals)")
-print(f"SciPy / toolkit (same model time) = {scipy_s * 1000.0 / DURATION / ours_s:7.1f}x")
+scale = 1000.0 / DURATION
+print(f"SciPy / toolkit (same model time) = {scipy_s * scale / ours_s:7.1f}x wall, "
+      f"{scipy_cpu * scale / ours_cpu:7.1f}x CPU")
 print("exponent   toolkit        SciPy      SciPy s.e.")
 for i in range(n):
     print(f"  {i + 1}    {ours[i]:+11.6f}  {lam[i]:+11.6f}  {se[i]:9.2e}")

@@ -3,18 +3,15 @@
 // C1 limit cycle of the STSP network against its Floquet exponents, computed
 // here independently from segment monodromies of the periodic orbit.
 #include <gtest/gtest.h>
-#include <sys/wait.h>
-#include <unistd.h>
 
 #include <Eigen/Eigenvalues>
 #include <algorithm>
-#include <array>
 #include <cmath>
-#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
 
+#include "cli_run.hpp"
 #include "stsp/cvode_integrator.hpp"
 #include "stsp/error.hpp"
 #include "stsp/lyapunov.hpp"
@@ -285,34 +282,7 @@ TEST(Lyapunov, RejectsBadOptions) {
   EXPECT_THROW(floquet_exponents_product_qr({}, 1.0), InputError);
 }
 
-namespace {
-
-struct CliRun {
-  int status = -1;
-  std::string out, err;
-};
-
-CliRun run_cli(const std::string& args) {
-  namespace fs = std::filesystem;
-  const fs::path err_file =
-      fs::temp_directory_path() / ("stsp_lyap_err_" + std::to_string(::getpid()));
-  const std::string cmd = std::string(STSP_CLI_PATH) + " " + args + " 2>" + err_file.string();
-  CliRun r;
-  FILE* p = ::popen(cmd.c_str(), "r");
-  std::array<char, 4096> buf{};
-  std::size_t n;
-  while ((n = std::fread(buf.data(), 1, buf.size(), p)) > 0) r.out.append(buf.data(), n);
-  const int st = ::pclose(p);
-  r.status = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
-  std::ifstream e(err_file);
-  std::stringstream ss;
-  ss << e.rdbuf();
-  r.err = ss.str();
-  fs::remove(err_file);
-  return r;
-}
-
-}  // namespace
+using stsp_test::run_cli;
 
 TEST(LyapunovCli, LorenzCsvWithRunningEstimate) {
   namespace fs = std::filesystem;
