@@ -5,6 +5,7 @@
 #include <fmt/format.h>
 #include <numeric>
 
+#include "stsp/equilibria.hpp"
 #include "stsp/error.hpp"
 #include "stsp/orbit.hpp"
 #include "orbit_internal.hpp"
@@ -94,60 +95,29 @@ FloquetResult floquet_analysis(const Model& m, ConstVecRef x0, double period, co
 
 EquilibriumResult refine_equilibrium(const Model& m, ConstVecRef guess, double tol, int max_it) {
   m.check_state(guess, "equilibrium guess");
-  const int n = m.dim();
+  // The Newton iteration and the spectrum are the equilibria module's; this
+  // adds the verdict in the orbit module's terms and the symmetry.
+  NewtonOptions no;
+  no.ftol = tol * (1.0 + guess.lpNorm<Eigen::Infinity>());
+  no.max_iterations = max_it;
+  const NewtonResult nr = newton_equilibrium(m, guess, no);
   EquilibriumResult r;
-  r.x = guess;
-  Vec f(n), trial(n), ft(n);
-  Mat J(n, n);
-  m.rhs(0.0, r.x, f);
-  double fn = f.lpNorm<Eigen::Infinity>();
-  auto small = [&](double v, const Vec& x) {
-    return v <= tol * (1.0 + x.lpNorm<Eigen::Infinity>());
-  };
-  while (!small(fn, r.x) && r.iterations < max_it) {
-    ++r.iterations;
-    m.jacobian(0.0, r.x, J);
-    Eigen::FullPivLU<Mat> lu(J);
-    if (!lu.isInvertible()) {
-      r.message = fmt::format("singular Jacobian after {} Newton iterations", r.iterations);
-      break;
-    }
-    const Vec dx = lu.solve(f);
-    // Halving the step until |f| decreases keeps Newton from jumping to
-    // another equilibrium far from the guess.
-    double lambda = 1.0;
-    bool moved = false;
-    for (int h = 0; h < 30; ++h, lambda *= 0.5) {
-      trial = r.x - lambda * dx;
-      m.rhs(0.0, trial, ft);
-      const double tn = ft.lpNorm<Eigen::Infinity>();
-      if (std::isfinite(tn) && tn < fn) {
-        r.x = trial;
-        f = ft;
-        fn = tn;
-        moved = true;
-        break;
-      }
-    }
-    if (!moved) {
-      r.message = fmt::format("Newton stalled at |f| = {:.3g}", fn);
-      break;
-    }
+  r.x = nr.x;
+  r.residual = nr.residual;
+  r.iterations = nr.iterations;
+  r.converged = nr.converged;
+  if (!r.converged) {
+    r.message = nr.reason.empty() ? "Newton did not converge" : nr.reason;
+    return r;
   }
-  r.residual = fn;
-  r.converged = small(fn, r.x);
-  if (!r.converged && r.message.empty())
-    r.message = fmt::format("no convergence in {} Newton iterations: |f| = {:.3g}", r.iterations, fn);
-  if (!r.converged) return r;
   r.message = "converged";
+  Mat J(m.dim(), m.dim());
   m.jacobian(0.0, r.x, J);
-  Eigen::EigenSolver<Mat> es(J, false);
-  r.eigenvalues = es.eigenvalues();
-  std::sort(r.eigenvalues.data(), r.eigenvalues.data() + n,
-            [](const std::complex<double>& a, const std::complex<double>& b) {
-              if (a.real() != b.real()) return a.real() > b.real();
-              return a.imag() > b.imag();
-            });
+  const Spectrum sp = analyse_spectrum(J);
+  r.eigenvalues = sp.eigenvalues;
+  r.stability = sp.stability == "stable"     ? Stability::Stable
+                : sp.stability == "unstable" ? Stability::Unstable
+                                             : Stability::Marginal;
   const auto perms = detail::unit_permutations(m);
   std::vector<SymmetryElement> kept;
   for (std::size_t k = 1; k < perms.size(); ++k) {
@@ -159,9 +129,6 @@ EquilibriumResult refine_equilibrium(const Model& m, ConstVecRef guess, double t
                    ? detail::symmetry_summary(kept, m.units(), static_cast<int>(perms.size()) - 1,
                                               false)
                    : "n/a";
-  const double lead = r.eigenvalues[0].real();
-  r.stability = lead < -1e-9 ? Stability::Stable : lead > 1e-9 ? Stability::Unstable
-                                                                : Stability::Marginal;
   return r;
 }
 

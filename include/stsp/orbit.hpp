@@ -183,7 +183,8 @@ struct EquilibriumResult {
   int iterations = 0;
 };
 
-// Damped Newton on f(x) = 0 with the analytic Jacobian.
+// Damped Newton on f(x) = 0 (newton_equilibrium of stsp/equilibria.hpp), its
+// spectrum and symmetry.
 EquilibriumResult refine_equilibrium(const Model& m, ConstVecRef guess, double tolerance = 1e-10,
                                      int max_iterations = 50);
 
