@@ -101,18 +101,18 @@ struct SplitMix64 {
 // orbit is the cubic Hermite interpolant through the states and their
 // velocities, which is accurate to O(h^4) where a polygon is only O(h^2).
 double distance_to_orbit(const Model& m, const Trajectory& tr, const Vec& p, const Vec& scale) {
-  const Eigen::Index cols = tr.x.cols();
+  // The last sample repeats the first: the orbit is periodic in the index.
+  const Eigen::Index M = tr.x.cols() - 1;
   auto d2 = [&](const Vec& x) { return ((x - p).cwiseQuotient(scale)).squaredNorm(); };
   Eigen::Index best = 0;
   double bd = INFINITY;
-  for (Eigen::Index j = 0; j < cols; ++j) {
+  for (Eigen::Index j = 0; j < M; ++j) {
     const double v = d2(tr.x.col(j));
     if (v < bd) bd = v, best = j;
   }
   const int n = m.dim();
   Vec f0(n), f1(n), x(n);
-  for (Eigen::Index a : {best - 1, best}) {
-    if (a < 0 || a + 1 >= cols) continue;
+  for (Eigen::Index a : {(best + M - 1) % M, best}) {
     const double h = tr.t[a + 1] - tr.t[a];
     const Vec x0 = tr.x.col(a), x1 = tr.x.col(a + 1);
     m.rhs(0.0, x0, f0);
@@ -179,8 +179,10 @@ bool same_attractor(const Model& m, const AttractorResult& a, const AttractorRes
   if (a.kind != AttractorKind::Cycle) return false;
   if (std::abs(a.orbit.period - b.orbit.period) > tol * b.orbit.period) return false;
   const Mat& X = b.character.samples.x;
-  const Vec scale = (X.rowwise().maxCoeff() - X.rowwise().minCoeff())
-                        .cwiseMax(1e-9 * (1.0 + X.cwiseAbs().maxCoeff()));
+  // A variable that stays (nearly) constant on the orbit is measured on the
+  // scale of the largest range: its numerical drift must not count.
+  const Vec range = X.rowwise().maxCoeff() - X.rowwise().minCoeff();
+  const Vec scale = range.cwiseMax(1e-3 * range.maxCoeff()).cwiseMax(1e-12);
   for (const auto& p : detail::unit_permutations(m))
     if (distance_to_orbit(m, b.character.samples, detail::permuted(m, p, a.orbit.x0()), scale) <= tol)
       return true;

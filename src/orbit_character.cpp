@@ -163,12 +163,14 @@ OrbitCharacter characterise_orbit(const Model& m, ConstVecRef x0, double period,
   const int blocks = n / units;
   // Deviations are measured per variable block (all x, all u, ...) relative
   // to that block's range, so a block that barely moves cannot hide one that does.
+  // A block that stays (nearly) constant is measured on the scale of the
+  // largest block range instead, so its numerical drift does not count.
   Vec scale(blocks);
   for (int v = 0; v < blocks; ++v) {
     const auto blk = one_period.middleRows(v * units, units);
-    const double range = blk.maxCoeff() - blk.minCoeff();
-    scale[v] = std::max(range, 1e-6 * (1.0 + blk.cwiseAbs().maxCoeff()));
+    scale[v] = blk.maxCoeff() - blk.minCoeff();
   }
+  scale = scale.cwiseMax(1e-3 * scale.maxCoeff()).cwiseMax(1e-12);
   std::vector<int> perm(units);
   std::iota(perm.begin(), perm.end(), 0);
   c.rotating_wave_deviation = INFINITY;

@@ -61,6 +61,7 @@ Vec parse_state(const std::string& text, const Model& m, const std::string& what
 // Registration functions, one per subcommand file.
 void register_simulate(CLI::App& root);
 void register_analyse(CLI::App& root);
+void register_orbit(CLI::App& root);
 void register_equilibria(CLI::App& root);
 void register_continue(CLI::App& root);
 void register_scan(CLI::App& root);

@@ -12,6 +12,7 @@ int main(int argc, char** argv) {
   app.failure_message(CLI::FailureMessage::simple);
   stsp::cli::register_simulate(app);
   stsp::cli::register_analyse(app);
+  stsp::cli::register_orbit(app);
   stsp::cli::register_equilibria(app);
   stsp::cli::register_continue(app);
   stsp::cli::register_robot(app);
