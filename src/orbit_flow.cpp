@@ -115,11 +115,17 @@ class Dopri5Flow final : public FlowMap::Backend {
         throw NumericalError(fmt::format("Dopri5 flow: non-finite derivative at t = {:.10g}", t));
       if (!sens) return;
       model_.jacobian(t, x, J_);
-      Eigen::Map<const SensMat> S(y.data() + n, n, cols);
+      // Coefficient-based products: for matrices this small Eigen's blocked
+      // GEMM costs more than the arithmetic. The square case (no parameter
+      // column) is fully fixed-size.
+      Eigen::Map<const JacMat> Sx(y.data() + n, n, n);
+      Eigen::Map<JacMat> dSx(dy.data() + n, n, n);
+      dSx.noalias() = J_.lazyProduct(Sx);
+      if (with_p) {
+        Eigen::Map<const ColVec> sp(y.data() + n + n * n, n);
+        Eigen::Map<ColVec>(dy.data() + n + n * n, n).noalias() = J_ * sp;
+      }
       Eigen::Map<SensMat> dS(dy.data() + n, n, cols);
-      // Coefficient-based: for matrices this small Eigen's blocked GEMM
-      // costs more than the arithmetic.
-      dS.noalias() = J_.lazyProduct(S);
       if (with_p) {
         model_.parameter_derivative(parameter_, t, x, dfdp_);
         dS.col(n) += dfdp_;

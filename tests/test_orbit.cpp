@@ -1,13 +1,21 @@
 // Periodic orbits: shooting, monodromy, Floquet multipliers, character and
 // the attractor census, validated on systems with known answers first.
 #include <gtest/gtest.h>
+#include <sys/wait.h>
+#include <unistd.h>
 
 #include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <map>
 #include <numbers>
+#include <sstream>
 
 #include "stsp/error.hpp"
 #include "stsp/model_factory.hpp"
 #include "stsp/orbit.hpp"
+#include "stsp/parse.hpp"
 #include "stsp/presets.hpp"
 #include "stsp/reference_models.hpp"
 
@@ -318,4 +326,78 @@ TEST(Orbit, CensusGroupsSymmetricCopies) {
   EXPECT_EQ(c[1].representative.kind, AttractorKind::Cycle);
   EXPECT_EQ(c[0].starts, (std::vector<int>{0, 1}));
   EXPECT_EQ(c[1].starts, (std::vector<int>{2}));
+}
+
+// ---------------------------------------------------------------- stsp orbit
+
+namespace {
+
+struct CliRun {
+  int status = -1;
+  std::string out;
+};
+
+CliRun run_cli(const std::string& args) {
+  const std::string cmd = std::string(STSP_CLI_PATH) + " " + args + " 2>/dev/null";
+  CliRun r;
+  FILE* p = ::popen(cmd.c_str(), "r");
+  char buf[4096];
+  std::size_t n;
+  while ((n = std::fread(buf, 1, sizeof buf, p)) > 0) r.out.append(buf, n);
+  const int st = ::pclose(p);
+  r.status = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
+  return r;
+}
+
+std::vector<std::map<std::string, std::string>> csv_rows(const std::string& csv) {
+  std::istringstream in(csv);
+  std::string line;
+  std::getline(in, line);
+  const auto names = split(line, ',');
+  std::vector<std::map<std::string, std::string>> rows;
+  while (std::getline(in, line)) {
+    const auto f = split(line, ',');
+    std::map<std::string, std::string> row;
+    for (std::size_t i = 0; i < names.size() && i < f.size(); ++i) row[names[i]] = f[i];
+    rows.push_back(row);
+  }
+  return rows;
+}
+
+}  // namespace
+
+TEST(OrbitCli, EveryPresetHasAStableRotatingWave) {
+  const auto r = run_cli("orbit --preset all --format csv");
+  ASSERT_EQ(r.status, 0);
+  const auto rows = csv_rows(r.out);
+  ASSERT_EQ(rows.size(), 9u);
+  for (const auto& row : rows) {
+    SCOPED_TRACE(row.at("set"));
+    EXPECT_EQ(row.at("kind"), "cycle");
+    EXPECT_EQ(row.at("stability"), "stable");
+    EXPECT_EQ(row.at("symmetry"), "rotating wave Z3");
+    EXPECT_LT(std::stod(row.at("mu_trivial_err")), 1e-6);
+  }
+}
+
+TEST(OrbitCli, FailuresAndBadInput) {
+  EXPECT_EQ(run_cli("orbit --model lorenz --t-max 60").status, 3);  // no periodic return
+  EXPECT_EQ(run_cli("orbit --preset C1 --segments 0").status, 2);
+  EXPECT_EQ(run_cli("orbit --preset C1 --integrator rosenbrock4").status, 2);
+  EXPECT_EQ(run_cli("orbit --preset C1 --samples 100").status, 2);
+}
+
+TEST(OrbitCli, WritesTheSampledOrbit) {
+  const auto file = std::filesystem::temp_directory_path() /
+                    ("stsp_orbit_" + std::to_string(::getpid()) + ".csv");
+  const auto r = run_cli("orbit --model van-der-pol --samples 120 --orbit-file " + file.string());
+  ASSERT_EQ(r.status, 0);
+  std::ifstream in(file);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  const auto rows = csv_rows(ss.str());
+  std::filesystem::remove(file);
+  ASSERT_EQ(rows.size(), 121u);
+  EXPECT_NEAR(std::stod(rows.back().at("t")), 6.663286859323130, 1e-8);
+  EXPECT_NEAR(std::stod(rows.back().at("x")), std::stod(rows.front().at("x")), 1e-6);
 }

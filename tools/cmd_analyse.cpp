@@ -9,6 +9,7 @@
 #include "stsp/error.hpp"
 #include "stsp/lyapunov.hpp"
 #include "stsp/model_factory.hpp"
+#include "stsp/orbit.hpp"
 
 namespace stsp::cli {
 
@@ -107,7 +108,8 @@ void run_analyse(const AnalyseOptions& o) {
   TableWriter w(out.stream(), f,
                 {"set", "umax", "w0", "z0", "paper_mode", "sim_period_s", "period_jitter",
                  "x1_range", "peak_order", "static_x1_range", "lyap_leading", "lyap_leading_se",
-                 "lyap_verdict"},
+                 "lyap_verdict", "orbit_kind", "orbit_period_s", "mu_trivial_err", "mu_lead_abs",
+                 "orbit_stability", "orbit_symmetry"},
                 o.output.precision);
   for (auto& c : cases) {
     const auto s = summarise(*c.model, o.transient, o.window, io);
@@ -119,11 +121,25 @@ void run_analyse(const AnalyseOptions& o) {
     }
     auto num = [](double v) -> Cell { return std::isfinite(v) ? Cell(v) : Cell(); };
     const auto ly = lyapunov_columns(*c.model, o.lyapunov_duration);
+    // The attractor from the default start, by shooting (stsp orbit's defaults).
+    const AttractorResult a = find_attractor(*c.model, c.model->default_initial_state(), {});
+    const bool cyc = a.kind == AttractorKind::Cycle, eq = a.kind == AttractorKind::Equilibrium;
+    const auto& fl = a.floquet;
+    const std::string kind = a.kind == AttractorKind::Failed || a.kind == AttractorKind::Unresolved
+                                 ? attractor_kind_name(a.kind) + ": " + a.message
+                                 : attractor_kind_name(a.kind);
     w.row({c.label, c.model->name() == "stsp" ? Cell(c.params.umax) : Cell(),
            c.model->name() == "stsp" ? Cell(c.params.w0) : Cell(),
            c.model->name() == "stsp" ? Cell(c.params.z0) : Cell(),
            c.preset ? Cell(c.preset->ground_mode) : Cell(), num(s.period), num(s.period_jitter),
-           s.x_range, s.order, static_range, ly.leading, ly.leading_se, ly.verdict});
+           s.x_range, s.order, static_range, ly.leading, ly.leading_se, ly.verdict, kind,
+           cyc ? Cell(a.orbit.period) : Cell(),
+           cyc ? Cell(fl.trivial_distance) : Cell(),
+           cyc && fl.leading >= 0 ? Cell(fl.modulus[fl.leading]) : Cell(),
+           cyc  ? Cell(stability_name(fl.stability))
+           : eq ? Cell(stability_name(a.equilibrium.stability))
+                : Cell(),
+           cyc ? Cell(a.character.symmetry) : eq ? Cell(a.equilibrium.symmetry) : Cell()});
   }
   w.finish();
   out.commit();
