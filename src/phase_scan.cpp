@@ -5,6 +5,7 @@
 #include <random>
 
 #include "stsp/error.hpp"
+#include "stsp/lyapunov.hpp"
 
 namespace stsp {
 
@@ -27,6 +28,8 @@ void PhaseScanOptions::validate() const {
   if (mode != "continuation" && mode != "independent")
     throw InputError(fmt::format("--mode '{}' must be continuation or independent", mode));
   if (starts < 1) throw InputError(fmt::format("--starts {} must be >= 1", starts));
+  if (!(std::isfinite(lyapunov_duration) && lyapunov_duration >= 0))
+    throw InputError(fmt::format("--lyapunov-duration {} must be >= 0 s", lyapunov_duration));
   if (mode == "continuation" && starts != 1)
     throw InputError("--starts applies to --mode independent only");
   if (character_samples < 12 || character_samples % 12)
@@ -39,9 +42,9 @@ std::string PhaseScanOptions::describe() const {
   const auto& t = orbit.transient;
   const auto& s = orbit.shooting;
   return fmt::format(
-      "mode={} starts={} seed={} samples={} transient=({} {:.3g} {:.3g} "
+      "mode={} starts={} seed={} samples={} lyapunov={:.17g} transient=({} {:.3g} {:.3g} "
       "settle={:.17g} tmax={:.17g} ret={:.3g}) shooting=({} {:.3g} {:.3g} m={} tol={:.3g})",
-      mode, starts, seed, character_samples, method_name(t.integrator.method),
+      mode, starts, seed, character_samples, lyapunov_duration, method_name(t.integrator.method),
       t.integrator.rtol, t.integrator.atol, t.settle, t.t_max, t.return_tolerance,
       method_name(s.integrator.method), s.integrator.rtol, s.integrator.atol, s.segments,
       s.tolerance);
@@ -214,6 +217,7 @@ std::vector<std::vector<Cell>> PhaseScan::line(int l) const {
         for (const auto& c : classes)
           if (!c.starts.empty() && c.starts.front() == 0) a = &c.representative;
         r[kSource] = std::string("transient");
+        std::string lyapunov_note;
         switch (a->kind) {
           case AttractorKind::Cycle:
             fill_cycle(r, m, a->orbit, a->floquet, a->character);
@@ -226,6 +230,26 @@ std::vector<std::vector<Cell>> PhaseScan::line(int l) const {
           case AttractorKind::Unresolved: {
             r[kKind] = std::string("unresolved");
             carry = {AttractorKind::Unresolved, a->transient.x, 0.0};
+            if (o_.lyapunov_duration > 0) {
+              // No periodic return: let the spectrum decide between torus and
+              // chaos. Seeded by the grid index, so rows do not depend on threads.
+              LyapunovOptions lo;
+              lo.transient = 0.0;  // the attractor search already ran one
+              lo.duration = o_.lyapunov_duration;
+              lo.seed = o_.seed ^ (0x2545f4914f6cdd1dULL * (index + 1));
+              lo.integrator = o_.orbit.transient.integrator;
+              try {
+                const auto ly = lyapunov_spectrum(m, a->transient.x, lo);
+                const std::string spectrum = fmt::format(
+                    "lyapunov {}: l1 = {:.4g} +- {:.2g}, l2 = {:.4g} +- {:.2g}", ly.verdict,
+                    ly.exponents.at(0), ly.standard_errors.at(0), ly.exponents.at(1),
+                    ly.standard_errors.at(1));
+                if (ly.verdict == "torus" || ly.verdict == "chaos") r[kKind] = ly.verdict;
+                lyapunov_note = spectrum;
+              } catch (const Error& e) {
+                lyapunov_note = std::string("lyapunov failed: ") + e.what();
+              }
+            }
             break;
           }
           case AttractorKind::Failed:
@@ -236,6 +260,7 @@ std::vector<std::vector<Cell>> PhaseScan::line(int l) const {
         std::string reason = a->kind == AttractorKind::Cycle || a->kind == AttractorKind::Equilibrium
                                  ? std::string()
                                  : a->message;
+        if (!lyapunov_note.empty()) reason = reason.empty() ? lyapunov_note : reason + "; " + lyapunov_note;
         if (!lost.empty()) reason = reason.empty() ? lost : lost + "; " + reason;
         if (!reason.empty()) r[kReason] = reason;
       }

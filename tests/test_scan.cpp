@@ -240,3 +240,32 @@ TEST(ScanCli, ShardsMergeAndResumeGiveTheUnshardedTable) {
   EXPECT_EQ(slurp(whole), full);
   for (const auto& f : {whole, a, b, merged}) fs::remove(f);
 }
+
+#include "stsp/phase_scan.hpp"
+
+// A point with no periodic return is classified by its Lyapunov spectrum. At
+// U_max = 4, (w0, z0) = (180, 50) the isolated network is chaotic (λ1 ≈ 0.33
+// with a zero exponent beside it); with the spectrum switched off the same
+// point stays "unresolved".
+TEST(PhaseScan, AperiodicPointsAreClassifiedByTheirLyapunovSpectrum) {
+  stsp::StspParameters base;
+  base.umax = 4;
+  const auto w0 = stsp::ScanAxis::parse("w0", "180"), z0 = stsp::ScanAxis::parse("z0", "50");
+  auto kind_and_reason = [&](double duration) {
+    stsp::PhaseScanOptions o;
+    o.lyapunov_duration = duration;
+    const stsp::PhaseScan scan(base, w0, z0, o);
+    const auto cols = scan.columns();
+    const auto row = scan.line(0).at(0);
+    auto cell = [&](const std::string& name) {
+      const auto i = std::find(cols.begin(), cols.end(), name) - cols.begin();
+      const auto* s = std::get_if<std::string>(&row.at(static_cast<std::size_t>(i)));
+      return s ? *s : std::string();
+    };
+    return std::make_pair(cell("kind"), cell("reason"));
+  };
+  const auto [kind, reason] = kind_and_reason(200.0);
+  EXPECT_EQ(kind, "chaos") << reason;
+  EXPECT_NE(reason.find("lyapunov chaos: l1 = "), std::string::npos) << reason;
+  EXPECT_EQ(kind_and_reason(0.0).first, "unresolved");
+}

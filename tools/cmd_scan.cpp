@@ -31,6 +31,7 @@ struct ScanCliOptions {
   std::string output;
   int precision = 10;
   int starts = 1;
+  double lyapunov_duration = 200.0;
   std::uint64_t seed = 1;
   double t_max = 300.0;
   std::string progress = "auto";
@@ -64,6 +65,7 @@ void run_scan_command(const ScanCliOptions& o) {
   po.mode = o.mode;
   po.starts = o.starts;
   po.seed = o.seed;
+  po.lyapunov_duration = o.lyapunov_duration;
   po.orbit.transient.t_max = o.t_max;
   const PhaseScan scan = o.along == "z0" ? PhaseScan(base, w0, z0, po) : PhaseScan(base, z0, w0, po);
 
@@ -107,6 +109,10 @@ void register_scan(CLI::App& root) {
   sub->add_option("--starts", opts->starts, "starts per point in independent mode")
       ->capture_default_str();
   sub->add_option("--seed", opts->seed, "seed of the random starts and kicks")->capture_default_str();
+  sub->add_option("--lyapunov-duration", opts->lyapunov_duration,
+                  "averaging time [s] of the Lyapunov spectrum that classifies points with no "
+                  "periodic return as torus or chaos (0: off)")
+      ->capture_default_str();
   sub->add_option("--t-max", opts->t_max, "longest transient per point [s]")->capture_default_str();
   sub->add_option("--threads", opts->threads, "worker threads (0: all cores)")
       ->capture_default_str();

@@ -1,10 +1,11 @@
 #pragma once
 // Phase diagrams of the isolated STSP network: every point of a 2-D grid of
 // two named parameters classified as equilibrium / limit cycle (period,
-// leading nontrivial Floquet multiplier, symmetry) / unresolved (no periodic
-// return within the transient: torus or chaos candidates) / failed, for the
-// scan machinery of
-// stsp/scan.hpp.
+// leading nontrivial Floquet multiplier, symmetry) / torus / chaos / unresolved
+// / failed, for the scan machinery of stsp/scan.hpp. A point whose transient
+// finds no periodic return is classified by its Lyapunov spectrum
+// (stsp/lyapunov.hpp): torus or chaos by the spectrum's verdict, otherwise it
+// stays unresolved with the spectrum in the reason.
 //
 // Modes:
 //  - continuation (the paper's method): along each grid line every point
@@ -30,6 +31,9 @@ struct PhaseScanOptions {
   int starts = 1;                     // independent mode: starts per point
   std::uint64_t seed = 1;
   int character_samples = 120;        // per period, for the symmetry class
+  // Averaging time [s] of the Lyapunov spectrum that classifies aperiodic
+  // points (0: off, they stay unresolved).
+  double lyapunov_duration = 200.0;
   void validate() const;
   // Every option that changes a row, as text for the scan header.
   std::string describe() const;
