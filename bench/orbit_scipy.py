@@ -19,41 +19,12 @@ import numpy as np
 from scipy.integrate import solve_ivp
 from scipy.optimize import root
 
+from c1_scipy import N, default_start, jac, rhs  # bench/ is on sys.path when run as a script
+
 build = Path(sys.argv[1] if len(sys.argv) > 1 else Path(__file__).resolve().parents[1] / "build")
 
-# C1 from data/presets.csv with the constants of MODEL.md.
-N, GAMMA, A, W0, Z0, UMAX, TU, TPHI = 3, 20.0, 0.4, 190.0, 600.0, 1.0, 0.3, 0.6
+
 n = 3 * N
-
-
-def rhs(t, s):
-    x, u, phi = s[:N], s[N:2 * N], s[2 * N:]
-    y = 1.0 / (1.0 + np.exp(-A * x))
-    e = u * phi * y
-    dx = -GAMMA * x + W0 * y - Z0 * (e.sum() - e)
-    du = (1.0 + (UMAX - 1.0) * y - u) / TU
-    dphi = (1.0 - u * y / UMAX - phi) / TPHI
-    return np.concatenate([dx, du, dphi])
-
-
-def jac(s):
-    x, u, phi = s[:N], s[N:2 * N], s[2 * N:]
-    y = 1.0 / (1.0 + np.exp(-A * x))
-    dy = A * y * (1 - y)
-    J = np.zeros((n, n))
-    for j in range(N):
-        for i in range(N):
-            if i != j:
-                J[i, j] = -Z0 * u[j] * phi[j] * dy[j]
-                J[i, N + j] = -Z0 * phi[j] * y[j]
-                J[i, 2 * N + j] = -Z0 * u[j] * y[j]
-        J[j, j] = -GAMMA + W0 * dy[j]
-        J[N + j, j] = (UMAX - 1) * dy[j] / TU
-        J[N + j, N + j] = -1 / TU
-        J[2 * N + j, j] = -u[j] * dy[j] / (UMAX * TPHI)
-        J[2 * N + j, N + j] = -y[j] / (UMAX * TPHI)
-        J[2 * N + j, 2 * N + j] = -1 / TPHI
-    return J
 
 
 def variational(t, z):
@@ -73,7 +44,7 @@ def flow(x0, T, with_jac):
 
 
 def orbit():
-    x0 = np.concatenate([np.zeros(N), np.ones(N), 0.2 + 0.7 * np.arange(N) / (N - 1)])
+    x0 = default_start()
     # Transient, then the section x1 = middle of its range, crossed upwards.
     pre = solve_ivp(rhs, (0, 10), x0, method="RK45", rtol=1e-9, atol=1e-11, dense_output=True)
     ts = np.linspace(5, 10, 2000)
