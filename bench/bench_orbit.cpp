@@ -67,6 +67,7 @@ void BM_MonodromyC1(benchmark::State& state, stsp::Method method) {
 }
 BENCHMARK_CAPTURE(BM_MonodromyC1, dopri5, stsp::Method::Dopri5)->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_MonodromyC1, bdf, stsp::Method::Bdf)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_MonodromyC1, adams, stsp::Method::Adams)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 

@@ -29,15 +29,15 @@ struct CvodeIntegrator::Impl {
   int ns = 0, pending_ns = 0;
   std::vector<std::string> sens_params, pending_sens_params;
   std::unique_ptr<sundials::NVectorArray> yS;
-  Mat J;       // scratch for the sensitivity right-hand side
-  Vec dfdp;    // scratch
+  Mat S, dS;   // scratch for the sensitivity right-hand side
+  Vec fx, dfdp;
 
   std::exception_ptr callback_error;
   std::string last_message;
 
   Impl(const Model& m, const IntegratorOptions& o)
       : model(m), opts(o), n(m.dim()), y(sundials::make_vector(n, ctx)),
-        scratch(sundials::make_vector(n, ctx)), J(n, n), dfdp(n) {}
+        scratch(sundials::make_vector(n, ctx)), fx(n), dfdp(n) {}
 
   static Impl& self(void* ud) { return *static_cast<Impl*>(ud); }
 
@@ -77,11 +77,16 @@ struct CvodeIntegrator::Impl {
     Impl& s = self(ud);
     return s.guarded([&] {
       ConstMap x(N_VGetArrayPointer(yv), s.n);
-      s.model.jacobian(t, x, s.J);
+      // CVODES keeps each sensitivity in its own vector; gathering them lets
+      // the model's rhs_tangent exploit the Jacobian's structure.
+      s.S.resize(s.n, Ns);
+      s.dS.resize(s.n, Ns);
+      for (int k = 0; k < Ns; ++k) s.S.col(k) = ConstMap(N_VGetArrayPointer(yS[k]), s.n);
+      s.model.rhs_tangent(t, x, s.S, s.fx, s.dS);
       const int first_param = Ns - static_cast<int>(s.sens_params.size());
       for (int k = 0; k < Ns; ++k) {
         MutMap out(N_VGetArrayPointer(ySdot[k]), s.n);
-        out.noalias() = s.J * ConstMap(N_VGetArrayPointer(yS[k]), s.n);
+        out = s.dS.col(k);
         if (k >= first_param) {
           s.model.parameter_derivative(s.sens_params[k - first_param], t, x, s.dfdp);
           out += s.dfdp;

@@ -13,6 +13,21 @@ double Model::divergence(double t, ConstVecRef x) const {
   return J.trace();
 }
 
+void Model::rhs_tangent(double t, ConstVecRef x, const Eigen::Ref<const Mat>& S, VecRef f,
+                        MatRef dS) const {
+  rhs(t, x, f);
+  const int n = dim();
+  if (n <= 16) {
+    Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, 16, 16> J(n, n);
+    jacobian(t, x, J);
+    dS.noalias() = J.lazyProduct(S);
+  } else {
+    Mat J(n, n);
+    jacobian(t, x, J);
+    dS.noalias() = J * S;
+  }
+}
+
 void Model::check_state(ConstVecRef x, const std::string& what) const {
   if (x.size() != dim()) {
     throw InputError(fmt::format("{} has {} components, model '{}' needs {}", what, x.size(),

@@ -80,10 +80,6 @@ class StateErrorChecker {
 };
 
 // State, n x n sensitivity matrix and the parameter column in one vector.
-// N is the state dimension when known at compile time: the sensitivity
-// right-hand side J S is then a fixed-size product the compiler unrolls,
-// which is most of the cost of a step for the toolkit's small models.
-template <int N>
 class Dopri5Flow final : public FlowMap::Backend {
  public:
   using State = std::vector<double>;
@@ -91,13 +87,9 @@ class Dopri5Flow final : public FlowMap::Backend {
   using Controlled =
       odeint::controlled_runge_kutta<Stepper, StateErrorChecker,
                                      odeint::default_step_adjuster<double, double>>;
-  using JacMat = Eigen::Matrix<double, N, N>;
-  using SensMat = Eigen::Matrix<double, N, Eigen::Dynamic>;
-  using ColVec = Eigen::Matrix<double, N, 1>;
 
   Dopri5Flow(const Model& m, const IntegratorOptions& o, std::string parameter)
-      : model_(m), n_(m.dim()), opts_(o), parameter_(std::move(parameter)), J_(n_, n_),
-        dfdp_(n_) {}
+      : model_(m), n_(m.dim()), opts_(o), parameter_(std::move(parameter)), dfdp_(n_) {}
 
   long run(ConstVecRef x0, double tau, VecRef out, Mat* dx0, Vec* dp) override {
     const bool sens = dx0 || dp;
@@ -110,26 +102,18 @@ class Dopri5Flow final : public FlowMap::Backend {
     auto rhs = [&](const State& y, State& dy, double t) {
       Eigen::Map<const Vec> x(y.data(), n);
       Eigen::Map<Vec> f(dy.data(), n);
-      model_.rhs(t, x, f);
+      if (sens) {
+        Eigen::Map<Mat> dS(dy.data() + n, n, cols);
+        model_.rhs_tangent(t, x, Eigen::Map<const Mat>(y.data() + n, n, cols), f, dS);
+        if (with_p) {
+          model_.parameter_derivative(parameter_, t, x, dfdp_);
+          dS.col(n) += dfdp_;
+        }
+      } else {
+        model_.rhs(t, x, f);
+      }
       if (!f.allFinite())
         throw NumericalError(fmt::format("Dopri5 flow: non-finite derivative at t = {:.10g}", t));
-      if (!sens) return;
-      model_.jacobian(t, x, J_);
-      // Coefficient-based products: for matrices this small Eigen's blocked
-      // GEMM costs more than the arithmetic. The square case (no parameter
-      // column) is fully fixed-size.
-      Eigen::Map<const JacMat> Sx(y.data() + n, n, n);
-      Eigen::Map<JacMat> dSx(dy.data() + n, n, n);
-      dSx.noalias() = J_.lazyProduct(Sx);
-      if (with_p) {
-        Eigen::Map<const ColVec> sp(y.data() + n + n * n, n);
-        Eigen::Map<ColVec>(dy.data() + n + n * n, n).noalias() = J_ * sp;
-      }
-      Eigen::Map<SensMat> dS(dy.data() + n, n, cols);
-      if (with_p) {
-        model_.parameter_derivative(parameter_, t, x, dfdp_);
-        dS.col(n) += dfdp_;
-      }
     };
     Controlled stepper(StateErrorChecker(opts_.atol, opts_.rtol, static_cast<std::size_t>(n)),
                        odeint::default_step_adjuster<double, double>(opts_.max_step));
@@ -153,19 +137,8 @@ class Dopri5Flow final : public FlowMap::Backend {
   int n_;
   IntegratorOptions opts_;
   std::string parameter_;
-  JacMat J_;
-  ColVec dfdp_;
+  Vec dfdp_;
 };
-
-std::unique_ptr<FlowMap::Backend> make_dopri5_flow(const Model& m, const IntegratorOptions& o,
-                                                   const std::string& parameter) {
-  switch (m.dim()) {  // the dimensions of the STSP network (N = 3) and reference systems
-    case 2: return std::make_unique<Dopri5Flow<2>>(m, o, parameter);
-    case 3: return std::make_unique<Dopri5Flow<3>>(m, o, parameter);
-    case 9: return std::make_unique<Dopri5Flow<9>>(m, o, parameter);
-    default: return std::make_unique<Dopri5Flow<Eigen::Dynamic>>(m, o, parameter);
-  }
-}
 
 }  // namespace
 
@@ -176,7 +149,7 @@ FlowMap::FlowMap(const Model& m, const IntegratorOptions& opts, std::string para
   switch (opts.method) {
     case Method::Bdf:
     case Method::Adams: backend_ = std::make_unique<CvodesFlow>(m, opts, parameter_); break;
-    case Method::Dopri5: backend_ = make_dopri5_flow(m, opts, parameter_); break;
+    case Method::Dopri5: backend_ = std::make_unique<Dopri5Flow>(m, opts, parameter_); break;
     case Method::Rosenbrock4:
       throw InputError(
           "integrator 'rosenbrock4' cannot give the flow's derivatives; use bdf, adams or dopri5");

@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <fmt/format.h>
+#include <vector>
 
 #include "stsp/error.hpp"
 
@@ -171,6 +172,61 @@ void IsolatedNetwork::rhs(double, ConstVecRef x, VecRef f) const {
 void IsolatedNetwork::jacobian(double, ConstVecRef x, MatRef J) const {
   const double w0 = p_.w0;
   network_jacobian(p_, x, J, [w0](int, double dy) { return w0 * dy; });
+}
+
+void IsolatedNetwork::rhs_tangent(double, ConstVecRef x, const Eigen::Ref<const Mat>& S,
+                                  VecRef f, MatRef dS) const {
+  const int n = p_.n;
+  // Per-neuron coefficients of J; a stack buffer for networks of up to 32
+  // neurons keeps the inner loop of every variational integration free of
+  // allocations.
+  constexpr int kStack = 32;
+  double stack[4 * kStack];
+  std::vector<double> heap;
+  double* c = stack;
+  if (n > kStack) {
+    heap.resize(4 * static_cast<std::size_t>(n));
+    c = heap.data();
+  }
+  double* y = c;             // firing rate y_j
+  double* dy = c + n;        // dy_j / dx_j
+  double* eff = c + 2 * n;   // synaptic efficacy u_j phi_j (1 when static)
+  double* out = c + 3 * n;   // eff_j y_j, neuron j's inhibitory output
+  double total = 0.0;
+  for (int j = 0; j < n; ++j) {
+    y[j] = firing_rate(p_.a, x[j]);
+    dy[j] = p_.a * y[j] * (1.0 - y[j]);
+    eff[j] = p_.static_synapses ? 1.0 : x[n + j] * x[2 * n + j];
+    out[j] = eff[j] * y[j];
+    total += out[j];
+  }
+  const double inv_tu = 1.0 / p_.tu, inv_tphi = 1.0 / p_.tphi, inv_umax = 1.0 / p_.umax;
+  for (int j = 0; j < n; ++j) {
+    const double u = x[n + j], phi = x[2 * n + j];
+    f[j] = -p_.gamma * x[j] + p_.w0 * y[j] - p_.z0 * (total - out[j]);
+    // The same expressions as network_rhs, so f is bit-identical to rhs().
+    f[n + j] = (1.0 + (p_.umax - 1.0) * y[j] - u) / p_.tu;
+    f[2 * n + j] = (1.0 - u * y[j] / p_.umax - phi) / p_.tphi;
+  }
+  for (Eigen::Index k = 0; k < S.cols(); ++k) {
+    const double* v = S.col(k).data();
+    double* w = dS.col(k).data();
+    // w = d(inhibitory output)_j along v, summed over j once; each neuron
+    // receives the sum minus its own share.
+    double dtotal = 0.0;
+    for (int j = 0; j < n; ++j) {
+      double d = eff[j] * dy[j] * v[j];
+      if (!p_.static_synapses) d += y[j] * (x[2 * n + j] * v[n + j] + x[n + j] * v[2 * n + j]);
+      w[j] = d;  // scratch, overwritten below
+      dtotal += d;
+    }
+    for (int j = 0; j < n; ++j) {
+      const double vx = v[j], vu = v[n + j], vphi = v[2 * n + j];
+      w[j] = (-p_.gamma + p_.w0 * dy[j]) * vx - p_.z0 * (dtotal - w[j]);
+      w[n + j] = ((p_.umax - 1.0) * dy[j] * vx - vu) * inv_tu;
+      w[2 * n + j] = (-(x[n + j] * dy[j] * vx + y[j] * vu) * inv_umax - vphi) * inv_tphi;
+    }
+  }
 }
 
 std::vector<std::string> IsolatedNetwork::parameter_names() const {

@@ -64,6 +64,35 @@ TEST(Models, AnalyticJacobianMatchesFiniteDifferences) {
   }
 }
 
+// The variational right-hand side against rhs() and the analytic Jacobian
+// (itself checked against finite differences above); n = 40 takes the
+// network's heap path, past its stack buffer of 32 neurons.
+TEST(Models, TangentProductEqualsJacobianTimesColumns) {
+  std::mt19937 rng(11);
+  auto models = all_models();
+  StspParameters big;
+  big.n = 40;
+  models.push_back(make_model("stsp", big));
+  std::normal_distribution<double> g;
+  for (const auto& m : models) {
+    const int n = m->dim();
+    Mat J(n, n);
+    Vec f(n), f_ref(n);
+    for (int k : {1, 3, n + 1}) {
+      const Vec x = random_state(*m, rng);
+      Mat S(n, k), dS(n, k);
+      for (auto& v : S.reshaped()) v = g(rng);
+      m->rhs_tangent(0.0, x, S, f, dS);
+      m->rhs(0.0, x, f_ref);
+      m->jacobian(0.0, x, J);
+      const Mat ref = J * S;
+      EXPECT_EQ(f, f_ref) << m->name() << " dim " << n;
+      const double scale = std::max(1.0, ref.cwiseAbs().maxCoeff());
+      EXPECT_LT((dS - ref).cwiseAbs().maxCoeff() / scale, 1e-13) << m->name() << " dim " << n;
+    }
+  }
+}
+
 TEST(Models, ParameterDerivativesMatchFiniteDifferences) {
   std::mt19937 rng(7);
   for (const auto& m : all_models()) {

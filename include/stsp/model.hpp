@@ -38,6 +38,13 @@ class Model {
   virtual void parameter_derivative(const std::string& name, double t, ConstVecRef x,
                                     VecRef dfdp) const = 0;
 
+  // The variational right-hand side: f = f(t, x) and dS = J(t, x) S for the
+  // columns of S (dim x k). Shooting, Floquet analysis and sensitivities
+  // spend most of their time here, so models with a sparse Jacobian override
+  // it; the default forms J (allocation-free up to dim 16).
+  virtual void rhs_tangent(double t, ConstVecRef x, const Eigen::Ref<const Mat>& S, VecRef f,
+                           MatRef dS) const;
+
   // Trace of the Jacobian (phase-space divergence); overridden where cheaper.
   virtual double divergence(double t, ConstVecRef x) const;
 

@@ -25,9 +25,10 @@ namespace stsp {
 // ---------------------------------------------------------------- flow map
 
 // φ(x0, τ) of an autonomous model with dφ/dx0 and, when a parameter is named,
-// dφ/dp. Bdf / Adams use CVODES forward sensitivities; Dopri5 integrates the
-// variational equations (state and sensitivities, all error-controlled) with
-// Boost.Odeint. Rosenbrock4 is not offered (it would need the Hessian).
+// dφ/dp. Bdf / Adams use CVODES forward sensitivities (error-controlled);
+// Dopri5 integrates the variational equations with Boost.Odeint, the step
+// size controlled by the state alone. Rosenbrock4 is not offered (it would
+// need the Hessian).
 class FlowMap {
  public:
   FlowMap(const Model& m, const IntegratorOptions& opts, std::string parameter = "");
