@@ -21,7 +21,7 @@ struct OrbitCliOptions {
   OutputOptions output;
   std::string x0;
   int segments = 1, max_iterations = 40, samples = 1200, starts = 0;
-  double tolerance = 1e-9, transient_rtol = 1e-9, t_max = 2000.0;
+  double tolerance = 1e-9, transient_rtol = 1e-9, t_max = 2000.0, max_period_change = 0.5;
   std::uint64_t seed = 1;
   std::string orbit_file;
   bool multipliers = false;
@@ -43,6 +43,7 @@ void run_orbit(const OrbitCliOptions& o) {
   oo.shooting.segments = o.segments;
   oo.shooting.tolerance = o.tolerance;
   oo.shooting.max_iterations = o.max_iterations;
+  oo.shooting.max_period_change = o.max_period_change;
   oo.transient.integrator.rtol = o.transient_rtol;
   oo.transient.integrator.atol = o.transient_rtol * 1e-2;
   oo.transient.t_max = o.t_max;
@@ -76,7 +77,8 @@ void run_orbit(const OrbitCliOptions& o) {
     if (a.kind == AttractorKind::Failed || a.kind == AttractorKind::Unresolved)
       throw NumericalError(fmt::format("{}: {}: {}{}", rows.front().label,
                                        attractor_kind_name(a.kind), a.message,
-                                       a.orbit.residual_norm > 0
+                                       a.orbit.residual_norm > 0 &&
+                                               a.message.find("residual") == std::string::npos
                                            ? fmt::format(" (residual {:.3g})", a.orbit.residual_norm)
                                            : ""));
   }
@@ -84,12 +86,11 @@ void run_orbit(const OrbitCliOptions& o) {
   const Model& m0 = *cases.front().model;
   const int units = m0.units() > 0 ? m0.units() : dim;
   const auto names = m0.state_names();
-  std::vector<std::string> cols{"set",        "attractor",  "starts",      "kind",
-                                "status",     "period_s",   "residual",    "tolerance",
-                                "iterations", "termination", "mu_trivial_err", "trivial_align",
-                                "mu_lead_abs", "mu_lead_arg", "lead_kind",  "stability",
-                                "eq_lead_re", "eq_lead_im", "symmetry",     "rotating_wave_dev",
-                                "peak_order"};
+  std::vector<std::string> cols{"set", "attractor", "starts", "kind", "status", "period_s",
+                                "residual", "tolerance", "iterations", "termination", "segments",
+                                "returns", "mu_trivial_err", "trivial_align", "mu_lead_abs",
+                                "mu_lead_arg", "lead_kind", "stability", "eq_lead_re",
+                                "eq_lead_im", "symmetry", "rotating_wave_dev", "peak_order"};
   for (int i = 0; i < units; ++i) {
     cols.push_back(names[i] + "_mean");
     cols.push_back(names[i] + "_amp");
@@ -120,6 +121,10 @@ void run_orbit(const OrbitCliOptions& o) {
     row.push_back(shot ? Cell(a.orbit.tolerance_used) : Cell());
     row.push_back(shot ? Cell(static_cast<std::int64_t>(a.orbit.iterations)) : Cell());
     row.push_back(shot ? Cell(a.orbit.termination) : Cell());
+    row.push_back(shot ? Cell(static_cast<std::int64_t>(a.orbit.states.cols())) : Cell());
+    // Section crossings per period of the transient's first guess (period-k returns).
+    row.push_back(a.transient.returns > 0 ? Cell(static_cast<std::int64_t>(a.transient.returns))
+                                          : Cell());
     const auto& fl = a.floquet;
     const bool lead = cycle && fl.leading >= 0;
     row.push_back(cycle ? Cell(fl.trivial_distance) : Cell());
@@ -198,6 +203,9 @@ void register_orbit(CLI::App& root) {
                   "converged when |residual|_2 <= tolerance * (1 + |x0|_inf)")
       ->capture_default_str();
   sub->add_option("--max-iterations", opts->max_iterations, "Ceres iterations allowed")
+      ->capture_default_str();
+  sub->add_option("--max-period-change", opts->max_period_change,
+                  "fail when the period leaves [T/(1+f), T(1+f)] of the transient's guess T")
       ->capture_default_str();
   sub->add_option("--transient-rtol", opts->transient_rtol,
                   "rtol of the Dopri5 transient run that finds the first guess")
