@@ -1,17 +1,16 @@
 // Periodic orbits: shooting, monodromy, Floquet multipliers, character and
 // the attractor census, validated on systems with known answers first.
 #include <gtest/gtest.h>
-#include <sys/wait.h>
 #include <unistd.h>
 
 #include <cmath>
-#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <map>
 #include <numbers>
 #include <sstream>
 
+#include "cli_run.hpp"
 #include "stsp/error.hpp"
 #include "stsp/model_factory.hpp"
 #include "stsp/orbit.hpp"
@@ -296,6 +295,224 @@ TEST(Orbit, FailuresAreExplicit) {
   EXPECT_THROW(FlowMap(vdp, ro), InputError);
 }
 
+namespace {
+
+// A cycle whose largest component crosses the middle of its range upwards
+// twice per period, so the first return to the section is not the period.
+// (u, v) is a Stuart–Landau-like oscillator with the cycle r = 1 and
+// T = 2π/ω exactly; w relaxes at rate k towards g = u + a (u² - v²), which on
+// the cycle is cos θ + a cos 2θ: for a = 3 a high and a low maximum per turn,
+// both above the mid-range level. The system is a skew product, so the
+// multipliers are 1, exp(-2λT) (radial) and exp(-kT) (w), known exactly.
+class TwoCrossingCycle final : public Model {
+ public:
+  static constexpr double lambda = 0.1, omega = 2.0, k = 4.0, a = 3.0;
+  std::string name() const override { return "two-crossing-cycle"; }
+  int dim() const override { return 3; }
+  std::vector<std::string> state_names() const override { return {"u", "v", "w"}; }
+  Vec default_initial_state() const override { return Vec::Unit(3, 0) * 0.5; }
+  void rhs(double, ConstVecRef x, VecRef f) const override {
+    const double u = x[0], v = x[1], s = lambda * (1 - u * u - v * v);
+    f[0] = s * u - omega * v;
+    f[1] = omega * u + s * v;
+    f[2] = k * (u + a * (u * u - v * v) - x[2]);
+  }
+  void jacobian(double, ConstVecRef x, MatRef J) const override {
+    const double u = x[0], v = x[1], s = lambda * (1 - u * u - v * v);
+    J << s - 2 * lambda * u * u, -2 * lambda * u * v - omega, 0,  //
+        omega - 2 * lambda * u * v, s - 2 * lambda * v * v, 0,    //
+        k * (1 + 2 * a * u), -2 * a * k * v, -k;
+  }
+  std::vector<std::string> parameter_names() const override { return {}; }
+  double parameter(const std::string& n) const override {
+    throw InputError("no parameter " + n);
+  }
+  void set_parameter(const std::string& n, double) override {
+    throw InputError("no parameter " + n);
+  }
+  void parameter_derivative(const std::string& n, double, ConstVecRef, VecRef) const override {
+    throw InputError("no parameter " + n);
+  }
+  std::unique_ptr<Model> clone() const override {
+    return std::make_unique<TwoCrossingCycle>(*this);
+  }
+};
+
+// x' = 1 + x²: x = tan(t + atan x0) leaves every bound at t = π/2 - atan x0.
+class FiniteTimeBlowUp final : public Model {
+ public:
+  std::string name() const override { return "blow-up"; }
+  int dim() const override { return 1; }
+  std::vector<std::string> state_names() const override { return {"x"}; }
+  Vec default_initial_state() const override { return Vec::Zero(1); }
+  void rhs(double, ConstVecRef x, VecRef f) const override { f[0] = 1 + x[0] * x[0]; }
+  void jacobian(double, ConstVecRef x, MatRef J) const override { J(0, 0) = 2 * x[0]; }
+  std::vector<std::string> parameter_names() const override { return {}; }
+  double parameter(const std::string& n) const override {
+    throw InputError("no parameter " + n);
+  }
+  void set_parameter(const std::string& n, double) override {
+    throw InputError("no parameter " + n);
+  }
+  void parameter_derivative(const std::string& n, double, ConstVecRef, VecRef) const override {
+    throw InputError("no parameter " + n);
+  }
+  std::unique_ptr<Model> clone() const override {
+    return std::make_unique<FiniteTimeBlowUp>(*this);
+  }
+};
+
+}  // namespace
+
+TEST(Orbit, PeriodTwoReturnsGiveTheTruePeriod) {
+  TwoCrossingCycle m;
+  const double T = 2 * std::numbers::pi / TwoCrossingCycle::omega;
+  const Vec start = m.default_initial_state();
+  for (const Vec& x : {start, Vec(Vec::Ones(3))}) {
+    Mat J(3, 3);
+    m.jacobian(0, x, J);
+    EXPECT_LT((J - finite_difference_jacobian(m, 0, x)).cwiseAbs().maxCoeff(), 1e-7);
+  }
+  const auto tr = detect_oscillation(m, start, TransientOptions{});
+  ASSERT_EQ(tr.kind, TransientKind::Cycle) << tr.message;
+  EXPECT_EQ(tr.section_component, 2);  // w has the largest range (~5 against 2)
+  EXPECT_EQ(tr.returns, 2);
+  EXPECT_LT(rel(tr.period, T), 1e-6) << tr.period;
+  EXPECT_NEAR(tr.x[2], tr.section_level, 1e-6);
+  EXPECT_LE(tr.return_distance, TransientOptions{}.return_tolerance);
+  EXPECT_NEAR(tr.x.head(2).norm(), 1.0, 1e-5);  // on the cycle
+
+  // Looking only for period-1 returns, the cycle is never matched: no
+  // cycle with the first-return time as its period.
+  TransientOptions one;
+  one.max_multiplicity = 1;
+  one.t_max = 60;
+  const auto tr1 = detect_oscillation(m, start, one);
+  EXPECT_EQ(tr1.kind, TransientKind::Unresolved) << tr1.message;
+  EXPECT_NE(tr1.message.find("no periodic return"), std::string::npos) << tr1.message;
+
+  // Shooting from the period-2 guess converges on the true period with the
+  // exact multipliers.
+  for (int seg : {1, 3}) {
+    SCOPED_TRACE("segments " + std::to_string(seg));
+    ShootingOptions so;
+    so.segments = seg;
+    so.integrator.rtol = 1e-12;
+    so.integrator.atol = 1e-14;
+    const auto s = shoot(m, tr.x, tr.period, so);
+    ASSERT_TRUE(s.converged) << s.message;
+    EXPECT_LT(rel(s.period, T), 1e-9);
+    const auto f = floquet_analysis(m, s.x0(), s.period, s.monodromy);
+    ASSERT_EQ(f.multipliers.size(), 3);
+    EXPECT_EQ(f.trivial, 0);
+    EXPECT_LT(f.trivial_distance, 1e-9);
+    EXPECT_LT(rel(f.modulus[1], std::exp(-2 * TwoCrossingCycle::lambda * T)), 1e-9);
+    EXPECT_NEAR(f.modulus[2], std::exp(-TwoCrossingCycle::k * T), 1e-10);
+    EXPECT_EQ(f.stability, Stability::Stable);
+  }
+  // And the whole pipeline.
+  const auto a = find_attractor(m, start, options());
+  ASSERT_EQ(a.kind, AttractorKind::Cycle) << a.message;
+  EXPECT_EQ(a.transient.returns, 2);
+  EXPECT_LT(rel(a.orbit.period, T), 1e-9);
+}
+
+TEST(Orbit, LorenzPeriodThreeReturns) {
+  // At ρ = 160 Lorenz has a stable cycle that winds around both wings: the
+  // transient's section is crossed three times per period.
+  Lorenz m(10.0, 160.0, 8.0 / 3.0);
+  const auto a = find_attractor(m, m.default_initial_state(), options());
+  ASSERT_EQ(a.kind, AttractorKind::Cycle) << a.message;
+  EXPECT_EQ(a.transient.returns, 3);
+  const double T = a.orbit.period;
+  EXPECT_LT(rel(a.transient.period, T), 1e-6);
+  EXPECT_LT(a.floquet.trivial_distance, 1e-8);
+  EXPECT_EQ(a.floquet.stability, Stability::Stable);
+
+  // Independently: CVODES Adams from the same start, on another section
+  // (z = ρ - 1, the height of the equilibria C±, rising), and the smallest q
+  // for which crossing j + q repeats crossing j.
+  IntegratorOptions io;
+  io.method = Method::Adams;
+  io.rtol = 1e-12;
+  io.atol = 1e-12;
+  auto integ = make_integrator(m, io);
+  integ->reset(0.0, m.default_initial_state());
+  integ->advance(100.0);
+  EventSpec ev;
+  ev.count = 1;
+  ev.direction = {+1};
+  ev.g = [](double, ConstVecRef x, VecRef g) { g[0] = x[2] - 159.0; };
+  integ->set_events(std::move(ev));
+  integ->reset(integ->time(), Vec(integ->state()));
+  std::vector<double> t;
+  std::vector<Vec> x;
+  while (t.size() < 20 && integ->time() < 200.0) {
+    if (integ->advance(200.0).event) {
+      t.push_back(integ->time());
+      x.push_back(integ->state());
+    }
+  }
+  ASSERT_EQ(t.size(), 20u);
+  int q = 0;
+  for (int p = 1; p <= 8 && q == 0; ++p)
+    if ((x[10 + p] - x[10]).lpNorm<Eigen::Infinity>() < 1e-5 * (1 + x[10].lpNorm<Eigen::Infinity>()))
+      q = p;
+  ASSERT_GT(q, 1);  // four crossings of this section per period
+  EXPECT_LT(rel(t[10 + q] - t[10], T), 1e-8) << t[10 + q] - t[10];
+  EXPECT_GT(std::abs(t[11] - t[10] - T), 0.1 * T);  // the first return is not the period
+}
+
+TEST(Orbit, PeriodRunningAwayIsAFailure) {
+  StuartLandau m(0.5, 1.0);
+  const double T = 2 * std::numbers::pi;
+  Vec x0(2);
+  x0 << std::sqrt(0.5), 0.0;  // on the cycle
+  ShootingOptions so;
+  // A guess 1 % long and a band of 0.1 %: the solver finds the true period,
+  // which lies outside the band, inside the range the cost function accepts.
+  so.max_period_change = 1e-3;
+  const auto s = shoot(m, x0, 1.01 * T, so);
+  EXPECT_FALSE(s.converged);
+  EXPECT_NE(s.message.find("period ran away"), std::string::npos) << s.message;
+  EXPECT_LT(rel(s.period, T), 1e-8);  // the residual is small: only the guard says no
+  EXPECT_EQ(s.monodromy.size(), 0);
+  // The same guess with the default band converges.
+  const auto ok = shoot(m, x0, 1.01 * T, ShootingOptions{});
+  ASSERT_TRUE(ok.converged) << ok.message;
+  EXPECT_LT(rel(ok.period, T), 1e-9);
+  // A guess so short that no multiple of the period lies in the range the
+  // cost function accepts: the solver cannot converge, and says so.
+  so.max_period_change = 0.1;
+  const auto far = shoot(m, x0, 0.2 * T, so);
+  EXPECT_FALSE(far.converged);
+  EXPECT_NE(far.message, "converged");
+  EXPECT_FALSE(far.message.empty());
+  EXPECT_TRUE(far.message.find("no convergence") != std::string::npos ||
+              far.message.find("shooting failed") != std::string::npos)
+      << far.message;
+  EXPECT_LT(far.period, 2 * 0.2 * T * 1.1);
+}
+
+TEST(Orbit, IntegratorFailuresAreReported) {
+  // The transient run blows up at t = π/2: a failure with the integrator's reason.
+  FiniteTimeBlowUp blow;
+  const auto a = find_attractor(blow, blow.default_initial_state(), options());
+  EXPECT_EQ(a.kind, AttractorKind::Failed);
+  EXPECT_NE(a.message.find("transient run failed"), std::string::npos) << a.message;
+  // CVODES allowed too few steps for one period: the shooting fails, not converged.
+  VanDerPol vdp(1.0);
+  ShootingOptions so;
+  so.integrator.method = Method::Bdf;
+  so.integrator.max_steps = 5;
+  Vec guess(2);
+  guess << 2.0, 0.0;
+  const auto s = shoot(vdp, guess, 6.66, so);
+  EXPECT_FALSE(s.converged);
+  EXPECT_NE(s.message.find("shooting failed"), std::string::npos) << s.message;
+  EXPECT_EQ(s.monodromy.size(), 0);
+}
+
 TEST(Orbit, RandomStartsAreReproducible) {
   const auto m = preset_model("C1");
   const auto a = random_initial_states(*m, 5, 42), b = random_initial_states(*m, 5, 42);
@@ -332,22 +549,7 @@ TEST(Orbit, CensusGroupsSymmetricCopies) {
 
 namespace {
 
-struct CliRun {
-  int status = -1;
-  std::string out;
-};
-
-CliRun run_cli(const std::string& args) {
-  const std::string cmd = std::string(STSP_CLI_PATH) + " " + args + " 2>/dev/null";
-  CliRun r;
-  FILE* p = ::popen(cmd.c_str(), "r");
-  char buf[4096];
-  std::size_t n;
-  while ((n = std::fread(buf, 1, sizeof buf, p)) > 0) r.out.append(buf, n);
-  const int st = ::pclose(p);
-  r.status = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
-  return r;
-}
+using stsp_test::run_cli;
 
 std::vector<std::map<std::string, std::string>> csv_rows(const std::string& csv) {
   std::istringstream in(csv);
@@ -380,8 +582,7 @@ TEST(OrbitCli, EveryPresetHasAStableRotatingWave) {
   }
 }
 
-TEST(OrbitCli, FailuresAndBadInput) {
-  EXPECT_EQ(run_cli("orbit --model lorenz --t-max 60").status, 3);  // no periodic return
+TEST(OrbitCli, BadInput) {
   EXPECT_EQ(run_cli("orbit --preset C1 --segments 0").status, 2);
   EXPECT_EQ(run_cli("orbit --preset C1 --integrator rosenbrock4").status, 2);
   EXPECT_EQ(run_cli("orbit --preset C1 --samples 100").status, 2);
@@ -400,4 +601,74 @@ TEST(OrbitCli, WritesTheSampledOrbit) {
   ASSERT_EQ(rows.size(), 121u);
   EXPECT_NEAR(std::stod(rows.back().at("t")), 6.663286859323130, 1e-8);
   EXPECT_NEAR(std::stod(rows.back().at("x")), std::stod(rows.front().at("x")), 1e-6);
+}
+
+TEST(OrbitCli, MultipleShootingAgreesWithSingleShooting) {
+  // A coarse transient, so that the shooting has to iterate from its guess.
+  std::vector<double> period;
+  for (int seg : {1, 4}) {
+    SCOPED_TRACE("segments " + std::to_string(seg));
+    const auto r = run_cli("orbit --preset C1 --transient-rtol 1e-5 --tolerance 1e-12 --precision 15 "
+                           "--format csv --segments " + std::to_string(seg));
+    ASSERT_EQ(r.status, 0) << r.err;
+    const auto rows = csv_rows(r.out);
+    ASSERT_EQ(rows.size(), 1u);
+    const auto& row = rows[0];
+    EXPECT_EQ(row.at("kind"), "cycle");
+    EXPECT_EQ(row.at("segments"), std::to_string(seg));
+    EXPECT_EQ(row.at("returns"), "1");
+    EXPECT_GE(std::stoi(row.at("iterations")), 1);
+    EXPECT_LE(std::stod(row.at("residual")), std::stod(row.at("tolerance")));
+    EXPECT_LT(std::stod(row.at("mu_trivial_err")), 1e-6);
+    period.push_back(std::stod(row.at("period_s")));
+  }
+  EXPECT_LT(rel(period[1], period[0]), 1e-8);
+}
+
+TEST(OrbitCli, EveryFailureIsExplicit) {
+  // No oscillation: Lorenz chaos within the time allowed.
+  const auto chaos = run_cli("orbit --model lorenz --t-max 60");
+  EXPECT_EQ(chaos.status, 3);
+  EXPECT_NE(chaos.err.find("no periodic return"), std::string::npos) << chaos.err;
+  EXPECT_TRUE(chaos.out.empty());
+  // The period leaves the band about the transient's coarse guess.
+  const std::string away = " --transient-rtol 1e-5 --max-period-change 1e-12";
+  const auto ran = run_cli("orbit --preset C1" + away);
+  EXPECT_EQ(ran.status, 3);
+  EXPECT_NE(ran.err.find("period ran away"), std::string::npos) << ran.err;
+  EXPECT_TRUE(ran.out.empty());
+  // Non-convergence: one Ceres iteration from a coarse guess.
+  const std::string one = " --transient-rtol 1e-4 --max-iterations 1";
+  const auto nc = run_cli("orbit --preset C1" + one);
+  EXPECT_EQ(nc.status, 3);
+  EXPECT_NE(nc.err.find("no convergence: residual"), std::string::npos) << nc.err;
+  // An integrator failure: CVODES allowed five steps per period.
+  const auto steps = run_cli("orbit --model van-der-pol --integrator bdf --max-steps 5");
+  EXPECT_EQ(steps.status, 3);
+  EXPECT_NE(steps.err.find("shooting failed"), std::string::npos) << steps.err;
+  EXPECT_EQ(run_cli("orbit --preset C1 --max-period-change 0").status, 2);
+
+  // In a table of several sets each failed row says why, with its residual,
+  // and carries no period or multipliers.
+  for (const std::string& args : {away, one}) {
+    SCOPED_TRACE(args);
+    const auto r = run_cli("orbit --preset C1,T1 --format csv" + args);
+    EXPECT_NE(r.err.find("2 of 2 rows failed"), std::string::npos) << r.err;
+    const auto rows = csv_rows(r.out);
+    ASSERT_EQ(rows.size(), 2u);
+    for (const auto& row : rows) {
+      SCOPED_TRACE(row.at("set"));
+      EXPECT_EQ(row.at("kind"), "failed");
+      const bool ran_away = args == away;
+      EXPECT_EQ(row.at("status").find(ran_away ? "period ran away" : "no convergence"), 0u)
+          << row.at("status");
+      if (!ran_away) {
+        EXPECT_GT(std::stod(row.at("residual")), std::stod(row.at("tolerance")));
+      }
+      EXPECT_TRUE(row.at("period_s").empty());
+      EXPECT_TRUE(row.at("mu_trivial_err").empty());
+      EXPECT_TRUE(row.at("stability").empty());
+      EXPECT_FALSE(row.at("residual").empty());
+    }
+  }
 }
