@@ -297,6 +297,23 @@ TEST(Orbit, FailuresAreExplicit) {
 
 namespace {
 
+// Test systems without named parameters.
+template <class Derived>
+class NoParameters : public Model {
+ public:
+  std::vector<std::string> parameter_names() const override { return {}; }
+  double parameter(const std::string& n) const override { throw InputError("no parameter " + n); }
+  void set_parameter(const std::string& n, double) override {
+    throw InputError("no parameter " + n);
+  }
+  void parameter_derivative(const std::string& n, double, ConstVecRef, VecRef) const override {
+    throw InputError("no parameter " + n);
+  }
+  std::unique_ptr<Model> clone() const override {
+    return std::make_unique<Derived>(static_cast<const Derived&>(*this));
+  }
+};
+
 // A cycle whose largest component crosses the middle of its range upwards
 // twice per period, so the first return to the section is not the period.
 // (u, v) is a Stuart–Landau-like oscillator with the cycle r = 1 and
@@ -304,7 +321,7 @@ namespace {
 // the cycle is cos θ + a cos 2θ: for a = 3 a high and a low maximum per turn,
 // both above the mid-range level. The system is a skew product, so the
 // multipliers are 1, exp(-2λT) (radial) and exp(-kT) (w), known exactly.
-class TwoCrossingCycle final : public Model {
+class TwoCrossingCycle final : public NoParameters<TwoCrossingCycle> {
  public:
   static constexpr double lambda = 0.1, omega = 2.0, k = 4.0, a = 3.0;
   std::string name() const override { return "two-crossing-cycle"; }
@@ -323,23 +340,10 @@ class TwoCrossingCycle final : public Model {
         omega - 2 * lambda * u * v, s - 2 * lambda * v * v, 0,    //
         k * (1 + 2 * a * u), -2 * a * k * v, -k;
   }
-  std::vector<std::string> parameter_names() const override { return {}; }
-  double parameter(const std::string& n) const override {
-    throw InputError("no parameter " + n);
-  }
-  void set_parameter(const std::string& n, double) override {
-    throw InputError("no parameter " + n);
-  }
-  void parameter_derivative(const std::string& n, double, ConstVecRef, VecRef) const override {
-    throw InputError("no parameter " + n);
-  }
-  std::unique_ptr<Model> clone() const override {
-    return std::make_unique<TwoCrossingCycle>(*this);
-  }
 };
 
 // x' = 1 + x²: x = tan(t + atan x0) leaves every bound at t = π/2 - atan x0.
-class FiniteTimeBlowUp final : public Model {
+class FiniteTimeBlowUp final : public NoParameters<FiniteTimeBlowUp> {
  public:
   std::string name() const override { return "blow-up"; }
   int dim() const override { return 1; }
@@ -347,19 +351,6 @@ class FiniteTimeBlowUp final : public Model {
   Vec default_initial_state() const override { return Vec::Zero(1); }
   void rhs(double, ConstVecRef x, VecRef f) const override { f[0] = 1 + x[0] * x[0]; }
   void jacobian(double, ConstVecRef x, MatRef J) const override { J(0, 0) = 2 * x[0]; }
-  std::vector<std::string> parameter_names() const override { return {}; }
-  double parameter(const std::string& n) const override {
-    throw InputError("no parameter " + n);
-  }
-  void set_parameter(const std::string& n, double) override {
-    throw InputError("no parameter " + n);
-  }
-  void parameter_derivative(const std::string& n, double, ConstVecRef, VecRef) const override {
-    throw InputError("no parameter " + n);
-  }
-  std::unique_ptr<Model> clone() const override {
-    return std::make_unique<FiniteTimeBlowUp>(*this);
-  }
 };
 
 }  // namespace
