@@ -28,7 +28,7 @@ void BM_OrbitFloquetC1(benchmark::State& state, stsp::Method method) {
       state.SkipWithError(orbit.message.c_str());
       break;
     }
-    const auto fl = stsp::floquet_analysis(*m, orbit.x0(), orbit.period, orbit.monodromy);
+    const auto fl = stsp::floquet_analysis(*m, orbit.x0(), orbit.period, orbit.monodromy_factors);
     benchmark::DoNotOptimize(fl.multipliers.data());
     period = orbit.period;
     trivial = fl.trivial_distance;

@@ -64,7 +64,7 @@ AttractorResult find_attractor(const Model& m, ConstVecRef start, const OrbitOpt
       a.message = a.orbit.message;
       return a;
     }
-    a.floquet = floquet_analysis(m, a.orbit.x0(), a.orbit.period, a.orbit.monodromy);
+    a.floquet = floquet_analysis(m, a.orbit.x0(), a.orbit.period, a.orbit.monodromy_factors);
     IntegratorOptions ci = o.shooting.integrator;
     // The samples only classify the orbit; Dopri5 at the shooting tolerance is
     // several times cheaper than BDF for it.

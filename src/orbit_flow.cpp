@@ -14,8 +14,9 @@ namespace odeint = boost::numeric::odeint;
 
 struct FlowMap::Backend {
   virtual ~Backend() = default;
-  // Returns the internal steps taken.
-  virtual long run(ConstVecRef x0, double tau, VecRef out, Mat* dx0, Vec* dp) = 0;
+  // Returns the internal steps taken. With factors, dx0 is also non-null.
+  virtual long run(ConstVecRef x0, double tau, VecRef out, Mat* dx0, Vec* dp,
+                   std::vector<Mat>* factors) = 0;
 };
 
 namespace {
@@ -32,23 +33,47 @@ class CvodesFlow final : public FlowMap::Backend {
     S0_ = Mat::Zero(n_, cols);
     S0_.leftCols(n_).setIdentity();
   }
-  long run(ConstVecRef x0, double tau, VecRef out, Mat* dx0, Vec* dp) override {
+  long run(ConstVecRef x0, double tau, VecRef out, Mat* dx0, Vec* dp,
+           std::vector<Mat>* factors) override {
     if (!dx0 && !dp) {
       plain_.reset(0.0, x0);  // CVodeReInit also zeroes the step counter
       plain_.advance(tau);
       out = plain_.state();
       return plain_.stats().steps;
     }
-    sens_.reset(0.0, x0, S0_);
-    sens_.advance(tau);
-    out = sens_.state();
-    const Mat& S = sens_.sensitivities();
-    if (dx0) *dx0 = S.leftCols(n_);
-    if (dp) *dp = S.col(n_);
-    return sens_.stats().steps;
+    if (!factors) {
+      sens_.reset(0.0, x0, S0_);
+      sens_.advance(tau);
+      out = sens_.state();
+      const Mat& S = sens_.sensitivities();
+      if (dx0) *dx0 = S.leftCols(n_);
+      if (dp) *dp = S.col(n_);
+      return sens_.stats().steps;
+    }
+    // CVODES cannot reset its sensitivities mid-step, so the factors are cut
+    // at fixed times, restarting the solver there (a few extra steps each).
+    factors->clear();
+    Mat S0 = S0_;
+    Vec x = x0;
+    long steps = 0;
+    for (int k = 1; k <= kCvodesFactors; ++k) {
+      const double t0 = tau * (k - 1) / kCvodesFactors, t1 = k == kCvodesFactors ? tau : tau * k / kCvodesFactors;
+      sens_.reset(t0, x, S0);
+      sens_.advance(t1);
+      steps += sens_.stats().steps;
+      x = sens_.state();
+      const Mat& S = sens_.sensitivities();
+      factors->push_back(S.leftCols(n_));
+      if (has_param_) S0.col(n_) = S.col(n_);  // inhomogeneous: carried, not reset
+    }
+    out = x;
+    *dx0 = monodromy_from_segments(*factors);
+    if (dp) *dp = S0.col(n_);
+    return steps;
   }
 
  private:
+  static constexpr int kCvodesFactors = 16;
   int n_;
   bool has_param_;
   CvodeIntegrator plain_, sens_;
@@ -91,14 +116,16 @@ class Dopri5Flow final : public FlowMap::Backend {
   Dopri5Flow(const Model& m, const IntegratorOptions& o, std::string parameter)
       : model_(m), n_(m.dim()), opts_(o), parameter_(std::move(parameter)), dfdp_(n_) {}
 
-  long run(ConstVecRef x0, double tau, VecRef out, Mat* dx0, Vec* dp) override {
+  long run(ConstVecRef x0, double tau, VecRef out, Mat* dx0, Vec* dp,
+           std::vector<Mat>* factors) override {
     const bool sens = dx0 || dp;
     const bool with_p = dp != nullptr;
     const int n = n_;
     const long cols = sens ? n + (with_p ? 1 : 0) : 0;
     State s(static_cast<std::size_t>(n + n * cols), 0.0);
     Eigen::Map<Vec>(s.data(), n) = x0;
-    if (sens) Eigen::Map<Mat>(s.data() + n, n, n).setIdentity();
+    Eigen::Map<Mat> Sx(s.data() + n, n, sens ? n : 0);
+    Sx.setIdentity();
     auto rhs = [&](const State& y, State& dy, double t) {
       Eigen::Map<const Vec> x(y.data(), n);
       Eigen::Map<Vec> f(dy.data(), n);
@@ -117,22 +144,57 @@ class Dopri5Flow final : public FlowMap::Backend {
     };
     Controlled stepper(StateErrorChecker(opts_.atol, opts_.rtol, static_cast<std::size_t>(n)),
                        odeint::default_step_adjuster<double, double>(opts_.max_step));
-    std::size_t steps = 0;
-    try {
-      steps = odeint::integrate_adaptive(stepper, rhs, s, 0.0, tau, tau / 100.0);
-    } catch (const odeint::step_adjustment_error& e) {
-      throw NumericalError(fmt::format("Dopri5 flow: {}", e.what()));
-    } catch (const odeint::no_progress_error& e) {
-      throw NumericalError(fmt::format("Dopri5 flow: {}", e.what()));
+    if (factors) factors->clear();
+    // A factor every few steps: short enough that no tangent direction is
+    // contracted past round-off relative to another within one factor.
+    const int block = std::max(kStepsPerFactor, n);
+    int in_block = 0;
+    long steps = 0, rejected = 0;
+    double t = 0.0, dt = tau / 100.0;
+    while (t < tau) {
+      // Land on tau exactly; a truncated step does not shrink the step size
+      // the controller has learned.
+      const bool last = dt >= tau - t;
+      double h = last ? tau - t : dt;
+      odeint::controlled_step_result r;
+      try {
+        r = stepper.try_step(rhs, s, t, h);
+      } catch (const odeint::step_adjustment_error& e) {
+        throw NumericalError(fmt::format("Dopri5 flow: {}", e.what()));
+      }
+      if (r == odeint::success) {
+        if (last) t = tau;
+        if (!last || h > dt) dt = h;
+        if (++steps > opts_.max_steps)
+          throw NumericalError(fmt::format("Dopri5 flow: more than {} steps before t = {:.10g}",
+                                           opts_.max_steps, tau));
+        if (factors && ++in_block == block && t < tau) {
+          factors->push_back(Sx);
+          Sx.setIdentity();
+          stepper.reset();  // the stored derivative (FSAL) belongs to the old tangents
+          in_block = 0;
+        }
+      } else {
+        dt = h;
+        if (++rejected > opts_.max_steps || !(dt > 1e-14 * std::max(1.0, std::abs(tau))))
+          throw NumericalError(
+              fmt::format("Dopri5 flow: step size collapsed to {:.3g} at t = {:.10g}", dt, t));
+      }
     }
     out = Eigen::Map<const Vec>(s.data(), n);
     if (!out.allFinite()) throw NumericalError("Dopri5 flow: state became non-finite");
-    if (dx0) *dx0 = Eigen::Map<const Mat>(s.data() + n, n, n);
+    if (factors) {
+      factors->push_back(Sx);
+      *dx0 = monodromy_from_segments(*factors);
+    } else if (dx0) {
+      *dx0 = Sx;
+    }
     if (dp) *dp = Eigen::Map<const Vec>(s.data() + n + n * n, n);
-    return static_cast<long>(steps);
+    return steps;
   }
 
  private:
+  static constexpr int kStepsPerFactor = 16;
   const Model& model_;
   int n_;
   IntegratorOptions opts_;
@@ -158,13 +220,16 @@ FlowMap::FlowMap(const Model& m, const IntegratorOptions& opts, std::string para
 
 FlowMap::~FlowMap() = default;
 
-void FlowMap::evaluate(ConstVecRef x0, double tau, VecRef out, Mat* dx0, Vec* dp) {
+void FlowMap::evaluate(ConstVecRef x0, double tau, VecRef out, Mat* dx0, Vec* dp,
+                       std::vector<Mat>* factors) {
   model_.check_state(x0, "flow-map start");
   if (!(std::isfinite(tau) && tau > 0))
     throw NumericalError(fmt::format("flow map asked for a time span {} (must be > 0)", tau));
   if (dp && parameter_.empty())
     throw InputError("flow map: d/dp requested but no parameter was named");
-  steps_ += backend_->run(x0, tau, out, dx0, dp);
+  Mat product;
+  if (factors && !dx0) dx0 = &product;
+  steps_ += backend_->run(x0, tau, out, dx0, dp, factors);
 }
 
 }  // namespace stsp

@@ -44,17 +44,22 @@ Mat ShootingProblem::states(ConstVecRef z) const {
 }
 
 void ShootingProblem::evaluate(ConstVecRef z, VecRef r, Mat* jac, Vec* dr_dp,
-                               std::vector<Mat>* segment_jacobians) {
+                               std::vector<Mat>* segment_jacobians,
+                               std::vector<Mat>* monodromy_factors) {
   const int n = n_, m = m_, N = size();
   const double tau = z[N - 1] / m;
-  const bool want_seg = jac || segment_jacobians;
+  const bool want_seg = jac || segment_jacobians || monodromy_factors;
   if (jac) jac->setZero(N, N);
   if (dr_dp) dr_dp->setZero(N);
   if (segment_jacobians) segment_jacobians->assign(m, Mat());
+  if (monodromy_factors) monodromy_factors->clear();
+  std::vector<Mat> pieces;
   for (int k = 0; k < m; ++k) {
     const int next = (k + 1) % m;
     flow_.evaluate(z.segment(k * n, n), tau, end_, want_seg ? &seg_ : nullptr,
-                   dr_dp ? &dp_ : nullptr);
+                   dr_dp ? &dp_ : nullptr, monodromy_factors ? &pieces : nullptr);
+    if (monodromy_factors)
+      monodromy_factors->insert(monodromy_factors->end(), pieces.begin(), pieces.end());
     r.segment(k * n, n) = end_ - z.segment(next * n, n);
     if (jac) {
       jac->block(k * n, k * n, n, n) += seg_;
@@ -112,7 +117,7 @@ class ShootingCost final : public ceres::CostFunction {
     if (!(z[p_.size() - 1] > t_min_ && z[p_.size() - 1] < t_max_)) return false;
     if (!(cached_ && z == z_)) {
       try {
-        p_.evaluate(z, r_, &J_, with_parameter_ ? &drdp_ : nullptr, &segments_);
+        p_.evaluate(z, r_, &J_, with_parameter_ ? &drdp_ : nullptr, &segments_, &factors_);
       } catch (const NumericalError& e) {
         last_error_ = e.what();
         cached_ = false;
@@ -132,6 +137,7 @@ class ShootingCost final : public ceres::CostFunction {
   const Mat& jacobian() const { return J_; }
   const Vec& dr_dp() const { return drdp_; }
   const std::vector<Mat>& segment_jacobians() const { return segments_; }
+  const std::vector<Mat>& monodromy_factors() const { return factors_; }
   int evaluations() const { return evaluations_; }
   const std::string& last_error() const { return last_error_; }
 
@@ -141,7 +147,7 @@ class ShootingCost final : public ceres::CostFunction {
   bool with_parameter_;
   mutable Vec z_, r_, drdp_;
   mutable Mat J_;
-  mutable std::vector<Mat> segments_;
+  mutable std::vector<Mat> segments_, factors_;
   mutable bool cached_ = false;
   mutable int evaluations_ = 0;
   mutable std::string last_error_;
@@ -238,9 +244,11 @@ ShootingResult shoot(const Model& m, const Mat& states, double period, ConstVecR
     J = cost->jacobian();
     drdp = cost->dr_dp();
     segs = cost->segment_jacobians();
+    res.monodromy_factors = cost->monodromy_factors();
   } else {
     try {
-      prob.evaluate(z, r, &J, o.parameter.empty() ? nullptr : &drdp, &segs);
+      prob.evaluate(z, r, &J, o.parameter.empty() ? nullptr : &drdp, &segs,
+                    &res.monodromy_factors);
     } catch (const NumericalError& e) {
       return finish(fmt::format("monodromy evaluation failed: {}", e.what()));
     }

@@ -8,10 +8,12 @@
 #include <fstream>
 #include <map>
 #include <numbers>
+#include <random>
 #include <sstream>
 
 #include "cli_run.hpp"
 #include "stsp/error.hpp"
+#include "stsp/lyapunov.hpp"
 #include "stsp/model_factory.hpp"
 #include "stsp/orbit.hpp"
 #include "stsp/parse.hpp"
@@ -189,6 +191,92 @@ TEST(Orbit, CvodesAndVariationalMonodromyAgree) {
   Mat M;
   flow.evaluate(a.orbit.x0(), a.orbit.period, end, &M);
   EXPECT_LT((M - a.orbit.monodromy).cwiseAbs().maxCoeff(), 1e-6 * M.cwiseAbs().maxCoeff());
+}
+
+// A product with a known spectrum spread over 45 orders of e: a complex pair,
+// a negative real multiplier and two below the round-off of the largest,
+// split into 20 factors F_k = V_k D_k V_{k-1}^{-1} with V_20 = V_0.
+TEST(Floquet, PeriodicQrResolvesMultipliersBelowRoundOff) {
+  const int n = 5, K = 20;
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<double> u(-0.3, 0.3);
+  std::vector<Mat> V(K + 1);
+  for (int k = 0; k < K; ++k) {
+    V[k] = Mat::Identity(n, n);
+    for (auto& v : V[k].reshaped()) v += u(rng);
+  }
+  V[K] = V[0];
+  const double theta = 0.7;
+  const Vec logs = (Vec(5) << 0.0, -1.0, -1.0, -20.0, -45.0).finished();
+  std::vector<Mat> F;
+  for (int k = 1; k <= K; ++k) {
+    Mat D = Mat::Zero(n, n);
+    D(0, 0) = 1.0;
+    const double r = std::exp(-1.0 / K), c = std::cos(theta / K), s = std::sin(theta / K);
+    D.block(1, 1, 2, 2) << r * c, -r * s, r * s, r * c;
+    D(3, 3) = std::exp(-20.0 / K) * (k == 7 ? -1.0 : 1.0);
+    D(4, 4) = std::exp(-45.0 / K);
+    F.push_back(V[k] * D * V[k - 1].inverse());
+  }
+  const PeriodicEigenvalues pe = periodic_eigenvalues(F);
+  ASSERT_TRUE(pe.converged) << "max block " << pe.max_block;
+  EXPECT_EQ(pe.max_block, 2);
+  EXPECT_LT(pe.residual, 1e-10);
+  for (int k = 0; k < n; ++k) EXPECT_NEAR(pe.log_modulus[k], logs[k], 1e-9) << k;
+  EXPECT_NEAR(pe.argument[0], 0.0, 1e-12);
+  EXPECT_NEAR(pe.argument[1], theta, 1e-9);
+  EXPECT_NEAR(pe.argument[2], -theta, 1e-9);
+  EXPECT_NEAR(std::abs(pe.argument[3]), std::numbers::pi, 1e-9);
+  EXPECT_NEAR(pe.argument[4], 0.0, 1e-9);
+  // The formed product cannot resolve e^-45: its smallest eigenvalue is
+  // round-off, which is what the periodic QR is for.
+  const Eigen::VectorXcd direct = Eigen::EigenSolver<Mat>(monodromy_from_segments(F)).eigenvalues();
+  EXPECT_GT(std::abs(std::log(direct.cwiseAbs().minCoeff()) + 45.0), 1.0);
+  EXPECT_THROW(periodic_eigenvalues({}), InputError);
+}
+
+// Stuart-Landau with a strong radial contraction: the nontrivial multiplier
+// exp(-2 lambda T) = e^{-100.5} is far below the round-off of the monodromy,
+// and the factored Floquet analysis still gives the exponent -2 lambda.
+TEST(Floquet, StuartLandauStrongContractionExactExponent) {
+  const double lambda = 8.0, omega = 1.0;
+  StuartLandau m(lambda, omega);
+  Vec start(2);
+  start << 0.5, 0.1;
+  const auto a = find_attractor(m, start, options(Method::Dopri5, 1, 1e-12));
+  ASSERT_EQ(a.kind, AttractorKind::Cycle) << a.message;
+  EXPECT_EQ(a.floquet.method, "periodic QR");
+  EXPECT_LT(rel(a.orbit.period, 2 * std::numbers::pi / omega), 1e-9);
+  EXPECT_LT(std::abs(a.floquet.exponents[0]), 1e-9);
+  EXPECT_LT(rel(a.floquet.exponents[1], -2 * lambda), 1e-7);
+  EXPECT_LT(a.floquet.method_agreement, 1e-9);  // the trivial one, the only one above 1e-6
+}
+
+// C1's weak exponents: the periodic QR over the Dopri5 factors of the shooting
+// Jacobian against the Lyapunov module's orthogonal iteration over 64
+// segment Jacobians from CVODES BDF: two integrators, two algorithms.
+TEST(Floquet, C1WeakExponentsAgreeWithCvodesSegments) {
+  const auto m = preset_model("C1");
+  const auto a = find_attractor(*m, m->default_initial_state(), options(Method::Dopri5));
+  ASSERT_EQ(a.kind, AttractorKind::Cycle) << a.message;
+  ASSERT_TRUE(a.floquet.periodic.converged);
+  IntegratorOptions io = ShootingOptions::default_integrator();
+  io.method = Method::Bdf;
+  FlowMap flow(*m, io);
+  const int segs = 64;
+  std::vector<Mat> A(segs);
+  Vec x = a.orbit.x0(), next(m->dim());
+  for (int k = 0; k < segs; ++k) {
+    flow.evaluate(x, a.orbit.period / segs, next, &A[k]);
+    x = next;
+  }
+  const std::vector<double> ref = floquet_exponents_product_qr(A, a.orbit.period, 5, 5);
+  // The weakest exponents are far below the round-off of the monodromy.
+  EXPECT_LT(ref.back() * a.orbit.period, -100.0);
+  for (int k = 0; k < m->dim(); ++k)
+    EXPECT_NEAR(a.floquet.exponents[k], ref[k], 1e-5 * (1 + std::abs(ref[k]))) << k;
+  EXPECT_LT(a.floquet.trivial_distance, 1e-6);
+  EXPECT_LT(a.floquet.method_agreement, 1e-6);
 }
 
 TEST(Orbit, ParameterTangentMatchesNeighbouringOrbit) {

@@ -88,7 +88,8 @@ void run_orbit(const OrbitCliOptions& o) {
   const auto names = m0.state_names();
   std::vector<std::string> cols{"set", "attractor", "starts", "kind", "status", "period_s",
                                 "residual", "tolerance", "iterations", "termination", "segments",
-                                "returns", "mu_trivial_err", "trivial_align", "mu_lead_abs",
+                                "returns", "mu_trivial_err", "trivial_align", "mu_agreement",
+                                "qr_max_block", "mu_lead_abs",
                                 "mu_lead_arg", "lead_kind", "stability", "eq_lead_re",
                                 "eq_lead_im", "symmetry", "rotating_wave_dev", "peak_order"};
   for (int i = 0; i < units; ++i) {
@@ -129,6 +130,12 @@ void run_orbit(const OrbitCliOptions& o) {
     const bool lead = cycle && fl.leading >= 0;
     row.push_back(cycle ? Cell(fl.trivial_distance) : Cell());
     row.push_back(cycle ? Cell(fl.trivial_alignment) : Cell());
+    // Periodic QR against the formed monodromy's eigenvalues where both
+    // resolve them; a block above 2 means the periodic QR did not settle.
+    row.push_back(cycle ? num(fl.method_agreement) : Cell());
+    row.push_back(cycle && fl.periodic.factors > 0
+                      ? Cell(static_cast<std::int64_t>(fl.periodic.max_block))
+                      : Cell());
     row.push_back(lead ? Cell(fl.modulus[fl.leading]) : Cell());
     row.push_back(lead ? Cell(fl.argument[fl.leading]) : Cell());
     row.push_back(lead ? Cell(fl.leading_kind) : Cell());

@@ -37,8 +37,15 @@ class FlowMap {
   FlowMap& operator=(const FlowMap&) = delete;
 
   // out = φ(x0, tau); dx0 (n x n) and dp (n) are filled when non-null; dp
-  // needs the parameter named at construction. Throws NumericalError.
-  void evaluate(ConstVecRef x0, double tau, VecRef out, Mat* dx0 = nullptr, Vec* dp = nullptr);
+  // needs the parameter named at construction. factors, when non-null,
+  // receives dx0 as a product F_K ... F_1 (F_1 first in the vector) of
+  // propagators over short stretches of the trajectory, each started from
+  // the identity: each is well-conditioned, so directions contracted far
+  // below the round-off of dx0 itself stay resolved (see periodic_eigenvalues).
+  // Dopri5 cuts a factor every few steps at no extra integration cost; CVODES
+  // restarts its sensitivities at fixed times. Throws NumericalError.
+  void evaluate(ConstVecRef x0, double tau, VecRef out, Mat* dx0 = nullptr, Vec* dp = nullptr,
+                std::vector<Mat>* factors = nullptr);
   const std::string& parameter() const { return parameter_; }
   const Model& model() const { return model_; }
   long steps() const { return steps_; }  // internal steps taken so far, all calls
@@ -79,9 +86,12 @@ class ShootingProblem {
   double period(ConstVecRef z) const { return z[size() - 1]; }
 
   // jacobian: size x size, dr/dz; dr_dp: dr/dp for the named parameter;
-  // segment_jacobians: the m matrices dφ(x_k, T/m)/dx_k. Throws NumericalError.
+  // segment_jacobians: the m matrices dφ(x_k, T/m)/dx_k; monodromy_factors:
+  // the FlowMap factors of all segments in order (their product, last
+  // leftmost, is the monodromy). Throws NumericalError.
   void evaluate(ConstVecRef z, VecRef residual, Mat* jacobian = nullptr, Vec* dr_dp = nullptr,
-                std::vector<Mat>* segment_jacobians = nullptr);
+                std::vector<Mat>* segment_jacobians = nullptr,
+                std::vector<Mat>* monodromy_factors = nullptr);
   FlowMap& flow() { return flow_; }
 
  private:
@@ -134,6 +144,9 @@ struct ShootingResult {
   int evaluations = 0;              // shooting-map evaluations (with or without Jacobian)
   long steps = 0;                   // integrator steps, all evaluations
   Mat monodromy;                    // n x n, at the final point
+  // The monodromy as a product of well-conditioned factors (FlowMap), for
+  // Floquet multipliers far below the round-off of the largest one.
+  std::vector<Mat> monodromy_factors;
   // With ShootingOptions::parameter: the tangent of the orbit family at fixed
   // phase condition, dz/dp = -(dr/dz)^{-1} dr/dp, split into dT/dp and dx_0/dp.
   double dperiod_dparam = 0;
@@ -155,9 +168,36 @@ ShootingResult shoot(const Model& m, const Mat& states, double period, ConstVecR
 enum class Stability { Stable, Unstable, Marginal };
 std::string stability_name(Stability s);  // "stable", "unstable", "marginal"
 
+// Eigenvalues of a product F_K ... F_1 without forming it: orthogonal
+// iteration on the cyclic product (a periodic QR), so each eigenvalue is
+// resolved relative to itself, not to the largest one. At convergence the
+// change of basis over one pass, P = Q_start^T Q_end, is block diagonal
+// (1 x 1 blocks for real multipliers, 2 x 2 rotations for complex pairs)
+// and each block's eigenvalues are those of P_bb times the product of the
+// factors' triangular blocks, accumulated in logarithms (no underflow).
+struct PeriodicEigenvalues {
+  Eigen::VectorXcd values;          // sorted by decreasing modulus (0 if it underflows)
+  Vec log_modulus, argument;        // ln|lambda| (always finite) and arg lambda
+  int factors = 0;                  // factors given
+  int groups = 0;                   // after merging neighbours (each condition <~ 1e4)
+  int passes = 0;                   // orthogonal-iteration passes over the period
+  int max_block = 0;                // largest diagonal block of P: 1 or 2 when converged
+  double residual = 0;              // largest |P_ij| below the diagonal outside the blocks
+  bool converged = false;           // max_block <= 2
+};
+PeriodicEigenvalues periodic_eigenvalues(const std::vector<Mat>& factors, int max_passes = 60);
+
 struct FloquetResult {
   Eigen::VectorXcd multipliers;     // sorted by decreasing modulus
   Vec modulus, argument, exponents; // |mu|, arg mu, ln|mu| / T, in the same order
+  // "periodic QR" (multipliers from the factors) or "monodromy eigenvalues".
+  std::string method;
+  PeriodicEigenvalues periodic;     // with method "periodic QR"
+  // The same multipliers from the eigenvalues of the formed monodromy, and
+  // the largest |mu_periodic - mu_monodromy| over multipliers with |mu| >=
+  // 1e-6: two methods agreeing where both resolve them (NaN without factors).
+  Eigen::VectorXcd monodromy_multipliers;
+  double method_agreement = NAN;
   int trivial = -1;                 // index of the trivial multiplier
   double trivial_distance = 0;      // |mu_trivial - 1|: the accuracy check
   double trivial_alignment = 0;     // |cos| of its eigenvector with f(x_0)
@@ -168,7 +208,16 @@ struct FloquetResult {
 };
 
 // marginal_band: nontrivial multipliers with ||mu| - 1| below it are marginal.
+// From the formed monodromy: multipliers below ~1e-16 |mu_max| are round-off.
 FloquetResult floquet_analysis(const Model& m, ConstVecRef x0, double period, const Mat& monodromy,
+                               double marginal_band = 1e-6);
+// From the factors (ShootingResult::monodromy_factors): every multiplier
+// resolved, with the monodromy eigenvalues kept for comparison. When
+// periodic.converged is false (a block larger than 2 x 2 remained, e.g. three
+// multipliers of one modulus), that block's multipliers are only as good as
+// the monodromy's.
+FloquetResult floquet_analysis(const Model& m, ConstVecRef x0, double period,
+                               const std::vector<Mat>& monodromy_factors,
                                double marginal_band = 1e-6);
 
 // ---------------------------------------------------------------- equilibria
