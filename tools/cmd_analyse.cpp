@@ -3,13 +3,13 @@
 #include <algorithm>
 #include <cmath>
 #include <fmt/format.h>
-#include <numeric>
 
 #include "cli_common.hpp"
 #include "stsp/error.hpp"
 #include "stsp/lyapunov.hpp"
 #include "stsp/model_factory.hpp"
 #include "stsp/orbit.hpp"
+#include "stsp/robot/summary.hpp"
 
 namespace stsp::cli {
 
@@ -47,7 +47,8 @@ LyapunovColumns lyapunov_columns(const Model& m, double duration) {
 }
 
 // Oscillation estimate from a sampled run: the upward crossings of x_1
-// through the middle of its range give the return times.
+// through the middle of its range (the robot summary's estimate) give the
+// return times.
 struct SimulationSummary {
   double x_range = 0, period = NAN, period_jitter = NAN;
   std::string order;
@@ -61,24 +62,14 @@ SimulationSummary summarise(const Model& m, double transient, double window,
   const Trajectory tr = integrate_grid(m, integ->state(), transient, transient + window, 1e-3, io);
   SimulationSummary s;
   const auto x1 = tr.x.row(0);
-  const double lo = x1.minCoeff(), hi = x1.maxCoeff();
-  s.x_range = hi - lo;
-  if (s.x_range < 1e-6) return s;
-  const double mid = 0.5 * (lo + hi);
-  std::vector<double> up;
-  for (Eigen::Index k = 1; k < x1.size(); ++k)
-    if (x1[k - 1] < mid && x1[k] >= mid)
-      up.push_back(tr.t[k - 1] + (mid - x1[k - 1]) / (x1[k] - x1[k - 1]) * (tr.t[k] - tr.t[k - 1]));
-  if (up.size() < 3) return s;
-  std::vector<double> d;
-  for (std::size_t i = 1; i < up.size(); ++i) d.push_back(up[i] - up[i - 1]);
-  const double mean = std::accumulate(d.begin(), d.end(), 0.0) / static_cast<double>(d.size());
-  double var = 0;
-  for (double v : d) var += (v - mean) * (v - mean);
-  s.period = mean;
-  s.period_jitter = std::sqrt(var / static_cast<double>(d.size())) / mean;
+  s.x_range = x1.maxCoeff() - x1.minCoeff();
+  const std::vector<double> v(x1.begin(), x1.end());
+  const robot::PeriodEstimate pe = robot::crossing_period(tr.t, v);
+  if (!std::isfinite(pe.period)) return s;
+  s.period = pe.period;
+  s.period_jitter = pe.jitter;
   // Order of the neurons' peaks within the last full cycle.
-  const double t_a = up[up.size() - 2], t_b = up.back();
+  const double t_b = pe.last_crossing, t_a = t_b - pe.period;
   const int n = m.units() > 0 ? m.units() : 1;
   std::vector<std::pair<double, int>> peaks;
   for (int i = 0; i < n; ++i) {
