@@ -44,6 +44,20 @@ std::map<std::string, std::vector<double>> columns(const std::string& csv) {
   return out;
 }
 
+// The same, keeping every cell as text.
+std::map<std::string, std::vector<std::string>> text_columns(const std::string& csv) {
+  std::istringstream in(csv);
+  std::string line;
+  std::getline(in, line);
+  const auto names = stsp::split(line, ',');
+  std::map<std::string, std::vector<std::string>> out;
+  while (std::getline(in, line)) {
+    const auto f = stsp::split(line, ',');
+    for (std::size_t i = 0; i < names.size(); ++i) out[names[i]].push_back(i < f.size() ? f[i] : "");
+  }
+  return out;
+}
+
 }  // namespace
 
 TEST(Cli, BadInputGivesOneLineAndNonZeroStatus) {
@@ -144,6 +158,34 @@ TEST(Cli, JsonAndOtherModelsAndNetworkSizes) {
 }
 
 // `stsp robot` (issue 6).
+// The main job's table: one row per set, with the simulation, orbit and
+// Lyapunov columns telling one consistent story for C1 and S2.
+TEST(Cli, AnalyseRowsAgreeAcrossMethods) {
+  const CliRun r = run("analyse --preset C1,S2 --lyapunov-duration 100 --format csv");
+  ASSERT_EQ(r.status, 0) << r.err;
+  ASSERT_EQ(lines(r.out), 3);
+  auto c = columns(r.out);
+  for (int k = 0; k < 2; ++k) {
+    SCOPED_TRACE(k);
+    // The period from crossings of a sampled run against the shooting period.
+    EXPECT_NEAR(c["sim_period_s"][k], c["orbit_period_s"][k], 1e-5 * c["orbit_period_s"][k]);
+    EXPECT_LT(c["mu_trivial_err"][k], 1e-6);
+    EXPECT_LT(c["mu_lead_abs"][k], 1.0);
+    // A stable cycle has its leading Lyapunov exponent at zero.
+    EXPECT_LT(std::abs(c["lyap_leading"][k]), 5 * c["lyap_leading_se"][k] + 0.01);
+    EXPECT_LT(c["static_x1_range"][k], 1e-6);  // static synapses: at rest
+  }
+  EXPECT_NEAR(c["orbit_period_s"][0], 4.603166, 1e-5);  // C1, as stsp orbit gives it
+  const auto t = text_columns(r.out);
+  for (int k = 0; k < 2; ++k) {
+    EXPECT_EQ(t.at("orbit_kind")[k], "cycle");
+    EXPECT_EQ(t.at("orbit_stability")[k], "stable");
+    EXPECT_EQ(t.at("orbit_symmetry")[k], "rotating wave Z3");
+    EXPECT_EQ(t.at("lyap_verdict")[k], "limit cycle");
+    EXPECT_EQ(t.at("peak_order")[k], "1-3-2");
+  }
+}
+
 TEST(CliRobot, SummaryRowAndSeries) {
   const fs::path dir = fs::temp_directory_path() / ("stsp_cli_robot_" + std::to_string(::getpid()));
   fs::create_directories(dir);
