@@ -12,6 +12,7 @@ endmacro()
 stsp_require(SUNDIALS libsundials-dev COMPONENTS cvodes nvecserial sunmatrixdense sunlinsoldense)
 stsp_require(Eigen3 libeigen3-dev NO_MODULE)
 stsp_require(Ceres libceres-dev)
+stsp_require(glog libgoogle-glog-dev)  # Ceres' logger, silenced by the CLI
 stsp_require(Boost libboost-dev)
 stsp_require(CLI11 libcli11-dev)
 stsp_require(fmt libfmt-dev)

@@ -3,7 +3,7 @@
 set -euo pipefail
 packages=(
   build-essential cmake pkg-config git
-  libsundials-dev libceres-dev libeigen3-dev libboost-dev libode-dev
+  libsundials-dev libceres-dev libgoogle-glog-dev libeigen3-dev libboost-dev libode-dev
   libcli11-dev libfmt-dev nlohmann-json3-dev libgtest-dev libbenchmark-dev
   python3 python3-numpy python3-scipy python3-matplotlib
 )

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -721,10 +722,17 @@ TEST(OrbitCli, EveryFailureIsExplicit) {
   const auto nc = run_cli("orbit --preset C1" + one);
   EXPECT_EQ(nc.status, 3);
   EXPECT_NE(nc.err.find("no convergence: residual"), std::string::npos) << nc.err;
-  // An integrator failure: CVODES allowed five steps per period.
-  const auto steps = run_cli("orbit --model van-der-pol --integrator bdf --max-steps 5");
-  EXPECT_EQ(steps.status, 3);
-  EXPECT_NE(steps.err.find("shooting failed"), std::string::npos) << steps.err;
+  // An integrator failure: CVODES or Dopri5 allowed five steps per period.
+  // Ceres' own log line for the failed evaluation must not reach stderr.
+  for (const char* integ : {"bdf", "dopri5"}) {
+    const auto steps =
+        run_cli(std::string("orbit --model van-der-pol --max-steps 5 --integrator ") + integ);
+    EXPECT_EQ(steps.status, 3);
+    EXPECT_NE(steps.err.find("shooting failed"), std::string::npos) << steps.err;
+    EXPECT_EQ(std::count(steps.err.begin(), steps.err.end(), '\n'), 1) << steps.err;
+  }
+  for (const auto* r : {&chaos, &ran, &nc})
+    EXPECT_EQ(std::count(r->err.begin(), r->err.end(), '\n'), 1) << r->err;
   EXPECT_EQ(run_cli("orbit --preset C1 --max-period-change 0").status, 2);
 
   // In a table of several sets each failed row says why, with its residual,

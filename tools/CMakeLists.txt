@@ -8,4 +8,5 @@ target_link_libraries(stsp_cli PUBLIC stsp CLI11::CLI11 PRIVATE stsp_warnings)
 
 add_executable(stsp_tool stsp_main.cpp)
 set_target_properties(stsp_tool PROPERTIES OUTPUT_NAME stsp)
-target_link_libraries(stsp_tool PRIVATE stsp_cli stsp_warnings)
+# glog (a dependency of Ceres) only to silence Ceres' own log lines.
+target_link_libraries(stsp_tool PRIVATE stsp_cli glog::glog stsp_warnings)

@@ -1,12 +1,17 @@
 // `stsp`: one binary, one subcommand per analysis. Every failure ends in one
 // line on stderr and a non-zero status: 2 bad input, 3 numerical failure.
 #include <CLI/CLI.hpp>
+#include <glog/logging.h>
+
 #include <iostream>
 
 #include "cli_common.hpp"
 #include "stsp/error.hpp"
 
 int main(int argc, char** argv) {
+  // Ceres logs a failed residual evaluation through glog; the toolkit reports
+  // every failure itself, in one line, so glog keeps only fatal messages.
+  FLAGS_minloglevel = google::GLOG_FATAL;
   CLI::App app{"stsp: dynamics of small STSP neural controllers, isolated and embodied"};
   app.require_subcommand(1);
   app.failure_message(CLI::FailureMessage::simple);
