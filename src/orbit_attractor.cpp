@@ -75,6 +75,11 @@ AttractorResult find_attractor(const Model& m, ConstVecRef start, const OrbitOpt
     a.message = fmt::format("cycle analysis failed: {}", e.what());
     return a;
   }
+  if (a.character.traversals > 1) {
+    a.message = fmt::format("shooting converged to {} traversals of a cycle of period {:.10g}",
+                            a.character.traversals, a.orbit.period / a.character.traversals);
+    return a;
+  }
   a.kind = AttractorKind::Cycle;
   a.message = "ok";
   return a;

@@ -119,6 +119,19 @@ OrbitCharacter characterise_orbit(const Model& m, ConstVecRef x0, double period,
   const Mat& X = c.samples.x;
   const auto one_period = X.leftCols(samples);  // the last column repeats the first
 
+  // A shooting guess near k T converges to k traversals of the cycle: then
+  // x(T / k) = x(0) already. Largest such k on the grid, deviations scaled by
+  // each variable's range over the period.
+  {
+    const Vec range = (one_period.rowwise().maxCoeff() - one_period.rowwise().minCoeff());
+    const Vec sc = range.cwiseMax(1e-3 * range.maxCoeff()).cwiseMax(1e-12);
+    for (int k = 2; k <= 12; ++k) {
+      if (samples % k != 0) continue;
+      const double dev = ((X.col(samples / k) - X.col(0)).cwiseAbs().cwiseQuotient(sc)).maxCoeff();
+      if (dev <= symmetry_tolerance) c.traversals = k;
+    }
+  }
+
   const int described = units > 0 ? units : n;
   const auto names = m.state_names();
   c.names.assign(names.begin(), names.begin() + described);

@@ -280,6 +280,25 @@ TEST(Floquet, C1WeakExponentsAgreeWithCvodesSegments) {
   EXPECT_LT(a.floquet.method_agreement, 1e-6);
 }
 
+// Shooting from a guess near twice the period converges to two traversals;
+// the character sees it, so find_attractor can never report such an orbit.
+TEST(Orbit, DoubleTraversalIsRecognised) {
+  StuartLandau m(1.0, 1.0);
+  const Vec x0 = (Vec(2) << 1.0, 0.0).finished();
+  ShootingOptions so;
+  const auto twice = shoot(m, x0, 2.02 * 2 * std::numbers::pi, so);
+  ASSERT_TRUE(twice.converged) << twice.message;
+  EXPECT_LT(rel(twice.period, 4 * std::numbers::pi), 1e-9);
+  const IntegratorOptions io = ShootingOptions::default_integrator();
+  EXPECT_EQ(characterise_orbit(m, twice.x0(), twice.period, io).traversals, 2);
+  EXPECT_EQ(characterise_orbit(m, twice.x0(), twice.period / 2, io).traversals, 1);
+  const auto c1 = preset_model("C1");
+  const auto a = find_attractor(*c1, c1->default_initial_state(), options());
+  ASSERT_EQ(a.kind, AttractorKind::Cycle) << a.message;
+  EXPECT_EQ(a.character.traversals, 1);  // a rotating wave: x(T/3) is a permutation, not x(0)
+  EXPECT_EQ(characterise_orbit(*c1, a.orbit.x0(), 3 * a.orbit.period, io).traversals, 3);
+}
+
 TEST(Orbit, ParameterTangentMatchesNeighbouringOrbit) {
   const auto m = preset_model("C1");
   ShootingOptions so;

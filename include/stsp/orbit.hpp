@@ -156,7 +156,9 @@ struct ShootingResult {
 };
 
 // Shooting from a guessed orbit point and period; the segment starts are
-// taken along the guess trajectory and the anchor is (x0, f(x0)).
+// taken along the guess trajectory and the anchor is (x0, f(x0)). A guess
+// near k T converges to k traversals (period k T): find_attractor checks the
+// minimal period (OrbitCharacter::traversals), shoot() does not.
 ShootingResult shoot(const Model& m, ConstVecRef x0, double period, const ShootingOptions& o);
 // From full multiple-shooting guesses (n x segments) and an explicit anchor
 // (e.g. the previous orbit of a continuation).
@@ -297,6 +299,9 @@ struct OrbitCharacter {
   bool rotating_wave = false;       // an N-cycle with shift T/N survives (N = units)
   double rotating_wave_deviation = 0;  // smallest deviation among N-cycles at k T/N
   std::string symmetry;             // summary: "rotating wave Z3", "(2 3)", "none", "n/a"
+  // k > 1 when the sampled "period" is k traversals of a cycle of period T/k
+  // (x(T/k) = x(0) within the symmetry tolerance; k <= 12 on the grid).
+  int traversals = 1;
   Trajectory samples;               // one period, samples + 1 points, t from 0 to T
 };
 
