@@ -227,6 +227,7 @@ TEST(CliRobot, BadInputAndBlowUp) {
       {"robot --preset C1 --environment maze --map " + map.string(), "line 3, column 3"},
       {"robot --preset C1 --neurons 4", "three rods"},
       {"robot --preset C1 --actuator motor", "motor"},
+      {"robot --preset C1 --series -", "both go to stdout"},
   };
   for (const auto& [args, needle] : cases) {
     const auto r = run(args);

@@ -126,6 +126,9 @@ void run_summary(const RobotOptions& o, std::vector<ModelCase>& cases) {
   const Format f = o.output.resolve_format();
   if (!o.series.empty() && cases.size() != 1)
     throw InputError("--series writes the time series of one run: select a single preset");
+  const auto is_stdout = [](const std::string& p) { return p.empty() || p == "-"; };
+  if (o.series == "-" && is_stdout(o.output.output))
+    throw InputError("--series - and the summary would both go to stdout: give --output FILE");
   // Every configuration is checked before anything runs or is written.
   std::vector<WorldConfig> configs;
   for (const auto& c : cases) configs.push_back(world_config(o, c.params, env));
