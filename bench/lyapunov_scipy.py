@@ -24,56 +24,25 @@ ap.add_argument("--duration", type=float, default=1000.0,
 args = ap.parse_args()
 build = Path(args.build)
 
-# C1 from data/presets.csv with the constants of MODEL.md.
-N, GAMMA, A, W0, Z0, UMAX, TU, TPHI = 3, 20.0, 0.4, 190.0, 600.0, 1.0, 0.3, 0.6
+from c1_scipy import N, default_start, jac_parts, rate, rhs, rhs_parts, split  # noqa: E402
+
 n = 3 * N
-OFF = 1.0 - np.eye(N)
 RTOL, ATOL = 1e-8, 1e-10
 TRANSIENT, ALIGN, DURATION, BLOCKS = 100.0, 20.0, args.duration, 20
 MAX_INTERVAL, LOG_TARGET = 1.0, np.log(1e3)
 
 
-def rhs(x, u, phi, y):
-    e = u * phi * y
-    dx = -GAMMA * x + W0 * y - Z0 * (e.sum() - e)
-    du = (1.0 + (UMAX - 1.0) * y - u) / TU
-    dphi = (1.0 - u * y / UMAX - phi) / TPHI
-    return np.concatenate([dx, du, dphi])
-
-
-def jac(x, u, phi, y):
-    dy = A * y * (1 - y)
-    J = np.zeros((n, n))
-    J[:N, :N] = -Z0 * OFF * (u * phi * dy)[None, :]
-    J[:N, :N] += np.diag(-GAMMA + W0 * dy)
-    J[:N, N:2 * N] = -Z0 * OFF * (phi * y)[None, :]
-    J[:N, 2 * N:] = -Z0 * OFF * (u * y)[None, :]
-    r = np.arange(N)
-    J[N + r, r] = (UMAX - 1) * dy / TU
-    J[N + r, N + r] = -1 / TU
-    J[2 * N + r, r] = -u * dy / (UMAX * TPHI)
-    J[2 * N + r, N + r] = -y / (UMAX * TPHI)
-    J[2 * N + r, 2 * N + r] = -1 / TPHI
-    return J
-
-
-def state_rhs(t, s):
-    x, u, phi = s[:N], s[N:2 * N], s[2 * N:]
-    return rhs(x, u, phi, 1.0 / (1.0 + np.exp(-A * x)))
-
-
 def augmented(t, z):
-    s = z[:n]
-    x, u, phi = s[:N], s[N:2 * N], s[2 * N:]
-    y = 1.0 / (1.0 + np.exp(-A * x))
-    J = jac(x, u, phi, y)
+    x, u, phi = split(z[:n])
+    y = rate(x)
+    J = jac_parts(x, u, phi, y)
     V = z[n + 1:].reshape(n, n)
-    return np.concatenate([rhs(x, u, phi, y), [np.trace(J)], (J @ V).ravel()])
+    return np.concatenate([rhs_parts(x, u, phi, y), [np.trace(J)], (J @ V).ravel()])
 
 
 def spectrum():
-    x0 = np.concatenate([np.zeros(N), np.ones(N), 0.2 + 0.7 * np.arange(N) / (N - 1)])
-    x = solve_ivp(state_rhs, (0, TRANSIENT), x0, method="RK45", rtol=RTOL, atol=ATOL).y[:, -1]
+    x0 = default_start()
+    x = solve_ivp(rhs, (0, TRANSIENT), x0, method="RK45", rtol=RTOL, atol=ATOL).y[:, -1]
     # The same seeded start is not needed: the spectrum does not depend on it.
     Q = np.linalg.qr(np.random.default_rng(1).standard_normal((n, n)))[0]
     t, h = TRANSIENT, 0.01

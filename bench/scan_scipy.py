@@ -21,34 +21,7 @@ import time
 import numpy as np
 from scipy.integrate import solve_ivp
 
-N, GAMMA, A, TU, TPHI, UMAX = 3, 20.0, 0.4, 0.3, 0.6, 1.0
-
-
-def rhs_jac(s, w0, z0):
-    x, u, phi = s[:N], s[N:2 * N], s[2 * N:]
-    y = 1 / (1 + np.exp(-A * x))
-    dy = A * y * (1 - y)
-    eff = u * phi
-    out = eff * y
-    total = out.sum()
-    f = np.empty(3 * N)
-    f[:N] = -GAMMA * x + w0 * y - z0 * (total - out)
-    f[N:2 * N] = (1 + (UMAX - 1) * y - u) / TU
-    f[2 * N:] = (1 - u * y / UMAX - phi) / TPHI
-    J = np.zeros((3 * N, 3 * N))
-    for j in range(N):
-        for i in range(N):
-            if i != j:
-                J[i, j] = -z0 * eff[j] * dy[j]
-                J[i, N + j] = -z0 * phi[j] * y[j]
-                J[i, 2 * N + j] = -z0 * u[j] * y[j]
-        J[j, j] = -GAMMA + w0 * dy[j]
-        J[N + j, j] = (UMAX - 1) * dy[j] / TU
-        J[N + j, N + j] = -1 / TU
-        J[2 * N + j, j] = -u[j] * dy[j] / (UMAX * TPHI)
-        J[2 * N + j, N + j] = -y[j] / (UMAX * TPHI)
-        J[2 * N + j, 2 * N + j] = -1 / TPHI
-    return f, J
+from c1_scipy import N, rhs_jac  # bench/ is on sys.path when run as a script
 
 
 def flow(x0, T, w0, z0):
