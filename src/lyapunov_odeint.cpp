@@ -17,7 +17,6 @@ namespace {
 
 namespace odeint = boost::numeric::odeint;
 using State = std::vector<double>;
-using RowMat = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
 
 class OdeintTangentFlow final : public TangentFlow {
  public:
@@ -25,13 +24,13 @@ class OdeintTangentFlow final : public TangentFlow {
       : m_(m), n_(m.dim()), k_(k), opts_(o),
         stepper_(odeint::make_controlled(o.atol, o.rtol, o.max_step > 0 ? o.max_step : 0.0,
                                          odeint::runge_kutta_dopri5<State>())),
-        z_(static_cast<std::size_t>(n_ + 1 + n_ * k)), J_(n_, n_), x_(n_), V_(n_, k) {}
+        z_(static_cast<std::size_t>(n_ + 1 + n_ * k)), x_(n_), V_(n_, k) {}
 
   void reset(double t0, ConstVecRef x0, const Mat& V0) override {
     m_.check_state(x0, "tangent-flow start");
     Eigen::Map<Vec>(z_.data(), n_) = x0;
     z_[static_cast<std::size_t>(n_)] = 0.0;
-    Eigen::Map<RowMat>(z_.data() + n_ + 1, n_, k_) = V0;
+    Eigen::Map<Mat>(z_.data() + n_ + 1, n_, k_) = V0;
     t_ = t0;
     if (dt_ <= 0) dt_ = 1e-4;  // the controller finds its step within a few steps
     // The state changed under the FSAL stepper: its cached derivative is stale.
@@ -44,24 +43,11 @@ class OdeintTangentFlow final : public TangentFlow {
       ++rhs_evals_;
       Eigen::Map<const Vec> x(z.data(), n_);
       Eigen::Map<Vec> fx(dz.data(), n_);
-      m_.rhs(t, x, fx);
-      m_.jacobian(t, x, J_);
-      dz[static_cast<std::size_t>(n_)] = J_.trace();
-      // Tangent vectors are stored transposed (row i of V contiguous), so that
-      // (J V)^T is a sum of axpys over the nonzero entries of J: the
-      // network's Jacobian is more than half zeros, and a 9 x 9 x 9 product
-      // would dominate the cost of the whole computation.
-      const double* Vt = z.data() + n_ + 1;
-      double* Wt = dz.data() + n_ + 1;
-      std::fill(Wt, Wt + static_cast<std::ptrdiff_t>(n_) * k_, 0.0);
-      for (int j = 0; j < n_; ++j)
-        for (int i = 0; i < n_; ++i) {
-          const double a = J_(i, j);
-          if (a == 0.0) continue;
-          double* w = Wt + static_cast<std::ptrdiff_t>(i) * k_;
-          const double* v = Vt + static_cast<std::ptrdiff_t>(j) * k_;
-          for (int c = 0; c < k_; ++c) w[c] += a * v[c];
-        }
+      // The model's tangent product: for the network O(N) per tangent
+      // vector, where the Jacobian itself is more than half zeros.
+      Eigen::Map<Mat> W(dz.data() + n_ + 1, n_, k_);
+      dz[static_cast<std::size_t>(n_)] =
+          m_.rhs_tangent(t, x, Eigen::Map<const Mat>(z.data() + n_ + 1, n_, k_), fx, W);
       if (!fx.allFinite())
         throw NumericalError(fmt::format("odeint: non-finite derivative at t = {:.10g}", t));
     };
@@ -105,7 +91,7 @@ class OdeintTangentFlow final : public TangentFlow {
  private:
   void read() {
     x_ = Eigen::Map<const Vec>(z_.data(), n_);
-    V_ = Eigen::Map<const RowMat>(z_.data() + n_ + 1, n_, k_);
+    V_ = Eigen::Map<const Mat>(z_.data() + n_ + 1, n_, k_);
     if (!x_.allFinite() || !V_.allFinite())
       throw NumericalError(fmt::format("odeint: tangent flow not finite at t = {:.10g}", t_));
   }
@@ -115,7 +101,6 @@ class OdeintTangentFlow final : public TangentFlow {
   IntegratorOptions opts_;
   odeint::controlled_runge_kutta<odeint::runge_kutta_dopri5<State>> stepper_;
   State z_;
-  Mat J_;
   Vec x_;
   Mat V_;
   double t_ = 0, dt_ = 0;

@@ -8,24 +8,31 @@
 namespace stsp {
 
 double Model::divergence(double t, ConstVecRef x) const {
-  Mat J(dim(), dim());
+  const int n = dim();
+  if (n <= 16) {  // allocation-free for small models: it runs in every tangent step
+    Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, 16, 16> J(n, n);
+    jacobian(t, x, J);
+    return J.trace();
+  }
+  Mat J(n, n);
   jacobian(t, x, J);
   return J.trace();
 }
 
-void Model::rhs_tangent(double t, ConstVecRef x, const Eigen::Ref<const Mat>& S, VecRef f,
-                        MatRef dS) const {
+double Model::rhs_tangent(double t, ConstVecRef x, const Eigen::Ref<const Mat>& S, VecRef f,
+                          MatRef dS) const {
   rhs(t, x, f);
   const int n = dim();
   if (n <= 16) {
     Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, 16, 16> J(n, n);
     jacobian(t, x, J);
     dS.noalias() = J.lazyProduct(S);
-  } else {
-    Mat J(n, n);
-    jacobian(t, x, J);
-    dS.noalias() = J * S;
+    return J.trace();
   }
+  Mat J(n, n);
+  jacobian(t, x, J);
+  dS.noalias() = J * S;
+  return J.trace();
 }
 
 void Model::check_state(ConstVecRef x, const std::string& what) const {

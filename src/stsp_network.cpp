@@ -174,59 +174,100 @@ void IsolatedNetwork::jacobian(double, ConstVecRef x, MatRef J) const {
   network_jacobian(p_, x, J, [w0](int, double dy) { return w0 * dy; });
 }
 
-void IsolatedNetwork::rhs_tangent(double, ConstVecRef x, const Eigen::Ref<const Mat>& S,
-                                  VecRef f, MatRef dS) const {
+namespace {
+
+// Per-neuron coefficients of the network's Jacobian, one row per neuron:
+// along a tangent vector v, neuron j's inhibitory output changes by
+// a_j vx_j + b_j vu_j + c_j vphi_j, and
+//   (J v)_x_i   = d_i vx_i - z0 (sum_j out_j - out_i)
+//   (J v)_u_i   = e_i vx_i - vu_i / tu
+//   (J v)_phi_i = g_i vx_i + h_i vu_i - vphi_i / tphi.
+struct TangentCoefficients {
+  double *a, *b, *c, *d, *e, *g, *h, *own;
+};
+
+// NN > 0 fixes the network size at compile time (the common N = 3), so the
+// loops unroll; __restrict tells the compiler the output column cannot
+// overwrite the coefficients it keeps in registers.
+template <int NN>
+void tangent_columns(int n_dyn, const TangentCoefficients& k, double z0, double inv_tu,
+                     double inv_tphi, const Eigen::Ref<const Mat>& S, MatRef dS) {
+  const int n = NN > 0 ? NN : n_dyn;
+  const double* __restrict a = k.a;
+  const double* __restrict b = k.b;
+  const double* __restrict c = k.c;
+  const double* __restrict d = k.d;
+  const double* __restrict e = k.e;
+  const double* __restrict g = k.g;
+  const double* __restrict h = k.h;
+  double* __restrict own = k.own;
+  for (Eigen::Index col = 0; col < S.cols(); ++col) {
+    const double* __restrict v = S.col(col).data();
+    double* __restrict w = dS.col(col).data();
+    double total = 0.0;
+    for (int j = 0; j < n; ++j) {
+      own[j] = a[j] * v[j] + b[j] * v[n + j] + c[j] * v[2 * n + j];
+      total += own[j];
+    }
+    for (int j = 0; j < n; ++j) {
+      w[j] = d[j] * v[j] - z0 * (total - own[j]);
+      w[n + j] = e[j] * v[j] - inv_tu * v[n + j];
+      w[2 * n + j] = g[j] * v[j] + h[j] * v[n + j] - inv_tphi * v[2 * n + j];
+    }
+  }
+}
+
+}  // namespace
+
+double IsolatedNetwork::rhs_tangent(double, ConstVecRef x, const Eigen::Ref<const Mat>& S,
+                                    VecRef f, MatRef dS) const {
   const int n = p_.n;
-  // Per-neuron coefficients of J; a stack buffer for networks of up to 32
-  // neurons keeps the inner loop of every variational integration free of
-  // allocations.
-  constexpr int kStack = 32;
-  double stack[4 * kStack];
+  // Coefficients in a stack buffer for networks of up to 32 neurons, so the
+  // inner loop of every variational integration allocates nothing.
+  constexpr int kStack = 32, kArrays = 10;
+  double stack[kArrays * kStack];
   std::vector<double> heap;
-  double* c = stack;
+  double* buf = stack;
   if (n > kStack) {
-    heap.resize(4 * static_cast<std::size_t>(n));
-    c = heap.data();
+    heap.resize(kArrays * static_cast<std::size_t>(n));
+    buf = heap.data();
   }
-  double* y = c;             // firing rate y_j
-  double* dy = c + n;        // dy_j / dx_j
-  double* eff = c + 2 * n;   // synaptic efficacy u_j phi_j (1 when static)
-  double* out = c + 3 * n;   // eff_j y_j, neuron j's inhibitory output
-  double total = 0.0;
-  for (int j = 0; j < n; ++j) {
-    y[j] = firing_rate(p_.a, x[j]);
-    dy[j] = p_.a * y[j] * (1.0 - y[j]);
-    eff[j] = p_.static_synapses ? 1.0 : x[n + j] * x[2 * n + j];
-    out[j] = eff[j] * y[j];
-    total += out[j];
-  }
-  const double inv_tu = 1.0 / p_.tu, inv_tphi = 1.0 / p_.tphi, inv_umax = 1.0 / p_.umax;
+  double* y = buf;
+  double* out = buf + n;  // eff_j y_j, neuron j's inhibitory output
+  const TangentCoefficients k{buf + 2 * n, buf + 3 * n, buf + 4 * n, buf + 5 * n,
+                              buf + 6 * n, buf + 7 * n, buf + 8 * n, buf + 9 * n};
+  const double gamma = p_.gamma, w0 = p_.w0, z0 = p_.z0, umax = p_.umax, tu = p_.tu,
+               tphi = p_.tphi;
+  const bool stat = p_.static_synapses;
+  double total = 0.0, trace = -n * (1.0 / tu + 1.0 / tphi);
   for (int j = 0; j < n; ++j) {
     const double u = x[n + j], phi = x[2 * n + j];
-    f[j] = -p_.gamma * x[j] + p_.w0 * y[j] - p_.z0 * (total - out[j]);
+    y[j] = firing_rate(p_.a, x[j]);
+    const double dy = p_.a * y[j] * (1.0 - y[j]);
+    const double eff = stat ? 1.0 : u * phi;
+    out[j] = eff * y[j];
+    total += out[j];
+    k.a[j] = eff * dy;
+    k.b[j] = stat ? 0.0 : y[j] * phi;
+    k.c[j] = stat ? 0.0 : y[j] * u;
+    k.d[j] = -gamma + w0 * dy;
+    trace += k.d[j];
+    k.e[j] = (umax - 1.0) * dy / tu;
+    k.g[j] = -u * dy / (umax * tphi);
+    k.h[j] = -y[j] / (umax * tphi);
+  }
+  for (int j = 0; j < n; ++j) {
+    const double u = x[n + j], phi = x[2 * n + j];
     // The same expressions as network_rhs, so f is bit-identical to rhs().
-    f[n + j] = (1.0 + (p_.umax - 1.0) * y[j] - u) / p_.tu;
-    f[2 * n + j] = (1.0 - u * y[j] / p_.umax - phi) / p_.tphi;
+    f[j] = -gamma * x[j] + w0 * y[j] - z0 * (total - out[j]);
+    f[n + j] = (1.0 + (umax - 1.0) * y[j] - u) / tu;
+    f[2 * n + j] = (1.0 - u * y[j] / umax - phi) / tphi;
   }
-  for (Eigen::Index k = 0; k < S.cols(); ++k) {
-    const double* v = S.col(k).data();
-    double* w = dS.col(k).data();
-    // w = d(inhibitory output)_j along v, summed over j once; each neuron
-    // receives the sum minus its own share.
-    double dtotal = 0.0;
-    for (int j = 0; j < n; ++j) {
-      double d = eff[j] * dy[j] * v[j];
-      if (!p_.static_synapses) d += y[j] * (x[2 * n + j] * v[n + j] + x[n + j] * v[2 * n + j]);
-      w[j] = d;  // scratch, overwritten below
-      dtotal += d;
-    }
-    for (int j = 0; j < n; ++j) {
-      const double vx = v[j], vu = v[n + j], vphi = v[2 * n + j];
-      w[j] = (-p_.gamma + p_.w0 * dy[j]) * vx - p_.z0 * (dtotal - w[j]);
-      w[n + j] = ((p_.umax - 1.0) * dy[j] * vx - vu) * inv_tu;
-      w[2 * n + j] = (-(x[n + j] * dy[j] * vx + y[j] * vu) * inv_umax - vphi) * inv_tphi;
-    }
-  }
+  if (n == 3)
+    tangent_columns<3>(n, k, z0, 1.0 / tu, 1.0 / tphi, S, dS);
+  else
+    tangent_columns<0>(n, k, z0, 1.0 / tu, 1.0 / tphi, S, dS);
+  return trace;
 }
 
 std::vector<std::string> IsolatedNetwork::parameter_names() const {

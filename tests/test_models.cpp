@@ -82,9 +82,11 @@ TEST(Models, TangentProductEqualsJacobianTimesColumns) {
       const Vec x = random_state(*m, rng);
       Mat S(n, k), dS(n, k);
       for (auto& v : S.reshaped()) v = g(rng);
-      m->rhs_tangent(0.0, x, S, f, dS);
+      const double div = m->rhs_tangent(0.0, x, S, f, dS);
       m->rhs(0.0, x, f_ref);
       m->jacobian(0.0, x, J);
+      EXPECT_NEAR(div, J.trace(), 1e-12 * std::max(1.0, J.cwiseAbs().maxCoeff()));
+      EXPECT_NEAR(div, m->divergence(0.0, x), 1e-12 * std::max(1.0, J.cwiseAbs().maxCoeff()));
       const Mat ref = J * S;
       EXPECT_EQ(f, f_ref) << m->name() << " dim " << n;
       const double scale = std::max(1.0, ref.cwiseAbs().maxCoeff());

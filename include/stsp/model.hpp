@@ -39,11 +39,12 @@ class Model {
                                     VecRef dfdp) const = 0;
 
   // The variational right-hand side: f = f(t, x) and dS = J(t, x) S for the
-  // columns of S (dim x k). Shooting, Floquet analysis and sensitivities
-  // spend most of their time here, so models with a sparse Jacobian override
-  // it; the default forms J (allocation-free up to dim 16).
-  virtual void rhs_tangent(double t, ConstVecRef x, const Eigen::Ref<const Mat>& S, VecRef f,
-                           MatRef dS) const;
+  // columns of S (dim x k); returns tr J (the divergence), which comes free.
+  // Shooting, Floquet analysis, Lyapunov spectra and sensitivities spend
+  // most of their time here, so models with a sparse Jacobian override it;
+  // the default forms J (allocation-free up to dim 16).
+  virtual double rhs_tangent(double t, ConstVecRef x, const Eigen::Ref<const Mat>& S, VecRef f,
+                             MatRef dS) const;
 
   // Trace of the Jacobian (phase-space divergence); overridden where cheaper.
   virtual double divergence(double t, ConstVecRef x) const;

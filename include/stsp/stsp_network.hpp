@@ -61,8 +61,8 @@ class IsolatedNetwork final : public Model, public StspNetworkCore {
   void jacobian(double t, ConstVecRef x, MatRef J) const override;
   // O(N) per column: inhibition couples each neuron to all others only
   // through one sum, so J S never forms the (mostly zero) 3N x 3N Jacobian.
-  void rhs_tangent(double t, ConstVecRef x, const Eigen::Ref<const Mat>& S, VecRef f,
-                   MatRef dS) const override;
+  double rhs_tangent(double t, ConstVecRef x, const Eigen::Ref<const Mat>& S, VecRef f,
+                     MatRef dS) const override;
   std::vector<std::string> parameter_names() const override;
   double parameter(const std::string& name) const override;
   void set_parameter(const std::string& name, double value) override;
