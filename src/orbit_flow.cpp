@@ -41,33 +41,26 @@ class CvodesFlow final : public FlowMap::Backend {
       out = plain_.state();
       return plain_.stats().steps;
     }
-    if (!factors) {
-      sens_.reset(0.0, x0, S0_);
-      sens_.advance(tau);
-      out = sens_.state();
-      const Mat& S = sens_.sensitivities();
-      if (dx0) *dx0 = S.leftCols(n_);
-      if (dp) *dp = S.col(n_);
-      return sens_.stats().steps;
-    }
-    // CVODES cannot reset its sensitivities mid-step, so the factors are cut
-    // at fixed times, restarting the solver there (a few extra steps each).
-    factors->clear();
+    // CVODES cannot reset its sensitivities mid-step, so factors are cut at
+    // fixed times, restarting the solver there (a few extra steps each).
+    const int pieces = factors ? kCvodesFactors : 1;
+    if (factors) factors->clear();
     Mat S0 = S0_;
     Vec x = x0;
     long steps = 0;
-    for (int k = 1; k <= kCvodesFactors; ++k) {
-      const double t0 = tau * (k - 1) / kCvodesFactors, t1 = k == kCvodesFactors ? tau : tau * k / kCvodesFactors;
+    for (int k = 1; k <= pieces; ++k) {
+      const double t0 = tau * (k - 1) / pieces, t1 = k == pieces ? tau : tau * k / pieces;
       sens_.reset(t0, x, S0);
       sens_.advance(t1);
       steps += sens_.stats().steps;
       x = sens_.state();
       const Mat& S = sens_.sensitivities();
-      factors->push_back(S.leftCols(n_));
+      if (factors) factors->push_back(S.leftCols(n_));
+      else if (dx0) *dx0 = S.leftCols(n_);
       if (has_param_) S0.col(n_) = S.col(n_);  // inhomogeneous: carried, not reset
     }
     out = x;
-    *dx0 = monodromy_from_segments(*factors);
+    if (factors) *dx0 = monodromy_from_segments(*factors);
     if (dp) *dp = S0.col(n_);
     return steps;
   }
