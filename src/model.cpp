@@ -7,32 +7,36 @@
 
 namespace stsp {
 
-double Model::divergence(double t, ConstVecRef x) const {
-  const int n = dim();
-  if (n <= 16) {  // allocation-free for small models: it runs in every tangent step
+namespace {
+
+// Calls use(J) with the model's Jacobian, on the stack up to dim 16: the
+// default divergence and tangent product run in every variational step.
+template <class Use>
+double with_jacobian(const Model& m, double t, ConstVecRef x, Use use) {
+  const int n = m.dim();
+  if (n <= 16) {
     Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, 16, 16> J(n, n);
-    jacobian(t, x, J);
-    return J.trace();
+    m.jacobian(t, x, J);
+    return use(J);
   }
   Mat J(n, n);
-  jacobian(t, x, J);
-  return J.trace();
+  m.jacobian(t, x, J);
+  return use(J);
+}
+
+}  // namespace
+
+double Model::divergence(double t, ConstVecRef x) const {
+  return with_jacobian(*this, t, x, [](const auto& J) { return J.trace(); });
 }
 
 double Model::rhs_tangent(double t, ConstVecRef x, const Eigen::Ref<const Mat>& S, VecRef f,
                           MatRef dS) const {
   rhs(t, x, f);
-  const int n = dim();
-  if (n <= 16) {
-    Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, 16, 16> J(n, n);
-    jacobian(t, x, J);
+  return with_jacobian(*this, t, x, [&](const auto& J) {
     dS.noalias() = J.lazyProduct(S);
     return J.trace();
-  }
-  Mat J(n, n);
-  jacobian(t, x, J);
-  dS.noalias() = J * S;
-  return J.trace();
+  });
 }
 
 void Model::check_state(ConstVecRef x, const std::string& what) const {
