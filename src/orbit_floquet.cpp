@@ -205,7 +205,6 @@ PeriodicEigenvalues periodic_eigenvalues(const std::vector<Mat>& factors, int ma
     for (Eigen::Index i = j + 1; i < n; ++i)
       if (i > block_end[static_cast<std::size_t>(j)]) pe.residual = std::max(pe.residual, std::abs(P(i, j)));
 
-  std::vector<std::complex<double>> scaled;
   std::vector<double> logmod, arg;
   for (Eigen::Index b = 0; b < n;) {
     const Eigen::Index e = block_end[static_cast<std::size_t>(b)], s = e - b + 1;
@@ -259,9 +258,8 @@ FloquetResult floquet_analysis(const Model& m, ConstVecRef x0, double period,
     r.argument[k] = r.periodic.argument[k];
     r.exponents[k] = r.periodic.log_modulus[k] / period;
   }
-  const auto alignment = r.trivial_alignment;  // of the monodromy's eigenvector along f
+  // trivial_alignment stays the monodromy eigenvector's, the one along f.
   classify(r, marginal_band);
-  r.trivial_alignment = alignment;
   r.method_agreement = 0;
   for (int k = 0; k < n; ++k)
     if (r.modulus[k] >= 1e-6)
