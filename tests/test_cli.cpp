@@ -25,26 +25,7 @@ CliRun run(const std::string& args) { return stsp_test::run_cli(args); }
 
 int lines(const std::string& s) { return static_cast<int>(std::count(s.begin(), s.end(), '\n')); }
 
-// Parses CSV output into columns by name; text cells (names, status) and
-// empty cells become NaN.
-std::map<std::string, std::vector<double>> columns(const std::string& csv) {
-  std::istringstream in(csv);
-  std::string line;
-  std::getline(in, line);
-  const auto names = stsp::split(line, ',');
-  std::map<std::string, std::vector<double>> out;
-  while (std::getline(in, line)) {
-    const auto f = stsp::split(line, ',');
-    for (std::size_t i = 0; i < names.size(); ++i) {
-      char* end = nullptr;
-      const double v = i < f.size() ? std::strtod(f[i].c_str(), &end) : NAN;
-      out[names[i]].push_back(i < f.size() && !f[i].empty() && *end == 0 ? v : NAN);
-    }
-  }
-  return out;
-}
-
-// The same, keeping every cell as text.
+// Parses CSV output into columns by name, every cell as text.
 std::map<std::string, std::vector<std::string>> text_columns(const std::string& csv) {
   std::istringstream in(csv);
   std::string line;
@@ -55,6 +36,18 @@ std::map<std::string, std::vector<std::string>> text_columns(const std::string& 
     const auto f = stsp::split(line, ',');
     for (std::size_t i = 0; i < names.size(); ++i) out[names[i]].push_back(i < f.size() ? f[i] : "");
   }
+  return out;
+}
+
+// The same as numbers; text cells (names, status) and empty cells become NaN.
+std::map<std::string, std::vector<double>> columns(const std::string& csv) {
+  std::map<std::string, std::vector<double>> out;
+  for (const auto& [name, cells] : text_columns(csv))
+    for (const auto& c : cells) {
+      char* end = nullptr;
+      const double v = std::strtod(c.c_str(), &end);
+      out[name].push_back(!c.empty() && *end == 0 ? v : NAN);
+    }
   return out;
 }
 
