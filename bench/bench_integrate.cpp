@@ -2,9 +2,9 @@
 // integration of C1 at rtol 1e-10 (the same run bench/integrate_scipy.py does).
 #include <benchmark/benchmark.h>
 
-#include "stsp/integrator.hpp"
-#include "stsp/model_factory.hpp"
-#include "stsp/presets.hpp"
+#include "stsp/integrate/integrator.hpp"
+#include "stsp/model/factory.hpp"
+#include "stsp/model/presets.hpp"
 
 namespace {
 

@@ -4,9 +4,9 @@
 // in SciPy.
 #include <benchmark/benchmark.h>
 
-#include "stsp/lyapunov.hpp"
-#include "stsp/model_factory.hpp"
-#include "stsp/presets.hpp"
+#include "stsp/lyapunov/spectrum.hpp"
+#include "stsp/model/factory.hpp"
+#include "stsp/model/presets.hpp"
 
 namespace {
 

@@ -3,9 +3,9 @@
 // work bench/orbit_scipy.py does in SciPy.
 #include <benchmark/benchmark.h>
 
-#include "stsp/model_factory.hpp"
-#include "stsp/orbit.hpp"
-#include "stsp/presets.hpp"
+#include "stsp/model/factory.hpp"
+#include "stsp/orbit/attractor.hpp"
+#include "stsp/model/presets.hpp"
 
 namespace {
 

@@ -5,7 +5,7 @@
 // real-time factors and their ratios.
 #include <benchmark/benchmark.h>
 
-#include "stsp/presets.hpp"
+#include "stsp/model/presets.hpp"
 #include "stsp/robot/world.hpp"
 
 namespace {

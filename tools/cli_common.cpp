@@ -2,9 +2,9 @@
 
 #include <fmt/format.h>
 
-#include "stsp/error.hpp"
-#include "stsp/model_factory.hpp"
-#include "stsp/parse.hpp"
+#include "stsp/core/error.hpp"
+#include "stsp/model/factory.hpp"
+#include "stsp/io/parse.hpp"
 
 namespace stsp::cli {
 

@@ -7,10 +7,10 @@
 #include <string>
 #include <vector>
 
-#include "stsp/integrator.hpp"
-#include "stsp/model.hpp"
-#include "stsp/presets.hpp"
-#include "stsp/table.hpp"
+#include "stsp/integrate/integrator.hpp"
+#include "stsp/model/model.hpp"
+#include "stsp/model/presets.hpp"
+#include "stsp/io/table.hpp"
 
 namespace stsp::cli {
 

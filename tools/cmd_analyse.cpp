@@ -5,10 +5,10 @@
 #include <fmt/format.h>
 
 #include "cli_common.hpp"
-#include "stsp/error.hpp"
-#include "stsp/lyapunov.hpp"
-#include "stsp/model_factory.hpp"
-#include "stsp/orbit.hpp"
+#include "stsp/core/error.hpp"
+#include "stsp/lyapunov/spectrum.hpp"
+#include "stsp/model/factory.hpp"
+#include "stsp/orbit/attractor.hpp"
 #include "stsp/robot/summary.hpp"
 
 namespace stsp::cli {

@@ -5,11 +5,11 @@
 #include <iostream>
 
 #include "cli_common.hpp"
-#include "stsp/continuation.hpp"
-#include "stsp/cycle_continuation.hpp"
-#include "stsp/orbit.hpp"
-#include "stsp/equilibria.hpp"
-#include "stsp/error.hpp"
+#include "stsp/continuation/equilibrium_branch.hpp"
+#include "stsp/continuation/cycle_branch.hpp"
+#include "stsp/orbit/attractor.hpp"
+#include "stsp/equilibria/equilibria.hpp"
+#include "stsp/core/error.hpp"
 
 namespace stsp::cli {
 

@@ -5,8 +5,8 @@
 #include <iostream>
 
 #include "cli_common.hpp"
-#include "stsp/equilibria.hpp"
-#include "stsp/error.hpp"
+#include "stsp/equilibria/equilibria.hpp"
+#include "stsp/core/error.hpp"
 
 namespace stsp::cli {
 

@@ -7,9 +7,9 @@
 #include <iostream>
 
 #include "cli_common.hpp"
-#include "stsp/error.hpp"
-#include "stsp/lyapunov.hpp"
-#include "stsp/orbit.hpp"
+#include "stsp/core/error.hpp"
+#include "stsp/lyapunov/spectrum.hpp"
+#include "stsp/orbit/attractor.hpp"
 
 namespace stsp::cli {
 

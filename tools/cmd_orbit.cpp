@@ -8,8 +8,8 @@
 #include <iostream>
 
 #include "cli_common.hpp"
-#include "stsp/error.hpp"
-#include "stsp/orbit.hpp"
+#include "stsp/core/error.hpp"
+#include "stsp/orbit/attractor.hpp"
 
 namespace stsp::cli {
 

@@ -6,8 +6,8 @@
 #include <fmt/format.h>
 
 #include "cli_common.hpp"
-#include "stsp/error.hpp"
-#include "stsp/orbit.hpp"
+#include "stsp/core/error.hpp"
+#include "stsp/orbit/attractor.hpp"
 #include "stsp/robot/summary.hpp"
 
 namespace stsp::cli {

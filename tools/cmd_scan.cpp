@@ -7,10 +7,10 @@
 #include <thread>
 
 #include "cli_common.hpp"
-#include "stsp/error.hpp"
-#include "stsp/parse.hpp"
-#include "stsp/phase_scan.hpp"
-#include "stsp/scan.hpp"
+#include "stsp/core/error.hpp"
+#include "stsp/io/parse.hpp"
+#include "stsp/scan/phase_scan.hpp"
+#include "stsp/scan/engine.hpp"
 
 namespace stsp::cli {
 

@@ -2,7 +2,7 @@
 #include <fmt/format.h>
 
 #include "cli_common.hpp"
-#include "stsp/error.hpp"
+#include "stsp/core/error.hpp"
 
 namespace stsp::cli {
 

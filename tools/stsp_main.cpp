@@ -6,7 +6,7 @@
 #include <iostream>
 
 #include "cli_common.hpp"
-#include "stsp/error.hpp"
+#include "stsp/core/error.hpp"
 
 int main(int argc, char** argv) {
   // Ceres logs a failed residual evaluation through glog; the toolkit reports

@@ -7,7 +7,7 @@
 #include <random>
 #include <sstream>
 
-#include "stsp/error.hpp"
+#include "stsp/core/error.hpp"
 
 #ifndef STSP_SOURCE_DATA_DIR
 #error "STSP_SOURCE_DATA_DIR must be defined by the build"

@@ -7,8 +7,8 @@
 #include <numeric>
 #include <unsupported/Eigen/FFT>
 
-#include "stsp/error.hpp"
-#include "stsp/integrator.hpp"
+#include "stsp/core/error.hpp"
+#include "stsp/integrate/integrator.hpp"
 
 namespace stsp::robot {
 

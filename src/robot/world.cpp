@@ -7,7 +7,7 @@
 #include <random>
 
 #include "ode.hpp"
-#include "stsp/error.hpp"
+#include "stsp/core/error.hpp"
 
 namespace stsp::robot {
 

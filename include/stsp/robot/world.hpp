@@ -22,9 +22,9 @@
 #include <string>
 #include <vector>
 
-#include "stsp/model.hpp"
+#include "stsp/model/model.hpp"
 #include "stsp/robot/environment.hpp"
-#include "stsp/stsp_network.hpp"
+#include "stsp/model/stsp_network.hpp"
 
 namespace stsp::robot {
 

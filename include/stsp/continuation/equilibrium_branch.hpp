@@ -1,0 +1,77 @@
+#pragma once
+// Pseudo-arclength continuation of equilibria in any named parameter of a
+// Model, with adaptive steps and detection of Hopf points, folds (limit
+// points) and branch points, each located by bisection on its test function.
+#include <cmath>
+#include <string>
+#include <vector>
+
+#include "stsp/equilibria/equilibria.hpp"
+#include "stsp/model/model.hpp"
+
+namespace stsp {
+
+struct ContinuationOptions {
+  std::string parameter;    // a name from Model::parameter_names()
+  double target = 0;        // stop when the parameter reaches it
+  // Arclength is measured in (x, p / σ) with σ = |target - p0| / 10: the
+  // whole parameter range is 10 units, whatever the parameter's size.
+  double ds = 0;            // first step (0: 0.05)
+  double ds_min = 0;        // smallest step before giving up (0: ds_max * 1e-8)
+  double ds_max = 0;        // largest step (0: 0.5)
+  int max_points = 5000;
+  // The branch stops (without failing) when the parameter leaves
+  // [p_min, p_max]; NaN: the start-to-target interval widened by its length
+  // on both sides, which is where a branch that folded back is abandoned.
+  double p_min = NAN, p_max = NAN;
+  double newton_tol = 1e-9;   // max-norm of f at a corrected point
+  int newton_max_iterations = 10;
+  double max_turn = 0.3;      // largest angle between successive tangents [rad]
+  double locate_tol = 1e-11;  // relative arclength accuracy of special points
+  void validate() const;      // throws InputError naming the bad option
+};
+
+// One point of an equilibrium branch.
+struct EquilibriumPoint {
+  double p = 0;
+  Vec x;
+  double residual = 0;
+  Spectrum spectrum;
+  double tangent_p = 0;  // parameter component of the unit tangent
+  int newton_iterations = 0;
+  std::string type;      // "" regular, "EP" end point, or a special point's type
+};
+
+// A located special point. Types: "H" Hopf (a complex pair crosses the
+// imaginary axis; `multiplicity` pairs at once on a symmetric state), "LP"
+// fold, "BP" branch point (a real eigenvalue crosses zero without a fold,
+// e.g. a symmetry-breaking pitchfork). Hopf detection counts eigenvalues in
+// the right half plane, so neutral saddles (real pairs λ, -λ) never fire it
+// and equivariant Hopf points with double pairs are not missed (a bialternate
+// product would miss those: its factor 2 Re λ appears squared).
+struct SpecialPoint {
+  std::string type;
+  EquilibriumPoint point;
+  int after_index = 0;     // lies between branch points after_index and after_index + 1
+  double critical_re = 0;  // real part of the critical eigenvalue(s): the location check
+  double omega = 0;        // Hopf: imaginary part of the critical pair (angular frequency)
+  int multiplicity = 1;
+};
+
+struct EquilibriumBranch {
+  std::string parameter;
+  std::vector<EquilibriumPoint> points;
+  std::vector<SpecialPoint> special;
+  bool completed = false;  // reached the target
+  bool failed = false;     // stopped by a numerical failure (not by folding away or max_points)
+  std::string status;      // "reached target" or why it stopped
+};
+
+// Starts with Newton at the model's current parameter value from x0 (which
+// only needs to be close to an equilibrium) and continues towards
+// opts.target. Never throws for numerical trouble: the branch so far is
+// returned with the reason in `status`.
+EquilibriumBranch continue_equilibrium(const Model& m, ConstVecRef x0,
+                                       const ContinuationOptions& opts);
+
+}  // namespace stsp

@@ -1,0 +1,108 @@
+#pragma once
+// Lyapunov spectra by the standard QR (Benettin) method: the state is evolved
+// together with k tangent vectors under the variational equation V' = J V
+// (analytic Jacobian); every re-orthonormalisation interval the tangent
+// vectors are replaced by the Q of their QR factorisation and log |R_ii| is
+// accumulated. Two independent integrator families carry the tangent flow:
+// CVODES (BDF or Adams, tangent vectors as forward sensitivities) and
+// Boost.Odeint (Dopri5 on the augmented system (x, V)).
+//
+// Each result carries its own checks: block-average standard errors, the sum
+// of the exponents against the time-averaged divergence (Liouville: they are
+// equal when k = dim), and the exponent nearest zero (one exponent of a flow
+// that does not settle on an equilibrium is exactly zero).
+#include <cstdint>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "stsp/integrate/integrator.hpp"
+#include "stsp/model/model.hpp"
+
+namespace stsp {
+
+struct LyapunovOptions {
+  int exponents = 0;            // k leading exponents; 0 = all (k = dim)
+  double transient = 100.0;     // [s] state alone, discarded
+  double align = 20.0;          // [s] tangent vectors evolved, discarded
+  double duration = 1000.0;     // [s] averaging time
+  // Re-orthonormalisation interval [s]. 0: adaptive, so that no tangent
+  // vector shrinks by more than `max_contraction` relative to the length of
+  // its own column before the next QR. That ratio bounds how much of the
+  // integrator's relative error reaches log R_ii: a fixed long interval loses
+  // the strongly contracting exponents in cancellation.
+  double interval = 0.0;
+  double max_interval = 1.0;    // [s] upper bound of the adaptive interval
+  double max_contraction = 1e3;
+  int blocks = 20;              // block averages for the standard errors (>= 2)
+  std::uint64_t seed = 1;       // initial tangent vectors: seeded random orthonormal
+  // Record the running estimate every this many seconds (0: not recorded).
+  double running_every = 0.0;
+  // Exponents with |λ| <= max(zero_tolerance, 3 standard errors) count as 0
+  // for the verdict and the Kaplan-Yorke dimension [1/s].
+  double zero_tolerance = 0.01;
+  IntegratorOptions integrator;  // bdf, adams (CVODES) or dopri5 (Boost.Odeint)
+  // Called with the fraction done (0..1) about a hundred times per run.
+  std::function<void(double)> progress;
+
+  void validate() const;  // throws InputError naming the bad option
+};
+
+struct LyapunovRunningPoint {
+  double t = 0;                    // averaging time elapsed [s]
+  std::vector<double> exponents;   // estimate over [0, t]
+};
+
+struct LyapunovResult {
+  // In Gram-Schmidt order, which is descending once the tangent vectors have
+  // converged; derived numbers use a sorted copy.
+  std::vector<double> exponents;
+  std::vector<double> standard_errors;  // from block averages
+  double sum = 0;                       // Σ exponents
+  double mean_divergence = 0;           // time average of tr J along the trajectory
+  bool full_spectrum = false;           // k == dim: sum must equal mean_divergence
+  int nearest_zero = -1;                // index of the exponent nearest 0
+  double kaplan_yorke = 0;              // with the zero-classified exponents set to 0
+  int positive = 0, zero = 0;           // counts under the zero threshold
+  std::string verdict;                  // equilibrium, limit cycle, torus, chaos
+  std::string verdict_rule;             // the threshold used, in words
+  double duration = 0;                  // averaging time [s]
+  long intervals = 0;                   // re-orthonormalisations while averaging
+  double mean_interval = 0;             // [s]
+  IntegratorStats stats;                // of the whole run
+  Vec final_state;
+  std::vector<LyapunovRunningPoint> running;
+};
+
+// Throws InputError for bad options, NumericalError when an integrator fails.
+LyapunovResult lyapunov_spectrum(const Model& m, ConstVecRef x0, const LyapunovOptions& opts);
+
+// Derived numbers, exposed for tests and other analyses. `exponents` sorted
+// in descending order; `zero_band[i]` the half-width within which exponent i
+// counts as zero.
+double kaplan_yorke_dimension(const std::vector<double>& exponents);
+struct SpectrumVerdict {
+  int positive = 0, zero = 0;
+  std::string verdict, rule;
+};
+SpectrumVerdict classify_spectrum(const std::vector<double>& exponents,
+                                  const std::vector<double>& zero_band, bool full_spectrum,
+                                  int dim);
+
+// Floquet exponents ln|mu_k| / T of a periodic orbit from its segment
+// Jacobians A_1 .. A_m (A_i maps the start of segment i to its end; the
+// monodromy is A_m ... A_1), by orthogonal iteration on the cyclic product:
+// the monodromy itself is never formed, so multipliers far below the
+// round-off of the largest one (e^{-30 T} with T = 4.6 s at C1) are still
+// resolved. Moduli only, in descending order; a complex pair gives its
+// common modulus twice. `warmup` + `average` passes over the period.
+std::vector<double> floquet_exponents_product_qr(const std::vector<Mat>& segment_jacobians,
+                                                 double period, int warmup = 60,
+                                                 int average = 60);
+
+// Seeded orthonormal dim x k matrix (portable: its own normal variates from
+// std::mt19937_64, not std::normal_distribution, whose output is
+// implementation-defined).
+Mat random_orthonormal(int dim, int k, std::uint64_t seed);
+
+}  // namespace stsp

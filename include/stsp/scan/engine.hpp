@@ -1,0 +1,77 @@
+#pragma once
+// The machinery of parameter scans, independent of what is computed at a
+// grid point: a 2-D grid walked line by line (a line is the unit of work, so
+// continuation along it stays sequential and deterministic), a thread pool,
+// an append-only CSV row file that can be resumed after an interruption,
+// shards for job arrays, and the merge of shard files.
+//
+// Row file:
+//   # stsp-scan v1; shard i/n; grid LxM; <definition>
+//   index,<columns...>
+//   <rows in increasing index, one per grid point of the shard>
+// Grid index = line * line_length + position; line l belongs to shard i of n
+// when l % n == i - 1. Rows are text, formatted once, so a merged file equals
+// the file of an unsharded run byte for byte.
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "stsp/io/table.hpp"
+
+namespace stsp {
+
+struct ScanAxis {
+  std::string name;
+  double lo = 0, hi = 0;
+  int count = 1;
+  double value(int k) const;  // lo + (hi - lo) k / (count - 1); lo when count == 1
+  // "lo:hi:count" or a single value; throws InputError naming `name`.
+  static ScanAxis parse(const std::string& name, const std::string& spec);
+  std::string spec() const;  // canonical "lo:hi:count" (round-trips exactly)
+};
+
+struct ShardSpec {
+  int index = 1, count = 1;  // 1-based
+  static ShardSpec parse(const std::string& spec);  // "i/n"
+  std::string text() const;
+  bool owns(int line) const { return line % count == index - 1; }
+};
+
+// Cells of one row, without the index column, as CSV text with `precision`
+// significant digits (quoted when needed).
+std::string csv_row(const std::vector<Cell>& cells, int precision);
+
+struct ScanRun {
+  std::string definition;            // everything that determines the rows
+  std::vector<std::string> columns;  // without "index"
+  int lines = 1, line_length = 1;
+  ShardSpec shard;
+  int threads = 1;
+  int precision = 10;
+  std::string path;                  // "" or "-": standard output (no resume)
+  bool resume = false;
+  bool progress = false;             // a progress bar on stderr
+};
+
+// Computes the rows of one line (line_length rows of columns.size() cells).
+// Called concurrently from several threads for different lines; must not
+// share mutable state between calls and must not throw for per-point
+// numerical failures (it records them in the row instead).
+using ScanLineFunction = std::function<std::vector<std::vector<Cell>>(int line)>;
+
+struct ScanSummary {
+  long rows_written = 0, rows_skipped = 0;  // skipped: already in the file (resume)
+  int lines_computed = 0;
+};
+
+// Runs the scan. Without `resume` an existing file is an InputError; with it
+// the file's header must match, complete rows are kept, a truncated last line
+// is dropped and the scan continues after the last complete row.
+ScanSummary run_scan(const ScanRun& run, const ScanLineFunction& line_fn);
+
+// Merges the files of all n shards of one scan into the file an unsharded
+// run writes (shard 1/1). Throws InputError if definitions or columns differ,
+// a shard is missing, repeated or incomplete.
+void merge_scan_files(const std::vector<std::string>& inputs, const std::string& output);
+
+}  // namespace stsp

@@ -1,0 +1,43 @@
+#pragma once
+// Pseudo-arclength building blocks shared by the equilibrium and the
+// periodic-orbit continuation: N equations F(Y) = 0 in N + 1 unknowns Y whose
+// last component is the (scaled) parameter.
+#include <functional>
+#include <optional>
+#include <utility>
+
+#include "stsp/model/model.hpp"
+
+namespace stsp::detail {
+
+// F(Y) and, when A is non-null, the N x (N+1) Jacobian dF/dY. Returns false
+// when Y is outside the valid domain or a value is not finite.
+using ArcEval = std::function<bool(const Vec& Y, Vec& F, Mat* A)>;
+
+// Unit null vector of dF/dY at Y, oriented along `ref`.
+std::optional<Vec> arclength_tangent(const ArcEval& eval, const Vec& Y, const Vec& ref);
+
+struct Corrected {
+  Vec y;
+  int iterations = 0;   // Jacobian evaluations
+  double residual = 0;  // max-norm of F at y
+};
+
+// Newton on F(Y) = 0, t·(Y - base) = s from base + s t; converged when the
+// max-norm of F is at most tol after at least one step.
+std::optional<Corrected> arclength_correct(const ArcEval& eval, const Vec& base, const Vec& t,
+                                           double s, double tol, int max_it);
+
+// Bisection for where `same(s)` turns false in (lo, hi], given same(lo) and
+// !same(hi); returns the final bracket.
+template <class Same>
+std::pair<double, double> bisect(double lo, double hi, double tol, Same same) {
+  for (int k = 0; k < 200 && hi - lo > tol; ++k) {
+    const double mid = 0.5 * (lo + hi);
+    if (same(mid)) lo = mid;
+    else hi = mid;
+  }
+  return {lo, hi};
+}
+
+}  // namespace stsp::detail

@@ -1,0 +1,273 @@
+#include "stsp/integrate/odeint_integrator.hpp"
+
+#include <boost/numeric/odeint.hpp>
+#include <cmath>
+#include <fmt/format.h>
+#include <vector>
+
+#include "stsp/core/error.hpp"
+
+namespace stsp {
+
+namespace odeint = boost::numeric::odeint;
+namespace ublas = boost::numeric::ublas;
+
+struct detail::OdeintStepper {
+  virtual ~OdeintStepper() = default;
+  virtual void initialize(double t0, ConstVecRef x0, double dt0) = 0;
+  virtual std::pair<double, double> do_step() = 0;
+  virtual void calc_state(double t, VecRef out) = 0;
+  virtual void current_state(VecRef out) const = 0;
+  virtual long rhs_evals() const = 0;
+  virtual long jac_evals() const { return 0; }
+};
+
+namespace {
+
+// Counts evaluations and turns non-finite derivatives into an error, since
+// odeint, unlike CVODE, has no recovery protocol for them.
+struct Counter {
+  long rhs = 0, jac = 0;
+};
+
+void check_finite(const Eigen::Ref<const Vec>& f, double t) {
+  if (!f.allFinite())
+    throw NumericalError(fmt::format("odeint: non-finite derivative at t = {:.10g}", t));
+}
+
+class Dopri5 final : public detail::OdeintStepper {
+ public:
+  using State = std::vector<double>;
+  Dopri5(const Model& m, const IntegratorOptions& o)
+      : model_(m), n_(m.dim()),
+        stepper_(odeint::make_dense_output(o.atol, o.rtol,
+                                           o.max_step > 0 ? o.max_step : 0.0,
+                                           odeint::runge_kutta_dopri5<State>())),
+        tmp_(n_) {}
+
+  void initialize(double t0, ConstVecRef x0, double dt0) override {
+    State s(x0.data(), x0.data() + n_);
+    stepper_.initialize(s, t0, dt0);
+  }
+  std::pair<double, double> do_step() override {
+    auto f = [this](const State& x, State& dx, double t) {
+      ++count_.rhs;
+      Eigen::Map<Vec> out(dx.data(), n_);
+      model_.rhs(t, Eigen::Map<const Vec>(x.data(), n_), out);
+      check_finite(out, t);
+    };
+    return stepper_.do_step(f);
+  }
+  void calc_state(double t, VecRef out) override {
+    stepper_.calc_state(t, tmp_);
+    out = Eigen::Map<const Vec>(tmp_.data(), n_);
+  }
+  void current_state(VecRef out) const override {
+    out = Eigen::Map<const Vec>(stepper_.current_state().data(), n_);
+  }
+  long rhs_evals() const override { return count_.rhs; }
+
+ private:
+  const Model& model_;
+  int n_;
+  odeint::dense_output_runge_kutta<
+      odeint::controlled_runge_kutta<odeint::runge_kutta_dopri5<State>>>
+      stepper_;
+  State tmp_;
+  Counter count_;
+};
+
+class Rosenbrock4 final : public detail::OdeintStepper {
+ public:
+  using State = ublas::vector<double>;
+  using Matrix = ublas::matrix<double>;
+  Rosenbrock4(const Model& m, const IntegratorOptions& o)
+      : model_(m), n_(m.dim()),
+        stepper_(odeint::make_dense_output(o.atol, o.rtol,
+                                           o.max_step > 0 ? o.max_step : 0.0,
+                                           odeint::rosenbrock4<double>())),
+        tmp_(n_), J_(n_, n_) {}
+
+  void initialize(double t0, ConstVecRef x0, double dt0) override {
+    State s(n_);
+    for (int i = 0; i < n_; ++i) s[i] = x0[i];
+    stepper_.initialize(s, t0, dt0);
+  }
+  std::pair<double, double> do_step() override {
+    auto f = [this](const State& x, State& dx, double t) {
+      ++count_.rhs;
+      Eigen::Map<Vec> out(&dx[0], n_);
+      model_.rhs(t, Eigen::Map<const Vec>(&x[0], n_), out);
+      check_finite(out, t);
+    };
+    auto jac = [this](const State& x, Matrix& Jout, double t, State& dfdt) {
+      ++count_.jac;
+      model_.jacobian(t, Eigen::Map<const Vec>(&x[0], n_), J_);
+      for (int i = 0; i < n_; ++i) {
+        dfdt[i] = 0.0;  // every model of the toolkit is autonomous
+        for (int j = 0; j < n_; ++j) Jout(i, j) = J_(i, j);
+      }
+    };
+    return stepper_.do_step(std::make_pair(f, jac));
+  }
+  void calc_state(double t, VecRef out) override {
+    stepper_.calc_state(t, tmp_);
+    for (int i = 0; i < n_; ++i) out[i] = tmp_[i];
+  }
+  void current_state(VecRef out) const override {
+    const State& s = stepper_.current_state();
+    for (int i = 0; i < n_; ++i) out[i] = s[i];
+  }
+  long rhs_evals() const override { return count_.rhs; }
+  long jac_evals() const override { return count_.jac; }
+
+ private:
+  const Model& model_;
+  int n_;
+  odeint::rosenbrock4_dense_output<odeint::rosenbrock4_controller<odeint::rosenbrock4<double>>>
+      stepper_;
+  State tmp_;
+  Mat J_;
+  Counter count_;
+};
+
+}  // namespace
+
+OdeintIntegrator::OdeintIntegrator(const Model& m, const IntegratorOptions& opts)
+    : Integrator(m, opts) {
+  if (opts_.method == Method::Dopri5) stepper_ = std::make_unique<Dopri5>(m, opts_);
+  else if (opts_.method == Method::Rosenbrock4) stepper_ = std::make_unique<Rosenbrock4>(m, opts_);
+  else
+    throw InputError(fmt::format("method '{}' is not an odeint method", method_name(opts_.method)));
+  x_ = Vec::Zero(m.dim());
+  x_tmp_ = x_;
+}
+
+OdeintIntegrator::~OdeintIntegrator() = default;
+
+void OdeintIntegrator::set_events(EventSpec events) {
+  if (events.count < 0 || (events.count > 0 && !events.g))
+    throw InputError("event specification needs a function for each of its components");
+  pending_events_ = std::move(events);
+}
+
+void OdeintIntegrator::reset(double t0, ConstVecRef x0) {
+  model_.check_state(x0, "initial state");
+  events_ = pending_events_;
+  events_.direction.resize(events_.count, 0);
+  // A small first step; the controller grows it within a few steps.
+  stepper_->initialize(t0, x0, 1e-6 * std::max(1.0, std::abs(t0)));
+  t_ = step_begin_ = step_end_ = search_from_ = t0;
+  x_ = x0;
+  steps_ = 0;
+  g_left_.resize(events_.count);
+  g_tmp_.resize(events_.count);
+  if (events_.count) events_.g(t_, x_, g_left_);
+  initialised_ = true;
+}
+
+bool OdeintIntegrator::find_event(double b, AdvanceResult& r) {
+  if (events_.count == 0 || b <= search_from_) return false;
+  Vec gb(events_.count);
+  stepper_->calc_state(b, x_tmp_);
+  events_.g(b, x_tmp_, gb);
+  auto crosses = [&](int k, double ga, double gbk) {
+    const int dir = events_.direction[k];
+    const bool rising = ga < 0 && gbk >= 0, falling = ga > 0 && gbk <= 0;
+    return (rising && dir >= 0) || (falling && dir <= 0);
+  };
+  // Bracket [lo, hi] holding the earliest crossing; shrink it by bisection
+  // until its width is at the level of round-off in t.
+  double lo = search_from_, hi = b;
+  bool any = false;
+  for (int k = 0; k < events_.count; ++k) any = any || crosses(k, g_left_[k], gb[k]);
+  if (!any) {
+    search_from_ = b;
+    g_left_ = gb;
+    return false;
+  }
+  Vec glo = g_left_, ghi = gb;
+  const double tol = 4 * std::numeric_limits<double>::epsilon() * std::max(1.0, std::abs(b));
+  while (hi - lo > tol) {
+    const double mid = 0.5 * (lo + hi);
+    if (mid <= lo || mid >= hi) break;
+    stepper_->calc_state(mid, x_tmp_);
+    events_.g(mid, x_tmp_, g_tmp_);
+    bool left = false;
+    for (int k = 0; k < events_.count; ++k) left = left || crosses(k, glo[k], g_tmp_[k]);
+    if (left) {
+      hi = mid;
+      ghi = g_tmp_;
+    } else {
+      lo = mid;
+      glo = g_tmp_;
+    }
+  }
+  // Report the right end of the bracket: there g already has its new sign, so
+  // the next search does not find the same crossing again.
+  r.event = true;
+  r.fired.assign(events_.count, 0);
+  for (int k = 0; k < events_.count; ++k)
+    if (crosses(k, glo[k], ghi[k])) r.fired[k] = ghi[k] >= glo[k] ? 1 : -1;
+  stepper_->calc_state(hi, x_);
+  t_ = r.t = search_from_ = hi;
+  g_left_ = ghi;
+  return true;
+}
+
+AdvanceResult OdeintIntegrator::advance(double tout) {
+  if (!initialised_) throw InputError("integrator used before reset()");
+  if (!std::isfinite(tout)) throw InputError(fmt::format("output time {} is not finite", tout));
+  if (tout < t_)
+    throw InputError(fmt::format("odeint integrates forward only: tout = {} < t = {}", tout, t_));
+  AdvanceResult r;
+  long taken = 0;
+  while (true) {
+    if (find_event(std::min(step_end_, tout), r)) return r;
+    if (tout <= step_end_) {
+      if (tout > t_) {
+        stepper_->calc_state(tout, x_);
+        t_ = tout;
+      }
+      r.t = t_;
+      return r;
+    }
+    if (++taken > opts_.max_steps)
+      throw NumericalError(fmt::format("odeint: more than {} steps before t = {:.10g}, at t = {:.10g}",
+                                       opts_.max_steps, tout, step_end_));
+    std::tie(step_begin_, step_end_) = stepper_->do_step();
+    ++steps_;
+    if (!(step_end_ > step_begin_))
+      throw NumericalError(fmt::format("odeint: step size underflow at t = {:.10g}", step_begin_));
+  }
+}
+
+AdvanceResult OdeintIntegrator::step() {
+  if (!initialised_) throw InputError("integrator used before reset()");
+  AdvanceResult r;
+  if (step_end_ <= t_) {
+    std::tie(step_begin_, step_end_) = stepper_->do_step();
+    ++steps_;
+  }
+  if (find_event(step_end_, r)) return r;
+  stepper_->current_state(x_);
+  t_ = r.t = step_end_;
+  return r;
+}
+
+void OdeintIntegrator::dense(double t, VecRef out) const {
+  if (t < step_begin_ || t > step_end_)
+    throw InputError(fmt::format("dense output at t = {:.10g} outside the last step [{:.10g}, {:.10g}]",
+                                 t, step_begin_, step_end_));
+  stepper_->calc_state(t, out);
+}
+
+IntegratorStats OdeintIntegrator::stats() const {
+  IntegratorStats st;
+  st.steps = steps_;
+  st.rhs_evals = stepper_->rhs_evals();
+  st.jac_evals = stepper_->jac_evals();
+  return st;
+}
+
+}  // namespace stsp

@@ -1,0 +1,47 @@
+#include "stsp/io/parse.hpp"
+
+#include <charconv>
+#include <cmath>
+#include <fmt/format.h>
+
+#include "stsp/core/error.hpp"
+
+namespace stsp {
+
+std::vector<std::string> split(const std::string& s, char sep) {
+  std::vector<std::string> out;
+  std::string cur;
+  for (char c : s) {
+    if (c == sep) {
+      out.push_back(cur);
+      cur.clear();
+    } else if (c != '\r') {
+      cur += c;
+    }
+  }
+  out.push_back(cur);
+  return out;
+}
+
+double parse_double(const std::string& text, const std::string& what) {
+  double v = 0;
+  const char* b = text.data();
+  const char* e = b + text.size();
+  while (b < e && *b == ' ') ++b;
+  while (e > b && e[-1] == ' ') --e;
+  if (b < e && *b == '+') ++b;
+  const auto [ptr, ec] = std::from_chars(b, e, v);
+  if (b == e || ec != std::errc() || ptr != e || !std::isfinite(v))
+    throw InputError(fmt::format("{} = '{}' is not a finite number", what, text));
+  return v;
+}
+
+std::vector<double> parse_double_list(const std::string& text, const std::string& what) {
+  std::vector<double> out;
+  const auto parts = split(text, ',');
+  for (std::size_t i = 0; i < parts.size(); ++i)
+    out.push_back(parse_double(parts[i], fmt::format("{}[{}]", what, i)));
+  return out;
+}
+
+}  // namespace stsp

@@ -1,0 +1,185 @@
+#include "stsp/io/table.hpp"
+
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cmath>
+#include <cstdlib>
+#include <cstring>
+#include <fmt/format.h>
+#include <iostream>
+#include <nlohmann/json.hpp>
+
+#include "stsp/core/error.hpp"
+
+namespace stsp {
+
+Format parse_format(const std::string& name) {
+  if (name == "table") return Format::Table;
+  if (name == "csv") return Format::Csv;
+  if (name == "json") return Format::Json;
+  throw InputError(fmt::format("unknown output format '{}' (known: table, csv, json)", name));
+}
+
+std::string format_name(Format f) {
+  switch (f) {
+    case Format::Table: return "table";
+    case Format::Csv: return "csv";
+    case Format::Json: return "json";
+  }
+  return "?";
+}
+
+namespace {
+constexpr std::size_t kWidthSampleRows = 2000;
+
+std::string csv_quote(const std::string& s) {
+  if (s.find_first_of(",\"\n") == std::string::npos) return s;
+  std::string q = "\"";
+  for (char c : s) q += (c == '"') ? std::string("\"\"") : std::string(1, c);
+  return q + "\"";
+}
+}  // namespace
+
+TableWriter::TableWriter(std::ostream& out, Format format, std::vector<std::string> columns,
+                         int precision)
+    : out_(out), format_(format), columns_(std::move(columns)), precision_(precision) {
+  widths_.resize(columns_.size());
+  for (std::size_t i = 0; i < columns_.size(); ++i) widths_[i] = columns_[i].size();
+  if (format_ == Format::Csv) {
+    for (std::size_t i = 0; i < columns_.size(); ++i)
+      out_ << (i ? "," : "") << csv_quote(columns_[i]);
+    out_ << '\n';
+  } else if (format_ == Format::Json) {
+    out_ << "[";
+  }
+}
+
+TableWriter::~TableWriter() {
+  // finish() is normally called explicitly; the destructor must not throw.
+  try {
+    if (!finished_ && std::uncaught_exceptions() == 0) finish();
+  } catch (...) {
+  }
+}
+
+std::string TableWriter::text(const Cell& c) const {
+  if (std::holds_alternative<std::monostate>(c)) return "";
+  if (const auto* d = std::get_if<double>(&c)) {
+    if (std::isnan(*d)) return "nan";
+    return fmt::format("{:.{}g}", *d, precision_);
+  }
+  if (const auto* i = std::get_if<std::int64_t>(&c)) return std::to_string(*i);
+  return std::get<std::string>(c);
+}
+
+void TableWriter::row(const std::vector<Cell>& cells) {
+  if (cells.size() != columns_.size())
+    throw Error(fmt::format("internal: table row has {} cells for {} columns", cells.size(),
+                            columns_.size()));
+  ++rows_;
+  if (format_ == Format::Csv) {
+    for (std::size_t i = 0; i < cells.size(); ++i) out_ << (i ? "," : "") << csv_quote(text(cells[i]));
+    out_ << '\n';
+    return;
+  }
+  if (format_ == Format::Json) {
+    nlohmann::ordered_json obj;
+    for (std::size_t i = 0; i < cells.size(); ++i) {
+      const Cell& c = cells[i];
+      if (const auto* d = std::get_if<double>(&c)) obj[columns_[i]] = std::isfinite(*d) ? nlohmann::ordered_json(*d) : nlohmann::ordered_json();
+      else if (const auto* n = std::get_if<std::int64_t>(&c)) obj[columns_[i]] = *n;
+      else if (const auto* s = std::get_if<std::string>(&c)) obj[columns_[i]] = *s;
+      else obj[columns_[i]] = nullptr;
+    }
+    out_ << (rows_ > 1 ? ",\n " : "\n ") << obj.dump();
+    return;
+  }
+  std::vector<std::string> t;
+  t.reserve(cells.size());
+  for (const auto& c : cells) t.push_back(text(c));
+  if (!widths_fixed_) {
+    for (std::size_t i = 0; i < t.size(); ++i) widths_[i] = std::max(widths_[i], t[i].size());
+    buffer_.push_back(std::move(t));
+    if (buffer_.size() >= kWidthSampleRows) flush_buffer();
+    return;
+  }
+  for (std::size_t i = 0; i < t.size(); ++i)
+    out_ << (i ? "  " : "") << fmt::format("{:>{}}", t[i], widths_[i]);
+  out_ << '\n';
+}
+
+void TableWriter::flush_buffer() {
+  if (widths_fixed_) return;
+  widths_fixed_ = true;
+  for (std::size_t i = 0; i < columns_.size(); ++i)
+    out_ << (i ? "  " : "") << fmt::format("{:>{}}", columns_[i], widths_[i]);
+  out_ << '\n';
+  for (const auto& t : buffer_) {
+    for (std::size_t i = 0; i < t.size(); ++i)
+      out_ << (i ? "  " : "") << fmt::format("{:>{}}", t[i], widths_[i]);
+    out_ << '\n';
+  }
+  buffer_.clear();
+}
+
+void TableWriter::finish() {
+  if (finished_) return;
+  finished_ = true;
+  if (format_ == Format::Table) flush_buffer();
+  if (format_ == Format::Json) out_ << (rows_ ? "\n]\n" : "]\n");
+  out_.flush();
+}
+
+OutputFile::OutputFile(const std::string& path) {
+  if (path.empty() || path == "-") {
+    to_stdout_ = true;
+    return;
+  }
+  path_ = path;
+  if (std::filesystem::is_directory(path_))
+    throw InputError(fmt::format("cannot write output file '{}': it is a directory", path));
+  const auto dir = path_.has_parent_path() ? path_.parent_path() : std::filesystem::path(".");
+  std::string templ = (dir / fmt::format(".{}.tmp-XXXXXX", path_.filename().string())).string();
+  const int fd = mkstemp(templ.data());
+  if (fd < 0)
+    throw InputError(fmt::format("cannot write output file '{}': {}", path, std::strerror(errno)));
+  ::fchmod(fd, 0644);  // mkstemp's 0600 would otherwise survive the rename
+  ::close(fd);
+  tmp_ = templ;
+  file_ = std::make_unique<std::ofstream>(tmp_, std::ios::trunc);
+  if (!*file_) {
+    std::filesystem::remove(tmp_);
+    throw InputError(fmt::format("cannot write output file '{}'", path));
+  }
+}
+
+OutputFile::~OutputFile() {
+  if (!to_stdout_ && !committed_) {
+    file_.reset();
+    std::error_code ec;
+    std::filesystem::remove(tmp_, ec);
+  }
+}
+
+std::ostream& OutputFile::stream() { return to_stdout_ ? std::cout : *file_; }
+
+void OutputFile::commit() {
+  if (to_stdout_) {
+    std::cout.flush();
+    committed_ = true;
+    return;
+  }
+  file_->flush();
+  const bool ok = file_->good();
+  file_->close();
+  if (!ok) throw InputError(fmt::format("writing output file '{}' failed", path_.string()));
+  std::error_code ec;
+  std::filesystem::rename(tmp_, path_, ec);
+  if (ec)
+    throw InputError(fmt::format("cannot write output file '{}': {}", path_.string(), ec.message()));
+  committed_ = true;
+}
+
+}  // namespace stsp

@@ -1,0 +1,362 @@
+#include "stsp/model/stsp_network.hpp"
+
+#include <cmath>
+#include <fmt/format.h>
+#include <vector>
+
+#include "stsp/core/error.hpp"
+
+namespace stsp {
+
+namespace {
+
+void require(bool ok, const std::string& what) {
+  if (!ok) throw InputError(what);
+}
+
+void require_finite(const char* name, double v) {
+  require(std::isfinite(v), fmt::format("parameter {} = {} is not finite", name, v));
+}
+
+}  // namespace
+
+void StspParameters::validate() const {
+  require(n >= 2, fmt::format("parameter n = {} must be at least 2 neurons", n));
+  const std::pair<const char*, double> all[] = {{"gamma", gamma}, {"a", a},       {"w0", w0},
+                                                {"z0", z0},       {"umax", umax}, {"tu", tu},
+                                                {"tphi", tphi},   {"p", p},       {"r", r}};
+  for (const auto& [name, v] : all) require_finite(name, v);
+  require(gamma > 0, fmt::format("parameter gamma = {} must be > 0 (1/s)", gamma));
+  require(a > 0, fmt::format("parameter a = {} must be > 0", a));
+  require(w0 >= 0, fmt::format("parameter w0 = {} must be >= 0", w0));
+  require(z0 >= 0, fmt::format("parameter z0 = {} must be >= 0", z0));
+  require(umax >= 1, fmt::format("parameter umax = {} must be >= 1", umax));
+  require(tu > 0, fmt::format("parameter tu = {} must be > 0 (s)", tu));
+  require(tphi > 0, fmt::format("parameter tphi = {} must be > 0 (s)", tphi));
+  require(p > 0 && p <= 1, fmt::format("parameter p = {} must lie in (0, 1]", p));
+  require(r > 0, fmt::format("parameter r = {} must be > 0 (m)", r));
+}
+
+std::vector<std::string> StspParameters::names() {
+  return {"gamma", "a", "w0", "z0", "umax", "tu", "tphi", "p", "r"};
+}
+
+double StspParameters::get(const std::string& name) const {
+  if (name == "gamma") return gamma;
+  if (name == "a") return a;
+  if (name == "w0") return w0;
+  if (name == "z0") return z0;
+  if (name == "umax") return umax;
+  if (name == "tu") return tu;
+  if (name == "tphi") return tphi;
+  if (name == "p") return p;
+  if (name == "r") return r;
+  throw InputError(fmt::format("unknown STSP parameter '{}' (known: {})", name,
+                               fmt::join(names(), ", ")));
+}
+
+void StspParameters::set(const std::string& name, double value) {
+  StspParameters q = *this;
+  if (name == "gamma") q.gamma = value;
+  else if (name == "a") q.a = value;
+  else if (name == "w0") q.w0 = value;
+  else if (name == "z0") q.z0 = value;
+  else if (name == "umax") q.umax = value;
+  else if (name == "tu") q.tu = value;
+  else if (name == "tphi") q.tphi = value;
+  else if (name == "p") q.p = value;
+  else if (name == "r") q.r = value;
+  else (void)get(name);  // throws the unknown-name error
+  q.validate();
+  *this = q;
+}
+
+double firing_rate(double a, double x) {
+  const double s = a * x;
+  if (s >= 0) return 1.0 / (1.0 + std::exp(-s));
+  const double e = std::exp(s);
+  return e / (1.0 + e);
+}
+
+StspNetworkCore::StspNetworkCore(const StspParameters& p) : p_(p) { p_.validate(); }
+
+void StspNetworkCore::targets(ConstVecRef state, VecRef xt) const {
+  const double pr = p_.p * p_.r;
+  for (int i = 0; i < p_.n; ++i) xt[i] = pr * (2.0 * firing_rate(p_.a, state[i]) - 1.0);
+}
+
+namespace {
+
+// Right-hand side of the whole network given each neuron's excitatory drive.
+// Inhibition is computed as (total - own) so the cost stays O(N).
+template <class Drive>
+void network_rhs(const StspParameters& p, ConstVecRef s, VecRef f, Drive drive) {
+  const int n = p.n;
+  double total = 0.0;
+  for (int j = 0; j < n; ++j) {
+    const double y = firing_rate(p.a, s[j]);
+    const double eff = p.static_synapses ? 1.0 : s[n + j] * s[2 * n + j];
+    f[j] = eff * y;  // scratch: presynaptic output, overwritten below
+    f[n + j] = y;    // scratch: firing rate, so exp() runs once per neuron
+    total += f[j];
+  }
+  for (int j = 0; j < n; ++j) {
+    const double y = f[n + j];
+    const double u = s[n + j], phi = s[2 * n + j];
+    const double own = f[j];
+    f[j] = -p.gamma * s[j] + drive(j, y) - p.z0 * (total - own);
+    f[n + j] = (1.0 + (p.umax - 1.0) * y - u) / p.tu;
+    f[2 * n + j] = (1.0 - u * y / p.umax - phi) / p.tphi;
+  }
+}
+
+// d f / d state; `self_slope(j, dy)` is the derivative of neuron j's own
+// excitatory drive with respect to x_j.
+template <class SelfSlope>
+void network_jacobian(const StspParameters& p, ConstVecRef s, MatRef J, SelfSlope self_slope) {
+  const int n = p.n;
+  J.setZero();
+  for (int j = 0; j < n; ++j) {
+    const double y = firing_rate(p.a, s[j]);
+    const double dy = p.a * y * (1.0 - y);
+    const double u = s[n + j], phi = s[2 * n + j];
+    const double eff = p.static_synapses ? 1.0 : u * phi;
+    for (int i = 0; i < n; ++i) {
+      if (i == j) continue;
+      J(i, j) = -p.z0 * eff * dy;
+      if (!p.static_synapses) {
+        J(i, n + j) = -p.z0 * phi * y;
+        J(i, 2 * n + j) = -p.z0 * u * y;
+      }
+    }
+    J(j, j) = -p.gamma + self_slope(j, dy);
+    J(n + j, j) = (p.umax - 1.0) * dy / p.tu;
+    J(n + j, n + j) = -1.0 / p.tu;
+    J(2 * n + j, j) = -u * dy / (p.umax * p.tphi);
+    J(2 * n + j, n + j) = -y / (p.umax * p.tphi);
+    J(2 * n + j, 2 * n + j) = -1.0 / p.tphi;
+  }
+}
+
+}  // namespace
+
+IsolatedNetwork::IsolatedNetwork(const StspParameters& p) : StspNetworkCore(p) {}
+
+std::vector<std::string> IsolatedNetwork::state_names() const {
+  std::vector<std::string> names;
+  for (const char* v : {"x", "u", "phi"})
+    for (int i = 0; i < p_.n; ++i) names.push_back(fmt::format("{}{}", v, i + 1));
+  return names;
+}
+
+Vec IsolatedNetwork::default_initial_state() const {
+  // Neurons at rest, synapses at unequal recovery levels, as a network that has
+  // just been active would leave them. Unequal values matter: equal ones keep a
+  // trajectory on an invariant subspace of the permutation symmetry forever.
+  // (At C1 the isolated network is bistable; starts with equal vesicle levels
+  // and unequal potentials tend to the one-winner oscillation instead.)
+  Vec x(dim());
+  for (int i = 0; i < p_.n; ++i) {
+    x[i] = 0.0;
+    x[p_.n + i] = 1.0;
+    x[2 * p_.n + i] = 0.2 + 0.7 * i / (p_.n - 1);
+  }
+  return x;
+}
+
+void IsolatedNetwork::rhs(double, ConstVecRef x, VecRef f) const {
+  const double w0 = p_.w0;
+  network_rhs(p_, x, f, [w0](int, double y) { return w0 * y; });
+}
+
+void IsolatedNetwork::jacobian(double, ConstVecRef x, MatRef J) const {
+  const double w0 = p_.w0;
+  network_jacobian(p_, x, J, [w0](int, double dy) { return w0 * dy; });
+}
+
+namespace {
+
+// Per-neuron coefficients of the network's Jacobian, one row per neuron:
+// along a tangent vector v, neuron j's inhibitory output changes by
+// a_j vx_j + b_j vu_j + c_j vphi_j, and
+//   (J v)_x_i   = d_i vx_i - z0 (sum_j out_j - out_i)
+//   (J v)_u_i   = e_i vx_i - vu_i / tu
+//   (J v)_phi_i = g_i vx_i + h_i vu_i - vphi_i / tphi.
+struct TangentCoefficients {
+  double *a, *b, *c, *d, *e, *g, *h, *own;
+};
+
+// NN > 0 fixes the network size at compile time (the common N = 3), so the
+// loops unroll; __restrict tells the compiler the output column cannot
+// overwrite the coefficients it keeps in registers.
+template <int NN>
+void tangent_columns(int n_dyn, const TangentCoefficients& k, double z0, double inv_tu,
+                     double inv_tphi, const Eigen::Ref<const Mat>& S, MatRef dS) {
+  const int n = NN > 0 ? NN : n_dyn;
+  const double* __restrict a = k.a;
+  const double* __restrict b = k.b;
+  const double* __restrict c = k.c;
+  const double* __restrict d = k.d;
+  const double* __restrict e = k.e;
+  const double* __restrict g = k.g;
+  const double* __restrict h = k.h;
+  double* __restrict own = k.own;
+  for (Eigen::Index col = 0; col < S.cols(); ++col) {
+    const double* __restrict v = S.col(col).data();
+    double* __restrict w = dS.col(col).data();
+    double total = 0.0;
+    for (int j = 0; j < n; ++j) {
+      own[j] = a[j] * v[j] + b[j] * v[n + j] + c[j] * v[2 * n + j];
+      total += own[j];
+    }
+    for (int j = 0; j < n; ++j) {
+      w[j] = d[j] * v[j] - z0 * (total - own[j]);
+      w[n + j] = e[j] * v[j] - inv_tu * v[n + j];
+      w[2 * n + j] = g[j] * v[j] + h[j] * v[n + j] - inv_tphi * v[2 * n + j];
+    }
+  }
+}
+
+}  // namespace
+
+double IsolatedNetwork::rhs_tangent(double, ConstVecRef x, const Eigen::Ref<const Mat>& S,
+                                    VecRef f, MatRef dS) const {
+  const int n = p_.n;
+  // Coefficients in a stack buffer for networks of up to 32 neurons, so the
+  // inner loop of every variational integration allocates nothing.
+  constexpr int kStack = 32, kArrays = 10;
+  double stack[kArrays * kStack];
+  std::vector<double> heap;
+  double* buf = stack;
+  if (n > kStack) {
+    heap.resize(kArrays * static_cast<std::size_t>(n));
+    buf = heap.data();
+  }
+  double* y = buf;
+  double* out = buf + n;  // eff_j y_j, neuron j's inhibitory output
+  const TangentCoefficients k{buf + 2 * n, buf + 3 * n, buf + 4 * n, buf + 5 * n,
+                              buf + 6 * n, buf + 7 * n, buf + 8 * n, buf + 9 * n};
+  const double gamma = p_.gamma, w0 = p_.w0, z0 = p_.z0, umax = p_.umax, tu = p_.tu,
+               tphi = p_.tphi;
+  const bool stat = p_.static_synapses;
+  double total = 0.0, trace = -n * (1.0 / tu + 1.0 / tphi);
+  for (int j = 0; j < n; ++j) {
+    const double u = x[n + j], phi = x[2 * n + j];
+    y[j] = firing_rate(p_.a, x[j]);
+    const double dy = p_.a * y[j] * (1.0 - y[j]);
+    const double eff = stat ? 1.0 : u * phi;
+    out[j] = eff * y[j];
+    total += out[j];
+    k.a[j] = eff * dy;
+    k.b[j] = stat ? 0.0 : y[j] * phi;
+    k.c[j] = stat ? 0.0 : y[j] * u;
+    k.d[j] = -gamma + w0 * dy;
+    trace += k.d[j];
+    k.e[j] = (umax - 1.0) * dy / tu;
+    k.g[j] = -u * dy / (umax * tphi);
+    k.h[j] = -y[j] / (umax * tphi);
+  }
+  for (int j = 0; j < n; ++j) {
+    const double u = x[n + j], phi = x[2 * n + j];
+    // The same expressions as network_rhs, so f is bit-identical to rhs().
+    f[j] = -gamma * x[j] + w0 * y[j] - z0 * (total - out[j]);
+    f[n + j] = (1.0 + (umax - 1.0) * y[j] - u) / tu;
+    f[2 * n + j] = (1.0 - u * y[j] / umax - phi) / tphi;
+  }
+  if (n == 3)
+    tangent_columns<3>(n, k, z0, 1.0 / tu, 1.0 / tphi, S, dS);
+  else
+    tangent_columns<0>(n, k, z0, 1.0 / tu, 1.0 / tphi, S, dS);
+  return trace;
+}
+
+std::vector<std::string> IsolatedNetwork::parameter_names() const {
+  return StspParameters::names();
+}
+
+double IsolatedNetwork::parameter(const std::string& name) const { return p_.get(name); }
+
+void IsolatedNetwork::set_parameter(const std::string& name, double value) {
+  p_.set(name, value);
+}
+
+void IsolatedNetwork::parameter_derivative(const std::string& name, double, ConstVecRef x,
+                                           VecRef d) const {
+  const int n = p_.n;
+  d.setZero();
+  (void)p_.get(name);  // rejects unknown names
+  auto eff = [&](int j) { return p_.static_synapses ? 1.0 : x[n + j] * x[2 * n + j]; };
+  double total = 0.0;  // Σ_j eff_j y_j, or its a-derivative for name == "a"
+  for (int j = 0; j < n; ++j) {
+    const double y = firing_rate(p_.a, x[j]);
+    total += eff(j) * (name == "a" ? x[j] * y * (1.0 - y) : y);
+  }
+  for (int j = 0; j < n; ++j) {
+    const double y = firing_rate(p_.a, x[j]);
+    const double u = x[n + j], phi = x[2 * n + j];
+    if (name == "gamma") {
+      d[j] = -x[j];
+    } else if (name == "a") {
+      const double dya = x[j] * y * (1.0 - y);
+      d[j] = p_.w0 * dya - p_.z0 * (total - eff(j) * dya);
+      d[n + j] = (p_.umax - 1.0) * dya / p_.tu;
+      d[2 * n + j] = -u * dya / (p_.umax * p_.tphi);
+    } else if (name == "w0") {
+      d[j] = y;
+    } else if (name == "z0") {
+      d[j] = -(total - eff(j) * y);
+    } else if (name == "umax") {
+      d[n + j] = y / p_.tu;
+      d[2 * n + j] = u * y / (p_.umax * p_.umax * p_.tphi);
+    } else if (name == "tu") {
+      d[n + j] = -(1.0 + (p_.umax - 1.0) * y - u) / (p_.tu * p_.tu);
+    } else if (name == "tphi") {
+      d[2 * n + j] = -(1.0 - u * y / p_.umax - phi) / (p_.tphi * p_.tphi);
+    }
+    // p and r drop out of the isolated network: derivative zero.
+  }
+}
+
+double IsolatedNetwork::divergence(double, ConstVecRef x) const {
+  double tr = -p_.n * (p_.gamma + 1.0 / p_.tu + 1.0 / p_.tphi);
+  for (int j = 0; j < p_.n; ++j) {
+    const double y = firing_rate(p_.a, x[j]);
+    tr += p_.w0 * p_.a * y * (1.0 - y);
+  }
+  return tr;
+}
+
+std::vector<std::string> IsolatedNetwork::observable_names() const {
+  std::vector<std::string> names;
+  for (const char* v : {"y", "xt"})
+    for (int i = 0; i < p_.n; ++i) names.push_back(fmt::format("{}{}", v, i + 1));
+  return names;
+}
+
+void IsolatedNetwork::observables(ConstVecRef x, VecRef out) const {
+  const double pr = p_.p * p_.r;
+  for (int i = 0; i < p_.n; ++i) {
+    const double y = firing_rate(p_.a, x[i]);
+    out[i] = y;
+    out[p_.n + i] = pr * (2.0 * y - 1.0);
+  }
+}
+
+std::unique_ptr<Model> IsolatedNetwork::clone() const {
+  return std::make_unique<IsolatedNetwork>(*this);
+}
+
+OpenNetwork::OpenNetwork(const StspParameters& p) : StspNetworkCore(p) {}
+
+Vec OpenNetwork::default_initial_state() const { return IsolatedNetwork(p_).default_initial_state(); }
+
+void OpenNetwork::rhs(ConstVecRef state, ConstVecRef xa, VecRef f) const {
+  const double g = input_gain(), pr = p_.p * p_.r;
+  network_rhs(p_, state, f, [&](int j, double) { return g * (xa[j] + pr); });
+}
+
+void OpenNetwork::jacobian(ConstVecRef state, MatRef J) const {
+  network_jacobian(p_, state, J, [](int, double) { return 0.0; });
+}
+
+}  // namespace stsp

@@ -1,0 +1,403 @@
+#include "stsp/scan/engine.hpp"
+
+#include <unistd.h>
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <condition_variable>
+#include <cstdio>
+#include <exception>
+#include <filesystem>
+#include <fmt/format.h>
+#include <fstream>
+#include <iostream>
+#include <map>
+#include <mutex>
+#include <sstream>
+#include <thread>
+
+#include "stsp/core/error.hpp"
+#include "stsp/io/parse.hpp"
+
+namespace stsp {
+
+namespace fs = std::filesystem;
+
+double ScanAxis::value(int k) const {
+  if (count == 1) return lo;
+  if (k == count - 1) return hi;  // exact end point, whatever the rounding
+  return lo + (hi - lo) * k / (count - 1);
+}
+
+ScanAxis ScanAxis::parse(const std::string& name, const std::string& spec) {
+  ScanAxis a;
+  a.name = name;
+  const auto parts = split(spec, ':');
+  const std::string what = "--" + name;
+  if (parts.size() == 1) {
+    a.lo = a.hi = parse_double(parts[0], what);
+    return a;
+  }
+  if (parts.size() != 3)
+    throw InputError(fmt::format("{} '{}' must be lo:hi:count or a single value", what, spec));
+  a.lo = parse_double(parts[0], what + " lo");
+  a.hi = parse_double(parts[1], what + " hi");
+  const double c = parse_double(parts[2], what + " count");
+  if (c != std::floor(c) || c < 1 || c > 1e7)
+    throw InputError(fmt::format("{} count '{}' must be a whole number in 1..1e7", what, parts[2]));
+  a.count = static_cast<int>(c);
+  if (a.count == 1 && a.lo != a.hi)
+    throw InputError(fmt::format("{} '{}' has one point but lo != hi", what, spec));
+  return a;
+}
+
+std::string ScanAxis::spec() const { return fmt::format("{:.17g}:{:.17g}:{}", lo, hi, count); }
+
+ShardSpec ShardSpec::parse(const std::string& spec) {
+  const auto parts = split(spec, '/');
+  auto whole = [&](const std::string& s) {
+    const double v = parse_double(s, "--shard");
+    if (v != std::floor(v) || v < 1 || v > 1e6)
+      throw InputError(fmt::format("--shard '{}' must be i/n with 1 <= i <= n", spec));
+    return static_cast<int>(v);
+  };
+  if (parts.size() != 2) throw InputError(fmt::format("--shard '{}' must be i/n", spec));
+  ShardSpec s{whole(parts[0]), whole(parts[1])};
+  if (s.index > s.count)
+    throw InputError(fmt::format("--shard '{}' must be i/n with 1 <= i <= n", spec));
+  return s;
+}
+
+std::string ShardSpec::text() const { return fmt::format("{}/{}", index, count); }
+
+namespace {
+
+std::string csv_field(const std::string& s) {
+  if (s.find_first_of(",\"\n") == std::string::npos) return s;
+  std::string q = "\"";
+  for (char c : s) q += (c == '"') ? std::string("\"\"") : std::string(1, c);
+  return q + "\"";
+}
+
+std::string header_line(const std::string& definition, const ShardSpec& shard, int lines,
+                        int line_length) {
+  return fmt::format("# stsp-scan v1; shard {}; grid {}x{}; {}", shard.text(), lines, line_length,
+                     definition);
+}
+
+std::string columns_line(const std::vector<std::string>& columns) {
+  std::string s = "index";
+  for (const auto& c : columns) {
+    s += ',';
+    s += csv_field(c);
+  }
+  return s;
+}
+
+// The grid indices a shard writes, in file order.
+std::vector<long> shard_indices(int lines, int line_length, const ShardSpec& shard) {
+  std::vector<long> idx;
+  for (int l = 0; l < lines; ++l)
+    if (shard.owns(l))
+      for (int k = 0; k < line_length; ++k) idx.push_back(static_cast<long>(l) * line_length + k);
+  return idx;
+}
+
+long leading_index(const std::string& row, const std::string& where) {
+  const auto comma = row.find(',');
+  const std::string f = row.substr(0, comma);
+  try {
+    std::size_t used = 0;
+    const long v = std::stol(f, &used);
+    if (used == f.size()) return v;
+  } catch (const std::exception&) {
+  }
+  throw InputError(fmt::format("{}: row '{}' does not start with a grid index", where,
+                               row.substr(0, 40)));
+}
+
+// Reads the complete rows of a row file; `truncated_at` is set to the byte
+// offset where an unterminated last line starts (or the file size).
+struct RowFile {
+  std::string header, columns;
+  std::vector<std::string> rows;
+  std::uintmax_t complete_bytes = 0;
+  bool truncated = false;
+};
+
+RowFile read_row_file(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError(fmt::format("cannot read scan file '{}'", path));
+  std::stringstream ss;
+  ss << in.rdbuf();
+  const std::string text = ss.str();
+  RowFile f;
+  std::size_t pos = 0;
+  int line_no = 0;
+  while (pos < text.size()) {
+    const auto nl = text.find('\n', pos);
+    if (nl == std::string::npos) {
+      f.truncated = true;
+      break;
+    }
+    std::string line = text.substr(pos, nl - pos);
+    if (line_no == 0) f.header = line;
+    else if (line_no == 1) f.columns = line;
+    else f.rows.push_back(std::move(line));
+    ++line_no;
+    pos = nl + 1;
+    f.complete_bytes = pos;
+  }
+  if (line_no < 2)
+    throw InputError(fmt::format("scan file '{}' has no complete header (2 lines expected)", path));
+  return f;
+}
+
+class Progress {
+ public:
+  Progress(bool on, long total) : on_(on), total_(total), start_(clock::now()), last_(start_) {}
+  void update(long done, bool force = false) {
+    if (!on_) return;
+    const auto now = clock::now();
+    if (!force && now - last_ < std::chrono::milliseconds(200)) return;
+    last_ = now;
+    const double f = total_ > 0 ? static_cast<double>(done) / static_cast<double>(total_) : 1.0;
+    const int width = 30, filled = static_cast<int>(f * width);
+    const double secs = std::chrono::duration<double>(now - start_).count();
+    std::cerr << fmt::format("\r[{}{}] {:5.1f}% {}/{} points, {:.1f} s", std::string(filled, '#'),
+                             std::string(width - filled, ' '), 100 * f, done, total_, secs)
+              << std::flush;
+  }
+  void finish(long done) {
+    if (!on_) return;
+    update(done, true);
+    std::cerr << '\n';
+  }
+
+ private:
+  using clock = std::chrono::steady_clock;
+  bool on_;
+  long total_;
+  clock::time_point start_, last_;
+};
+
+}  // namespace
+
+std::string csv_row(const std::vector<Cell>& cells, int precision) {
+  std::string s;
+  for (std::size_t i = 0; i < cells.size(); ++i) {
+    if (i) s += ',';
+    const Cell& c = cells[i];
+    if (std::holds_alternative<std::monostate>(c)) continue;
+    if (const auto* d = std::get_if<double>(&c)) {
+      s += std::isnan(*d) ? std::string("nan") : fmt::format("{:.{}g}", *d, precision);
+    } else if (const auto* n = std::get_if<std::int64_t>(&c)) {
+      s += std::to_string(*n);
+    } else {
+      s += csv_field(std::get<std::string>(c));
+    }
+  }
+  return s;
+}
+
+ScanSummary run_scan(const ScanRun& run, const ScanLineFunction& line_fn) {
+  if (run.lines < 1 || run.line_length < 1)
+    throw InputError(fmt::format("scan grid {} x {} is empty", run.lines, run.line_length));
+  if (run.threads < 1) throw InputError(fmt::format("--threads {} must be >= 1", run.threads));
+  if (run.shard.count > run.lines)
+    throw InputError(fmt::format("--shard {} has more shards than the {} grid lines",
+                                 run.shard.text(), run.lines));
+  const bool to_stdout = run.path.empty() || run.path == "-";
+  if (to_stdout && run.resume) throw InputError("--resume needs an output file (-o)");
+  const std::string header = header_line(run.definition, run.shard, run.lines, run.line_length);
+  const std::string cols = columns_line(run.columns);
+  const std::vector<long> indices = shard_indices(run.lines, run.line_length, run.shard);
+
+  ScanSummary sum;
+  std::size_t done_rows = 0;  // rows of this shard already in the file
+  std::ofstream file;
+  std::ostream* out = &std::cout;
+  if (!to_stdout) {
+    const bool exists = fs::exists(run.path);
+    if (exists && !run.resume)
+      throw InputError(fmt::format(
+          "scan file '{}' exists: pass --resume to continue it, or remove it", run.path));
+    if (exists) {
+      const RowFile f = read_row_file(run.path);
+      if (f.header != header)
+        throw InputError(fmt::format("scan file '{}' belongs to another scan: its header is '{}', "
+                                     "this scan's is '{}'",
+                                     run.path, f.header, header));
+      if (f.columns != cols)
+        throw InputError(fmt::format("scan file '{}' has other columns than this scan", run.path));
+      if (f.rows.size() > indices.size())
+        throw InputError(fmt::format("scan file '{}' has {} rows, more than the {} of the scan",
+                                     run.path, f.rows.size(), indices.size()));
+      for (std::size_t i = 0; i < f.rows.size(); ++i)
+        if (leading_index(f.rows[i], run.path) != indices[i])
+          throw InputError(fmt::format("scan file '{}': row {} has index {}, expected {}", run.path,
+                                       i + 1, leading_index(f.rows[i], run.path), indices[i]));
+      done_rows = f.rows.size();
+      if (f.truncated) fs::resize_file(run.path, f.complete_bytes);
+      file.open(run.path, std::ios::app | std::ios::binary);
+    } else {
+      file.open(run.path, std::ios::binary);
+      if (file) file << header << '\n' << cols << '\n' << std::flush;
+    }
+    if (!file) throw InputError(fmt::format("cannot write scan file '{}'", run.path));
+    out = &file;
+  } else {
+    *out << header << '\n' << cols << '\n';
+  }
+  sum.rows_skipped = static_cast<long>(done_rows);
+
+  // Lines still to compute, in file order. The first may be partly written:
+  // it is recomputed whole (continuation along it needs its start) and only
+  // its missing rows are written.
+  std::vector<int> todo;
+  long skip_in_first = 0;
+  if (done_rows < indices.size()) {
+    const int first_line = static_cast<int>(indices[done_rows] / run.line_length);
+    skip_in_first = indices[done_rows] % run.line_length;
+    for (int l = first_line; l < run.lines; ++l)
+      if (run.shard.owns(l)) todo.push_back(l);
+  }
+
+  std::mutex mu;
+  std::condition_variable cv;
+  std::map<std::size_t, std::vector<std::vector<Cell>>> ready;  // by position in todo
+  std::exception_ptr error;
+  std::atomic<std::size_t> next{0};
+  std::atomic<bool> stop{false};
+  Progress progress(run.progress, static_cast<long>(indices.size()));
+  long written_total = static_cast<long>(done_rows);
+  progress.update(written_total, true);
+
+  auto worker = [&] {
+    for (;;) {
+      if (stop) return;
+      const std::size_t pos = next++;
+      if (pos >= todo.size()) return;
+      try {
+        auto rows = line_fn(todo[pos]);
+        if (rows.size() != static_cast<std::size_t>(run.line_length))
+          throw std::logic_error(fmt::format("scan line {} produced {} rows, expected {}",
+                                             todo[pos], rows.size(), run.line_length));
+        std::lock_guard lk(mu);
+        ready.emplace(pos, std::move(rows));
+      } catch (...) {
+        std::lock_guard lk(mu);
+        if (!error) error = std::current_exception();
+        stop = true;
+      }
+      cv.notify_all();
+    }
+  };
+
+  const int nthreads = std::min<int>(run.threads, std::max<int>(1, static_cast<int>(todo.size())));
+  {
+    std::vector<std::jthread> pool;
+    for (int i = 0; i < nthreads; ++i) pool.emplace_back(worker);
+    // This thread is the collector: it writes lines strictly in order so the
+    // file is always a prefix of the final one, whatever the scheduling.
+    for (std::size_t pos = 0; pos < todo.size(); ++pos) {
+      std::vector<std::vector<Cell>> rows;
+      {
+        std::unique_lock lk(mu);
+        cv.wait(lk, [&] { return ready.count(pos) || error; });
+        if (error && !ready.count(pos)) break;
+        rows = std::move(ready[pos]);
+        ready.erase(pos);
+      }
+      const long base = static_cast<long>(todo[pos]) * run.line_length;
+      std::string chunk;
+      for (std::size_t k = pos == 0 ? static_cast<std::size_t>(skip_in_first) : 0; k < rows.size();
+           ++k) {
+        chunk += std::to_string(base + static_cast<long>(k));
+        chunk += ',';
+        chunk += csv_row(rows[k], run.precision);
+        chunk += '\n';
+        ++sum.rows_written;
+      }
+      *out << chunk << std::flush;
+      if (!*out) {
+        stop = true;
+        std::lock_guard lk(mu);
+        if (!error) error = std::make_exception_ptr(InputError(
+            fmt::format("writing the scan output '{}' failed", to_stdout ? "-" : run.path)));
+        break;
+      }
+      ++sum.lines_computed;
+      written_total += static_cast<long>(rows.size()) - (pos == 0 ? skip_in_first : 0);
+      progress.update(written_total);
+    }
+    stop = true;
+  }  // joins the pool
+  progress.finish(written_total);
+  if (error) std::rethrow_exception(error);
+  return sum;
+}
+
+void merge_scan_files(const std::vector<std::string>& inputs, const std::string& output) {
+  if (inputs.empty()) throw InputError("--merge needs the shard files");
+  std::string definition, columns;
+  int count = 0;
+  long total = 0;
+  std::map<int, std::string> shard_file;
+  std::vector<std::pair<long, std::string>> rows;
+  for (const auto& path : inputs) {
+    const RowFile f = read_row_file(path);
+    const std::string prefix = "# stsp-scan v1; shard ";
+    if (f.header.rfind(prefix, 0) != 0)
+      throw InputError(fmt::format("'{}' is not an stsp scan file", path));
+    const auto semi = f.header.find("; ", prefix.size());
+    if (semi == std::string::npos) throw InputError(fmt::format("'{}' has a malformed header", path));
+    const ShardSpec s = ShardSpec::parse(f.header.substr(prefix.size(), semi - prefix.size()));
+    const std::string def = f.header.substr(semi + 2);  // "grid LxM; definition"
+    int lines = 0, length = 0;
+    if (std::sscanf(def.c_str(), "grid %dx%d;", &lines, &length) != 2 || lines < 1 || length < 1)
+      throw InputError(fmt::format("'{}' has a malformed header (no grid size)", path));
+    total = static_cast<long>(lines) * length;
+    if (shard_file.empty()) {
+      definition = def;
+      columns = f.columns;
+      count = s.count;
+    } else if (def != definition || s.count != count) {
+      throw InputError(fmt::format("'{}' belongs to another scan than '{}'", path,
+                                   shard_file.begin()->second));
+    } else if (f.columns != columns) {
+      throw InputError(fmt::format("'{}' has other columns than '{}'", path,
+                                   shard_file.begin()->second));
+    }
+    if (!shard_file.emplace(s.index, path).second)
+      throw InputError(fmt::format("shard {} is given twice: '{}' and '{}'", s.text(),
+                                   shard_file[s.index], path));
+    if (f.truncated)
+      throw InputError(fmt::format("'{}' ends in a truncated row: finish it with --resume", path));
+    for (const auto& r : f.rows) rows.emplace_back(leading_index(r, path), r);
+  }
+  for (int i = 1; i <= count; ++i)
+    if (!shard_file.count(i))
+      throw InputError(fmt::format("shard {}/{} is missing from the merge", i, count));
+  std::sort(rows.begin(), rows.end(),
+            [](const auto& a, const auto& b) { return a.first < b.first; });
+  for (std::size_t i = 0; i < rows.size(); ++i)
+    if (rows[i].first != static_cast<long>(i)) {
+      const bool missing = rows[i].first > static_cast<long>(i);
+      throw InputError(fmt::format("the shards {}: grid index {} {}",
+                                   missing ? "are incomplete" : "overlap",
+                                   missing ? static_cast<long>(i) : rows[i].first,
+                                   missing ? "is missing" : "appears twice"));
+    }
+  if (static_cast<long>(rows.size()) != total)
+    throw InputError(fmt::format(
+        "the shards are incomplete: {} of {} rows (finish them with --resume)", rows.size(), total));
+  OutputFile out(output);
+  out.stream() << "# stsp-scan v1; shard 1/1; " << definition << '\n' << columns << '\n';
+  for (const auto& r : rows) out.stream() << r.second << '\n';
+  out.commit();
+}
+
+}  // namespace stsp

@@ -1,0 +1,277 @@
+#include "stsp/scan/phase_scan.hpp"
+
+#include <cmath>
+#include <fmt/format.h>
+#include <random>
+
+#include "stsp/core/error.hpp"
+#include "stsp/lyapunov/spectrum.hpp"
+
+namespace stsp {
+
+OrbitOptions PhaseScanOptions::default_orbit_options() {
+  OrbitOptions o;
+  // A scan visits thousands of points: a point whose transient has not
+  // settled on an equilibrium or a periodic return within 300 s is handed to
+  // the Lyapunov classification instead of running for the default 2000 s.
+  o.transient.t_max = 300.0;
+  // Scan accuracy: each orbit still carries its check (the trivial
+  // multiplier's distance from 1, in the table), and 1e-8 keeps it near 1e-7
+  // on the STSP network at 2.5x less cost than the orbit tool's 1e-10.
+  o.shooting.integrator.rtol = 1e-8;
+  o.shooting.integrator.atol = 1e-10;
+  o.shooting.tolerance = 1e-7;
+  return o;
+}
+
+void PhaseScanOptions::validate() const {
+  if (mode != "continuation" && mode != "independent")
+    throw InputError(fmt::format("--mode '{}' must be continuation or independent", mode));
+  if (starts < 1) throw InputError(fmt::format("--starts {} must be >= 1", starts));
+  if (!(std::isfinite(lyapunov_duration) && lyapunov_duration >= 0))
+    throw InputError(fmt::format("--lyapunov-duration {} must be >= 0 s", lyapunov_duration));
+  if (mode == "continuation" && starts != 1)
+    throw InputError("--starts applies to --mode independent only");
+  if (character_samples < 12 || character_samples % 12)
+    throw InputError(
+        fmt::format("character samples {} must be a positive multiple of 12", character_samples));
+  orbit.validate();
+}
+
+std::string PhaseScanOptions::describe() const {
+  const auto& t = orbit.transient;
+  const auto& s = orbit.shooting;
+  return fmt::format(
+      "mode={} starts={} seed={} samples={} lyapunov={:.17g} transient=({} {:.3g} {:.3g} "
+      "settle={:.17g} tmax={:.17g} ret={:.3g}) shooting=({} {:.3g} {:.3g} m={} tol={:.3g})",
+      mode, starts, seed, character_samples, lyapunov_duration, method_name(t.integrator.method),
+      t.integrator.rtol, t.integrator.atol, t.settle, t.t_max, t.return_tolerance,
+      method_name(s.integrator.method), s.integrator.rtol, s.integrator.atol, s.segments,
+      s.tolerance);
+}
+
+PhaseScan::PhaseScan(StspParameters base, ScanAxis outer, ScanAxis inner, PhaseScanOptions opts)
+    : base_(std::move(base)), outer_(std::move(outer)), inner_(std::move(inner)),
+      o_(std::move(opts)) {
+  o_.validate();
+  if (outer_.name == inner_.name)
+    throw InputError(fmt::format("the two scan axes are both '{}'", outer_.name));
+  // Every grid corner must be a valid parameter set; errors name the value.
+  for (double a : {outer_.lo, outer_.hi})
+    for (double b : {inner_.lo, inner_.hi}) {
+      StspParameters q = base_;
+      q.set(outer_.name, a);
+      q.set(inner_.name, b);
+    }
+}
+
+std::vector<std::string> PhaseScan::columns() const {
+  return {outer_.name,   inner_.name, "kind",          "source",        "period",
+          "mult_abs",    "mult_arg",  "leading_kind",  "stability",     "trivial_dist",
+          "symmetry",    "peak_order", "x_amplitude",  "eq_symmetry",   "eq_max_re",
+          "attractors",  "reason"};
+}
+
+std::string PhaseScan::definition() const {
+  const StspParameters& p = base_;
+  return fmt::format(
+      "isolated stsp n={} gamma={:.17g} a={:.17g} w0={:.17g} z0={:.17g} umax={:.17g} tu={:.17g} "
+      "tphi={:.17g} static={}; lines {}={}; along {}={}; {}",
+      p.n, p.gamma, p.a, p.w0, p.z0, p.umax, p.tu, p.tphi, p.static_synapses ? 1 : 0, outer_.name,
+      outer_.spec(), inner_.name, inner_.spec(), o_.describe());
+}
+
+namespace {
+
+enum Col {
+  kOuter, kInner, kKind, kSource, kPeriod, kMultAbs, kMultArg, kLeadingKind, kStability,
+  kTrivial, kSymmetry, kPeakOrder, kAmplitude, kEqSymmetry, kEqMaxRe, kAttractors, kReason, kColumns
+};
+
+// What the next point of a line starts from.
+struct Carry {
+  AttractorKind kind = AttractorKind::Failed;
+  Vec x;
+  double period = 0;
+};
+
+std::string peak_order_text(const std::vector<int>& order) {
+  std::string s;
+  for (int i : order) {
+    if (!s.empty()) s += '-';
+    s += std::to_string(i + 1);
+  }
+  return s;
+}
+
+void fill_cycle(std::vector<Cell>& r, const Model& m, const ShootingResult& orbit,
+                const FloquetResult& fl, const OrbitCharacter& ch) {
+  r[kKind] = std::string("cycle");
+  r[kPeriod] = orbit.period;
+  if (fl.leading >= 0) {
+    const auto mu = fl.multipliers[fl.leading];
+    r[kMultAbs] = std::abs(mu);
+    r[kMultArg] = std::arg(mu);
+    r[kLeadingKind] = fl.leading_kind;
+  }
+  r[kStability] = stability_name(fl.stability);
+  r[kTrivial] = fl.trivial_distance;
+  r[kSymmetry] = ch.symmetry;
+  r[kPeakOrder] = peak_order_text(ch.peak_order);
+  const int units = m.units() > 0 ? m.units() : m.dim();
+  double amp = 0;
+  for (int i = 0; i < units && i < ch.amplitude.size(); ++i) amp = std::max(amp, ch.amplitude[i]);
+  r[kAmplitude] = amp;
+}
+
+void fill_equilibrium(std::vector<Cell>& r, const EquilibriumResult& e) {
+  r[kKind] = std::string("equilibrium");
+  r[kStability] = stability_name(e.stability);
+  r[kEqSymmetry] = e.symmetry;
+  if (e.eigenvalues.size()) r[kEqMaxRe] = e.eigenvalues[0].real();
+}
+
+// A small deterministic kick off an equilibrium or cycle that lost
+// stability, seeded by the grid index so the row does not depend on threads.
+Vec kicked(ConstVecRef x, std::uint64_t seed) {
+  std::mt19937_64 rng(seed);
+  Vec y = x;
+  for (Eigen::Index i = 0; i < y.size(); ++i)
+    y[i] += 1e-3 * (1.0 + std::abs(y[i])) *
+            (static_cast<double>(rng() >> 11) * 0x1.0p-53 - 0.5);  // portable uniform
+  return y;
+}
+
+}  // namespace
+
+std::vector<std::vector<Cell>> PhaseScan::line(int l) const {
+  std::vector<std::vector<Cell>> rows;
+  Carry carry;
+  const bool continuation = o_.mode == "continuation";
+  for (int k = 0; k < inner_.count; ++k) {
+    const long index = static_cast<long>(l) * inner_.count + k;
+    std::vector<Cell> r(kColumns);
+    r[kOuter] = outer_.value(l);
+    r[kInner] = inner_.value(k);
+    try {
+      StspParameters q = base_;
+      q.set(outer_.name, outer_.value(l));
+      q.set(inner_.name, inner_.value(k));
+      IsolatedNetwork m(q);
+      bool done = false;
+      std::string lost;  // why the neighbour's state was not kept
+      if (continuation && carry.kind == AttractorKind::Cycle) {
+        const ShootingResult s = shoot(m, carry.x, carry.period, o_.orbit.shooting);
+        if (s.converged) {
+          const FloquetResult fl = floquet_analysis(m, s.x0(), s.period, s.monodromy);
+          if (fl.stability == Stability::Stable) {
+            const OrbitCharacter ch =
+                characterise_orbit(m, s.x0(), s.period, o_.orbit.shooting.integrator,
+                                   o_.character_samples, o_.orbit.symmetry_tolerance);
+            fill_cycle(r, m, s, fl, ch);
+            r[kSource] = std::string("continued");
+            carry = {AttractorKind::Cycle, s.x0(), s.period};
+            done = true;
+          } else {
+            lost = fmt::format("continued cycle {} (|mu| = {:.6g})", stability_name(fl.stability),
+                               fl.leading >= 0 ? std::abs(fl.multipliers[fl.leading]) : NAN);
+          }
+        } else {
+          lost = "cycle not continued: " + s.message;
+        }
+      } else if (continuation && carry.kind == AttractorKind::Equilibrium) {
+        const EquilibriumResult e =
+            refine_equilibrium(m, carry.x, o_.orbit.equilibrium_tolerance);
+        if (e.converged && e.stability == Stability::Stable) {
+          fill_equilibrium(r, e);
+          r[kSource] = std::string("continued");
+          carry = {AttractorKind::Equilibrium, e.x, 0.0};
+          done = true;
+        } else {
+          lost = e.converged ? "continued equilibrium " + stability_name(e.stability)
+                             : "equilibrium not continued: " + e.message;
+        }
+      }
+      if (!done) {
+        const bool from_carry = continuation && carry.x.size() == m.dim();
+        const Vec start = from_carry ? kicked(carry.x, o_.seed ^ (0x9e3779b97f4a7c15ULL * (index + 1)))
+                                     : m.default_initial_state();
+        std::vector<AttractorClass> classes;
+        if (!continuation && o_.starts > 1) {
+          std::vector<Vec> starts{m.default_initial_state()};
+          for (auto& s : random_initial_states(m, o_.starts - 1,
+                                               o_.seed ^ (0x9e3779b97f4a7c15ULL * (index + 1))))
+            starts.push_back(s);
+          classes = attractor_census(m, starts, o_.orbit);
+          std::int64_t real = 0;
+          for (const auto& c : classes)
+            if (c.representative.kind == AttractorKind::Cycle ||
+                c.representative.kind == AttractorKind::Equilibrium)
+              ++real;
+          r[kAttractors] = real;
+        } else {
+          classes.push_back({find_attractor(m, start, o_.orbit), {0}});
+        }
+        // The row describes the attractor reached from the first start.
+        const AttractorResult* a = &classes.front().representative;
+        for (const auto& c : classes)
+          if (!c.starts.empty() && c.starts.front() == 0) a = &c.representative;
+        r[kSource] = std::string("transient");
+        std::string lyapunov_note;
+        switch (a->kind) {
+          case AttractorKind::Cycle:
+            fill_cycle(r, m, a->orbit, a->floquet, a->character);
+            carry = {AttractorKind::Cycle, a->orbit.x0(), a->orbit.period};
+            break;
+          case AttractorKind::Equilibrium:
+            fill_equilibrium(r, a->equilibrium);
+            carry = {AttractorKind::Equilibrium, a->equilibrium.x, 0.0};
+            break;
+          case AttractorKind::Unresolved: {
+            r[kKind] = std::string("unresolved");
+            carry = {AttractorKind::Unresolved, a->transient.x, 0.0};
+            if (o_.lyapunov_duration > 0) {
+              // No periodic return: let the spectrum decide between torus and
+              // chaos. Seeded by the grid index, so rows do not depend on threads.
+              LyapunovOptions lo;
+              lo.transient = 0.0;  // the attractor search already ran one
+              lo.duration = o_.lyapunov_duration;
+              lo.seed = o_.seed ^ (0x2545f4914f6cdd1dULL * (index + 1));
+              lo.integrator = o_.orbit.transient.integrator;
+              try {
+                const auto ly = lyapunov_spectrum(m, a->transient.x, lo);
+                const std::string spectrum = fmt::format(
+                    "lyapunov {}: l1 = {:.4g} +- {:.2g}, l2 = {:.4g} +- {:.2g}", ly.verdict,
+                    ly.exponents.at(0), ly.standard_errors.at(0), ly.exponents.at(1),
+                    ly.standard_errors.at(1));
+                if (ly.verdict == "torus" || ly.verdict == "chaos") r[kKind] = ly.verdict;
+                lyapunov_note = spectrum;
+              } catch (const Error& e) {
+                lyapunov_note = std::string("lyapunov failed: ") + e.what();
+              }
+            }
+            break;
+          }
+          case AttractorKind::Failed:
+            r[kKind] = std::string("failed");
+            carry = {};
+            break;
+        }
+        std::string reason = a->kind == AttractorKind::Cycle || a->kind == AttractorKind::Equilibrium
+                                 ? std::string()
+                                 : a->message;
+        if (!lyapunov_note.empty()) reason = reason.empty() ? lyapunov_note : reason + "; " + lyapunov_note;
+        if (!lost.empty()) reason = reason.empty() ? lost : lost + "; " + reason;
+        if (!reason.empty()) r[kReason] = reason;
+      }
+    } catch (const NumericalError& e) {
+      r[kKind] = std::string("failed");
+      r[kReason] = std::string(e.what());
+      carry = {};
+    }
+    rows.push_back(std::move(r));
+  }
+  return rows;
+}
+
+}  // namespace stsp

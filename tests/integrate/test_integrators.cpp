@@ -1,0 +1,212 @@
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
+
+#include "stsp/integrate/cvode_integrator.hpp"
+#include "stsp/core/error.hpp"
+#include "stsp/integrate/integrator.hpp"
+#include "stsp/model/factory.hpp"
+#include "stsp/model/presets.hpp"
+#include "stsp/model/reference_models.hpp"
+
+using namespace stsp;
+
+namespace {
+
+IntegratorOptions opts(Method m, double rtol = 1e-10, double atol = 1e-12) {
+  IntegratorOptions o;
+  o.method = m;
+  o.rtol = rtol;
+  o.atol = atol;
+  return o;
+}
+
+// Classical RK4 in long double with a tiny fixed step: an independent
+// reference that shares no code with CVODE or Boost.Odeint.
+Vec reference_rk4(const Model& m, Vec x0, double t_end, long steps) {
+  using LVec = Eigen::Matrix<long double, Eigen::Dynamic, 1>;
+  const int n = m.dim();
+  auto f = [&](const LVec& x) {
+    Vec xd = x.cast<double>(), fd(n);
+    // The model evaluates in double; the stepping error is what we control.
+    m.rhs(0.0, xd, fd);
+    return LVec(fd.cast<long double>());
+  };
+  LVec x = x0.cast<long double>();
+  const long double h = static_cast<long double>(t_end) / steps;
+  for (long k = 0; k < steps; ++k) {
+    const LVec k1 = f(x), k2 = f(x + h / 2 * k1), k3 = f(x + h / 2 * k2), k4 = f(x + h * k3);
+    x += h / 6 * (k1 + 2 * k2 + 2 * k3 + k4);
+  }
+  return x.cast<double>();
+}
+
+std::unique_ptr<Model> preset_model(const std::string& name) {
+  return make_model("stsp", select_presets(load_presets(), name).at(0).apply());
+}
+
+const Method kAll[] = {Method::Bdf, Method::Adams, Method::Dopri5, Method::Rosenbrock4};
+
+}  // namespace
+
+TEST(Integrators, StuartLandauMatchesClosedForm) {
+  // r(t)^2 = λ r0^2 e^{2λt} / (λ + r0^2 (e^{2λt} - 1)), θ(t) = θ0 + ω t.
+  const double lambda = 0.7, omega = 2.3;
+  StuartLandau m(lambda, omega);
+  const Vec x0 = (Vec(2) << 0.05, 0.0).finished();
+  for (Method meth : kAll) {
+    auto integ = make_integrator(m, opts(meth));
+    integ->reset(0, x0);
+    for (double t : {0.5, 3.0, 10.0}) {
+      integ->advance(t);
+      const double e = std::exp(2 * lambda * t), r0s = 0.0025;
+      const double r = std::sqrt(lambda * r0s * e / (lambda + r0s * (e - 1)));
+      const Vec exact = (Vec(2) << r * std::cos(omega * t), r * std::sin(omega * t)).finished();
+      EXPECT_LT((integ->state() - exact).norm(), 2e-8) << method_name(meth) << " t=" << t;
+    }
+  }
+}
+
+TEST(Integrators, VanDerPolAndLorenzMatchIndependentReference) {
+  VanDerPol vdp(1.0);
+  const Vec ref_vdp = reference_rk4(vdp, vdp.default_initial_state(), 10.0, 200000);
+  Lorenz lor;
+  const Vec ref_lor = reference_rk4(lor, lor.default_initial_state(), 2.0, 400000);
+  for (Method meth : kAll) {
+    auto a = make_integrator(vdp, opts(meth));
+    a->reset(0, vdp.default_initial_state());
+    a->advance(10.0);
+    EXPECT_LT((a->state() - ref_vdp).norm(), 1e-7) << method_name(meth);
+    auto b = make_integrator(lor, opts(meth));
+    b->reset(0, lor.default_initial_state());
+    b->advance(2.0);
+    EXPECT_LT((b->state() - ref_lor).norm() / ref_lor.norm(), 1e-7) << method_name(meth);
+  }
+}
+
+TEST(Integrators, CvodeAndOdeintAgreeOnC1) {
+  const auto m = preset_model("C1");
+  const Vec x0 = m->default_initial_state();
+  auto ref = make_integrator(*m, opts(Method::Bdf, 1e-11, 1e-13));
+  ref->reset(0, x0);
+  ref->advance(20.0);
+  for (Method meth : kAll) {
+    auto integ = make_integrator(*m, opts(meth, 1e-10, 1e-12));
+    integ->reset(0, x0);
+    integ->advance(20.0);
+    // 20 s of the network amplifies local errors moderately; 1e-6 is far
+    // above the tolerance-driven error and far below any real disagreement.
+    EXPECT_LT((integ->state() - ref->state()).cwiseAbs().maxCoeff(), 1e-5 * ref->state().norm())
+        << method_name(meth);
+  }
+}
+
+TEST(Integrators, SynapticVariablesStayInTheirIntervals) {
+  for (const char* name : {"C1", "chaos-U4", "T1"}) {
+    const auto m = preset_model(name);
+    const int n = m->units();
+    const double umax = m->parameter("umax");
+    const Trajectory tr = integrate_grid(*m, m->default_initial_state(), 0, 300, 0.01, opts(Method::Bdf, 1e-8, 1e-10));
+    const double slack = 1e-8;
+    EXPECT_GE(tr.x.middleRows(n, n).minCoeff(), 1 - slack) << name;
+    EXPECT_LE(tr.x.middleRows(n, n).maxCoeff(), umax + slack) << name;
+    EXPECT_GE(tr.x.middleRows(2 * n, n).minCoeff(), -slack) << name;
+    EXPECT_LE(tr.x.middleRows(2 * n, n).maxCoeff(), 1 + slack) << name;
+  }
+}
+
+TEST(Integrators, PoincareSectionEventsAtExactPeriod) {
+  StuartLandau m(1.0, 1.0);  // unit circle, T = 2π
+  for (Method meth : kAll) {
+    auto integ = make_integrator(m, opts(meth));
+    EventSpec ev;
+    ev.count = 1;
+    ev.g = [](double, ConstVecRef x, VecRef g) { g[0] = x[1]; };
+    ev.direction = {+1};
+    integ->set_events(ev);
+    integ->reset(0, (Vec(2) << 1.0, -1e-3).finished());
+    std::vector<double> hits;
+    while (hits.size() < 3) {
+      const auto r = integ->advance(100.0);
+      ASSERT_TRUE(r.event) << method_name(meth);
+      EXPECT_EQ(r.fired.at(0), 1);
+      hits.push_back(r.t);
+    }
+    EXPECT_NEAR(hits[1] - hits[0], 2 * std::numbers::pi, 1e-8) << method_name(meth);
+    EXPECT_NEAR(hits[2] - hits[1], 2 * std::numbers::pi, 1e-8) << method_name(meth);
+  }
+}
+
+TEST(Integrators, SensitivitiesGiveStuartLandauMonodromy) {
+  const double lambda = 0.5, omega = 1.0, T = 2 * std::numbers::pi / omega;
+  StuartLandau m(lambda, omega);
+  CvodeIntegrator integ(m, opts(Method::Bdf, 1e-11, 1e-13));
+  integ.enable_sensitivities(2);
+  const Vec x0 = (Vec(2) << std::sqrt(lambda), 0.0).finished();
+  integ.reset(0, x0, Mat::Identity(2, 2));
+  integ.advance(T);
+  Eigen::EigenSolver<Mat> es(integ.sensitivities());
+  std::vector<double> mods{std::abs(es.eigenvalues()[0]), std::abs(es.eigenvalues()[1])};
+  std::sort(mods.begin(), mods.end());
+  EXPECT_NEAR(mods[1], 1.0, 1e-8);
+  EXPECT_NEAR(mods[0], std::exp(-2 * lambda * T), 1e-8);
+}
+
+TEST(Integrators, SensitivitiesMatchFiniteDifferencesOfTheFlow) {
+  const auto m = preset_model("chaos-U4");
+  const Vec x0 = m->default_initial_state();
+  const double T = 2.0;
+  CvodeIntegrator integ(*m, opts(Method::Bdf, 1e-11, 1e-13));
+  integ.enable_sensitivities(m->dim() + 1, {"z0"});
+  Mat S0 = Mat::Zero(m->dim(), m->dim() + 1);
+  S0.leftCols(m->dim()).setIdentity();
+  integ.reset(0, x0, S0);
+  integ.advance(T);
+  const Mat S = integ.sensitivities();
+  auto flow = [&](const Model& mm, const Vec& s) {
+    auto it = make_integrator(mm, opts(Method::Bdf, 1e-12, 1e-14));
+    it->reset(0, s);
+    it->advance(T);
+    return Vec(it->state());
+  };
+  for (int j = 0; j < m->dim(); ++j) {
+    // h balances truncation (h^2) against the flow's round-off (~1e-11 / h).
+    const double h = 1e-4;
+    Vec xp = x0, xm = x0;
+    xp[j] += h;
+    xm[j] -= h;
+    const Vec fd = (flow(*m, xp) - flow(*m, xm)) / (2 * h);
+    EXPECT_LT((S.col(j) - fd).norm(), 5e-5 * std::max(1.0, fd.norm())) << "column " << j;
+  }
+  auto mp = m->clone(), mm = m->clone();
+  const double z0 = m->parameter("z0"), h = 1e-4 * z0;
+  mp->set_parameter("z0", z0 + h);
+  mm->set_parameter("z0", z0 - h);
+  const Vec fd = (flow(*mp, x0) - flow(*mm, x0)) / (2 * h);
+  EXPECT_LT((S.col(m->dim()) - fd).norm(), 5e-5 * std::max(1.0, fd.norm()));
+}
+
+TEST(Integrators, FailuresNameTheFlagAndTime) {
+  const auto m = preset_model("C1");
+  IntegratorOptions o = opts(Method::Bdf);
+  o.max_steps = 5;
+  auto integ = make_integrator(*m, o);
+  integ->reset(0, m->default_initial_state());
+  try {
+    integ->advance(100.0);
+    FAIL() << "no failure reported";
+  } catch (const NumericalError& e) {
+    const std::string msg = e.what();
+    EXPECT_NE(msg.find("CV_TOO_MUCH_WORK"), std::string::npos) << msg;
+    EXPECT_NE(msg.find("at t = "), std::string::npos) << msg;
+  }
+  o.method = Method::Dopri5;
+  auto od = make_integrator(*m, o);
+  od->reset(0, m->default_initial_state());
+  EXPECT_THROW(od->advance(100.0), NumericalError);
+  IntegratorOptions bad;
+  bad.rtol = -1;
+  EXPECT_THROW(bad.validate(), InputError);
+  EXPECT_THROW(parse_method("euler"), InputError);
+}

@@ -1,0 +1,174 @@
+#include <gtest/gtest.h>
+
+#include <random>
+
+#include "stsp/core/error.hpp"
+#include "stsp/model/factory.hpp"
+#include "stsp/model/presets.hpp"
+#include "stsp/model/reference_models.hpp"
+#include "stsp/model/stsp_network.hpp"
+
+using namespace stsp;
+
+namespace {
+
+// Random states inside the physical domain: x of the size the dynamics
+// visits, u in [1, U_max], φ in [0, 1].
+Vec random_state(const Model& m, std::mt19937& rng) {
+  std::uniform_real_distribution<double> x(-20, 20), unit(0, 1);
+  Vec s = m.default_initial_state();
+  if (m.name() != "stsp") {
+    for (auto& v : s) v = x(rng) / 4;
+    return s;
+  }
+  const int n = m.units();
+  const double umax = m.parameter("umax");
+  for (int i = 0; i < n; ++i) {
+    s[i] = x(rng);
+    s[n + i] = 1 + (umax - 1) * unit(rng);
+    s[2 * n + i] = unit(rng);
+  }
+  return s;
+}
+
+std::vector<std::unique_ptr<Model>> all_models() {
+  std::vector<std::unique_ptr<Model>> out;
+  for (const auto& name : model_names()) out.push_back(make_model(name));
+  StspParameters p;
+  p.umax = 4;
+  p.w0 = 180;
+  p.z0 = 80;
+  out.push_back(make_model("stsp", p));
+  p.n = 5;
+  out.push_back(make_model("stsp", p));
+  p.n = 2;
+  p.static_synapses = true;
+  out.push_back(make_model("stsp", p));
+  return out;
+}
+
+}  // namespace
+
+TEST(Models, AnalyticJacobianMatchesFiniteDifferences) {
+  std::mt19937 rng(42);
+  for (const auto& m : all_models()) {
+    Mat J(m->dim(), m->dim());
+    for (int trial = 0; trial < 20; ++trial) {
+      const Vec x = random_state(*m, rng);
+      m->jacobian(0.0, x, J);
+      const Mat Jfd = finite_difference_jacobian(*m, 0.0, x);
+      const double scale = std::max(1.0, Jfd.cwiseAbs().maxCoeff());
+      EXPECT_LT((J - Jfd).cwiseAbs().maxCoeff() / scale, 1e-7) << m->name() << " dim " << m->dim();
+      EXPECT_NEAR(m->divergence(0.0, x), J.trace(), 1e-9 * scale) << m->name();
+    }
+  }
+}
+
+// The variational right-hand side against rhs() and the analytic Jacobian
+// (itself checked against finite differences above); n = 40 takes the
+// network's heap path, past its stack buffer of 32 neurons.
+TEST(Models, TangentProductEqualsJacobianTimesColumns) {
+  std::mt19937 rng(11);
+  auto models = all_models();
+  StspParameters big;
+  big.n = 40;
+  models.push_back(make_model("stsp", big));
+  std::normal_distribution<double> g;
+  for (const auto& m : models) {
+    const int n = m->dim();
+    Mat J(n, n);
+    Vec f(n), f_ref(n);
+    for (int k : {1, 3, n + 1}) {
+      const Vec x = random_state(*m, rng);
+      Mat S(n, k), dS(n, k);
+      for (auto& v : S.reshaped()) v = g(rng);
+      const double div = m->rhs_tangent(0.0, x, S, f, dS);
+      m->rhs(0.0, x, f_ref);
+      m->jacobian(0.0, x, J);
+      EXPECT_NEAR(div, J.trace(), 1e-12 * std::max(1.0, J.cwiseAbs().maxCoeff()));
+      EXPECT_NEAR(div, m->divergence(0.0, x), 1e-12 * std::max(1.0, J.cwiseAbs().maxCoeff()));
+      const Mat ref = J * S;
+      EXPECT_EQ(f, f_ref) << m->name() << " dim " << n;
+      const double scale = std::max(1.0, ref.cwiseAbs().maxCoeff());
+      EXPECT_LT((dS - ref).cwiseAbs().maxCoeff() / scale, 1e-13) << m->name() << " dim " << n;
+    }
+  }
+}
+
+TEST(Models, ParameterDerivativesMatchFiniteDifferences) {
+  std::mt19937 rng(7);
+  for (const auto& m : all_models()) {
+    Vec d(m->dim());
+    for (const auto& p : m->parameter_names()) {
+      for (int trial = 0; trial < 5; ++trial) {
+        const Vec x = random_state(*m, rng);
+        m->parameter_derivative(p, 0.0, x, d);
+        const Vec dfd = finite_difference_parameter_derivative(*m, p, 0.0, x);
+        const double scale = std::max(1.0, dfd.cwiseAbs().maxCoeff());
+        EXPECT_LT((d - dfd).cwiseAbs().maxCoeff() / scale, 1e-6) << m->name() << " d/d" << p;
+      }
+    }
+  }
+}
+
+TEST(Models, IsolatedNetworkEqualsOpenNetworkFedItsTargets) {
+  StspParameters p;
+  p.umax = 4;
+  IsolatedNetwork iso(p);
+  OpenNetwork open(p);
+  std::mt19937 rng(3);
+  for (int trial = 0; trial < 10; ++trial) {
+    const Vec s = random_state(iso, rng);
+    Vec xt(p.n), f1(iso.dim()), f2(iso.dim());
+    open.targets(s, xt);
+    iso.rhs(0, s, f1);
+    open.rhs(s, xt, f2);
+    EXPECT_LT((f1 - f2).cwiseAbs().maxCoeff(), 1e-10 * std::max(1.0, f1.cwiseAbs().maxCoeff()));
+  }
+}
+
+TEST(Models, StaticSynapsesIgnoreDepression) {
+  StspParameters p;
+  p.static_synapses = true;
+  IsolatedNetwork m(p);
+  Vec s = m.default_initial_state(), f1(m.dim()), f2(m.dim());
+  m.rhs(0, s, f1);
+  s.segment(3, 6).setConstant(0.3);  // u, φ no longer enter dx/dt
+  m.rhs(0, s, f2);
+  EXPECT_EQ(f1.head(3), f2.head(3));
+}
+
+TEST(Models, ParameterValidationNamesTheValue) {
+  StspParameters p;
+  p.umax = 0.5;
+  try {
+    p.validate();
+    FAIL() << "umax < 1 accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("umax = 0.5"), std::string::npos) << e.what();
+  }
+  IsolatedNetwork m;
+  EXPECT_THROW(m.set_parameter("tu", 0.0), InputError);
+  EXPECT_THROW(m.set_parameter("tphi", -1.0), InputError);
+  EXPECT_THROW(m.set_parameter("w0", std::nan("")), InputError);
+  EXPECT_THROW(m.set_parameter("nonsense", 1.0), InputError);
+  p = {};
+  p.n = 1;
+  EXPECT_THROW(p.validate(), InputError);
+  EXPECT_THROW(make_model("no-such-model"), InputError);
+}
+
+TEST(Presets, TableHoldsThePapersSets) {
+  const auto all = load_presets();
+  ASSERT_EQ(all.size(), 9u);
+  const auto c1 = select_presets(all, "C1").at(0);
+  EXPECT_EQ(c1.w0, 190);
+  EXPECT_EQ(c1.z0, 600);
+  EXPECT_EQ(c1.umax, 1);
+  const auto u4 = select_presets(all, "chaos-U4").at(0);
+  EXPECT_EQ(u4.umax, 4);
+  EXPECT_EQ(u4.w0, 180);
+  EXPECT_EQ(u4.z0, 80);
+  EXPECT_EQ(select_presets(all, "T1,S2").size(), 2u);
+  EXPECT_THROW(select_presets(all, "C9"), InputError);
+}

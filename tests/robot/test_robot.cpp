@@ -1,0 +1,399 @@
+// The closed loop on ODE: physics with the controller off, the controlled
+// robot's qualitative behaviour, conservation and constraint checks,
+// reproducibility, environments and the summary statistics.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstring>
+#include <random>
+
+#include "stsp/core/error.hpp"
+#include "stsp/model/presets.hpp"
+#include "stsp/robot/summary.hpp"
+
+using namespace stsp;
+using namespace stsp::robot;
+
+namespace {
+
+StspParameters preset(const std::string& name) {
+  return select_presets(load_presets(), name).front().apply();
+}
+
+WorldConfig controller_off() {
+  WorldConfig c;
+  c.robots.front().controller = Controller::Fixed;
+  return c;
+}
+
+void advance(World& w, double t) {
+  while (w.time() < t - 1e-12) w.step();
+}
+
+double norm2(const std::array<double, 3>& v) { return std::hypot(v[0], v[1]); }
+
+}  // namespace
+
+TEST(RobotPhysics, SurfaceMixingFollowsLpzRobots) {
+  const auto c = mix_surfaces(Surface{}, Surface{}, 0.001);
+  // kp = 100 * 40 * 40 / 80 = 2000, kd = 50 * (0.5 * 40 + 0.5 * 40) / 80 = 25.
+  EXPECT_DOUBLE_EQ(c.mu, 0.64);
+  EXPECT_DOUBLE_EQ(c.slip, 0.02);
+  EXPECT_NEAR(c.erp, 2.0 / 27.0, 1e-15);
+  EXPECT_NEAR(c.cfm, 1.0 / 27.0, 1e-15);
+  // The same spring and damper at half the step.
+  const auto h = mix_surfaces(Surface{}, Surface{}, 0.0005);
+  EXPECT_NEAR(h.erp, 1.0 / 26.0, 1e-15);
+  EXPECT_NEAR(h.cfm, 1.0 / 26.0, 1e-15);
+}
+
+TEST(RobotPhysics, RestingSphereStaysPut) {
+  World w(controller_off());
+  advance(w, 5.0);
+  const auto s = w.robot(0);
+  EXPECT_LT(std::hypot(s.position[0], s.position[1]), 1e-9);
+  // Sunk into the soft contact by about its weight / kp = 4 * 9.81 / 2000 m.
+  EXPECT_NEAR(s.position[2], 0.25 - 4 * 9.81 / 2000, 2e-3);
+  // The vertical weight hangs m g / k below the centre; the others stay at 0.
+  EXPECT_NEAR(s.xa[2], -9.81 / 120, 1e-4);
+  EXPECT_NEAR(s.xa[0], 0.0, 1e-9);
+  const auto d = w.diagnostics();
+  EXPECT_LT(d.kinetic_energy, 1e-8);
+  EXPECT_LT(d.slider_error, 1e-8);
+}
+
+TEST(RobotPhysics, PushedSphereRollsAndSlows) {
+  auto c = controller_off();
+  const double v0 = 1.0, r = c.body.radius;
+  c.robots.front().velocity = {v0, 0, 0};
+  c.robots.front().angular_velocity = {0, v0 / r, 0};  // rolling without slipping
+  World w(c);
+  double last_speed = v0, last_energy = INFINITY, speed_1s = 0;
+  for (int k = 1; k <= 50; ++k) {
+    advance(w, 0.1 * k);
+    const auto s = w.robot(0);
+    const double speed = norm2(s.velocity);
+    const auto d = w.diagnostics();
+    const double e = d.kinetic_energy + d.potential_energy;
+    if (k > 2) {
+      EXPECT_LE(speed, last_speed + 1e-3) << "t = " << w.time();
+      EXPECT_LE(e, last_energy + 1e-3) << "t = " << w.time();
+    }
+    if (k == 10) speed_1s = speed;
+    last_speed = speed;
+    last_energy = e;
+    EXPECT_LT(d.slider_error, 1e-5);
+  }
+  const auto s = w.robot(0);
+  // It rolled forward along x and slowed down under the rolling friction.
+  EXPECT_GT(s.position[0], 0.3);
+  EXPECT_LT(std::abs(s.position[1]), 0.05);
+  EXPECT_LT(last_speed, 0.05 * v0);
+  // Rolling: ½ (m_tot + I/R²) v² loses c ω² = c v²/R², so the rolling
+  // friction alone makes v decay at the rate c / (R² m_tot + I), with
+  // m_tot = 4 kg and I = 0.028 kg m² (shell and weights). The rest of the
+  // decay is the weights swinging on their damped springs as the rods turn
+  // through the vertical, and the soft contact: measured without the torque.
+  auto rate_after_1s = [&](double friction) {
+    auto q = c;
+    q.body.rolling_friction = friction;
+    World wq(q);
+    advance(wq, 1.0);
+    return -std::log(norm2(wq.robot(0).velocity) / v0);
+  };
+  EXPECT_NEAR(-std::log(speed_1s / v0), rate_after_1s(0.3), 1e-12);
+  const double predicted = 0.3 / (r * r * 4.0 + 0.028);
+  const double other = rate_after_1s(0.0);
+  EXPECT_GT(other, 0.0);
+  EXPECT_NEAR(rate_after_1s(0.3) - other, predicted, 0.15 * predicted);
+}
+
+TEST(RobotPhysics, SliderSignAndMomentumInAir) {
+  // Pushing weight 1 to +0.1 m along the body x axis moves the shell the
+  // other way so that the centre of mass stays: x_shell = -0.1 m / 4.
+  auto c = controller_off();
+  c.layout = open_layout(false);
+  c.gravity = 0.0;
+  c.robots.front().fixed_targets = {0.1, 0.0, 0.0};
+  World w(c);
+  const auto com0 = w.diagnostics().centre_of_mass;
+  advance(w, 3.0);
+  const auto s = w.robot(0);
+  EXPECT_NEAR(s.xa[0], 0.1, 1e-6);
+  EXPECT_NEAR(s.position[0], -0.025, 1e-6);
+  const auto d = w.diagnostics();
+  for (int i = 0; i < 3; ++i) {
+    EXPECT_NEAR(d.centre_of_mass[static_cast<std::size_t>(i)],
+                com0[static_cast<std::size_t>(i)], 1e-9);
+    EXPECT_NEAR(d.momentum[static_cast<std::size_t>(i)], 0.0, 1e-9);
+  }
+}
+
+TEST(RobotLoop, StaticSynapsesComeToRest) {
+  WorldConfig c;
+  c.robots.front().network = preset("C1");
+  c.robots.front().network.static_synapses = true;
+  World w(c);
+  advance(w, 25.0);
+  const auto a = w.robot(0);
+  advance(w, 30.0);
+  const auto b = w.robot(0);
+  EXPECT_LT(norm2(b.velocity), 1e-4);
+  EXPECT_LT(std::hypot(b.position[0] - a.position[0], b.position[1] - a.position[1]), 1e-3);
+  for (std::size_t i = 0; i < 3; ++i) EXPECT_NEAR(b.xa[i], a.xa[i], 1e-4);
+}
+
+TEST(RobotLoop, GravityOffDoesNotTravel) {
+  WorldConfig c;
+  c.layout = open_layout(false);
+  c.gravity = 0.0;
+  c.robots.front().network = preset("C1");
+  World w(c);
+  const auto com0 = w.diagnostics().centre_of_mass;
+  double xa_min = 0, xa_max = 0, max_offset = 0;
+  for (int k = 1; k <= 200; ++k) {
+    advance(w, 0.1 * k);
+    const auto s = w.robot(0);
+    xa_min = std::min(xa_min, s.xa[0]);
+    xa_max = std::max(xa_max, s.xa[0]);
+    max_offset = std::max(max_offset, std::hypot(s.position[0], s.position[1]));
+  }
+  const auto d = w.diagnostics();
+  // Only internal forces and the friction torque act: the centre of mass stays.
+  for (std::size_t i = 0; i < 3; ++i) EXPECT_NEAR(d.centre_of_mass[i], com0[i], 1e-8);
+  // The weights oscillate over most of the target range, the shell only jiggles.
+  EXPECT_GT(xa_max - xa_min, 0.15);
+  EXPECT_LT(max_offset, 0.1);
+  EXPECT_LT(d.slider_error, 1e-4);
+}
+
+TEST(RobotLoop, C1WithStspMoves) {
+  WorldConfig c;
+  c.robots.front().network = preset("C1");
+  World w(c);
+  const auto rec = run(w, 20.0, 0.01);
+  EXPECT_GT(w.path_length(0), 3.0);
+  EXPECT_LT(rec.max_slider_error, 1e-4);
+  EXPECT_LT(rec.max_kinetic_energy, 10.0);
+  const auto s = summarise(rec.tracks.front(), 5.0, 1.0, 3.0);
+  EXPECT_GT(s.mean_speed, 0.1);
+  EXPECT_TRUE(std::isfinite(s.weight_period.period));
+}
+
+TEST(RobotLoop, ServoActuatorMovesWithinItsStops) {
+  WorldConfig c;
+  c.actuator = Actuator::Servo;
+  c.robots.front().network = preset("C1");
+  World w(c);
+  const auto rec = run(w, 10.0, 0.01);
+  EXPECT_GT(w.path_length(0), 1.0);
+  const double stop = 1.3 * 0.125;
+  for (const auto& xa : rec.tracks.front().xa)
+    for (double v : xa) EXPECT_LE(std::abs(v), stop + 1e-3);
+}
+
+TEST(RobotLoop, RepeatRunsAreBitIdentical) {
+  auto make = [](std::uint64_t seed) {
+    WorldConfig c;
+    c.seed = seed;
+    c.robots.front().network = preset("chaos-U1b");
+    c.robots.front().noise_sigma = 0.05;
+    return c;
+  };
+  auto final_state = [](const WorldConfig& c) {
+    World w(c);
+    advance(w, 3.0);
+    return w.robot(0);
+  };
+  const auto a = final_state(make(7)), b = final_state(make(7)), other = final_state(make(8));
+  EXPECT_EQ(0, std::memcmp(a.position.data(), b.position.data(), sizeof(a.position)));
+  EXPECT_EQ(0, std::memcmp(a.quaternion.data(), b.quaternion.data(), sizeof(a.quaternion)));
+  EXPECT_EQ(0, std::memcmp(a.network.data(), b.network.data(), 9 * sizeof(double)));
+  EXPECT_NE(a.position[0], other.position[0]);  // the seed does reach the noise
+}
+
+TEST(RobotLoop, HalvingTheStepConverges) {
+  auto end_position = [](double dt) {
+    WorldConfig c;
+    c.dt = dt;
+    c.robots.front().network = preset("C1");
+    World w(c);
+    advance(w, 5.0);
+    return w.robot(0).position;
+  };
+  const auto p1 = end_position(0.001), p2 = end_position(0.0005), p4 = end_position(0.00025);
+  const double e1 = std::hypot(p1[0] - p2[0], p1[1] - p2[1]);
+  const double e2 = std::hypot(p2[0] - p4[0], p2[1] - p4[1]);
+  EXPECT_LT(e1, 0.05);
+  EXPECT_LT(e2, 0.75 * e1);  // first order or better
+}
+
+TEST(RobotLoop, BlowUpIsReportedWithItsTime) {
+  auto c = controller_off();
+  c.layout = open_layout(false);  // no ground, but gravity: a free fall
+  c.world_limit = 20.0;
+  World w(c);
+  try {
+    advance(w, 10.0);
+    FAIL() << "the fall was not detected";
+  } catch (const NumericalError& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find("left the world"), std::string::npos) << m;
+    // |z| = 20 m after t = sqrt(2 * 19.75 / 9.81) = 2.007 s
+    EXPECT_NE(m.find("t = 2.0"), std::string::npos) << m;
+  }
+}
+
+TEST(RobotWorld, RobotsCollideWithEachOther) {
+  auto c = controller_off();
+  RobotConfig a = c.robots.front(), b = a;
+  a.start = std::array<double, 2>{0.0, 0.0};
+  b.start = std::array<double, 2>{1.0, 0.0};
+  a.velocity = {1.0, 0, 0};
+  a.angular_velocity = {0, 4.0, 0};
+  b.velocity = {-1.0, 0, 0};
+  b.angular_velocity = {0, -4.0, 0};
+  c.robots = {a, b};
+  World w(c);
+  double closest = INFINITY;
+  for (int k = 0; k < 2000; ++k) {
+    w.step();
+    const auto pa = w.robot(0).position, pb = w.robot(1).position;
+    closest = std::min(closest, std::hypot(pa[0] - pb[0], pa[1] - pb[1]));
+  }
+  EXPECT_GT(closest, 0.45);  // soft contact: a little overlap, no passing through
+  EXPECT_LT(closest, 0.52);  // they did meet
+  EXPECT_LT(w.robot(0).position[0], 0.3);
+}
+
+TEST(RobotWorld, PushedRobotMovesABlock) {
+  auto c = controller_off();
+  c.layout.blocks = {{0.8, 0.0}};
+  c.robots.front().velocity = {1.5, 0, 0};
+  c.robots.front().angular_velocity = {0, 6.0, 0};
+  World w(c);
+  const auto b0 = w.block_positions().front();
+  advance(w, 2.0);
+  const auto b1 = w.block_positions().front();
+  EXPECT_GT(b1[0] - b0[0], 0.01);
+}
+
+TEST(RobotWorld, MazeWallsStopTheRobot) {
+  auto c = controller_off();
+  c.layout = parse_maze("#####\n#R..#\n#####\n", "test", 1.0);
+  c.robots.front().velocity = {5.0, 0, 0};
+  c.robots.front().angular_velocity = {0, 20.0, 0};
+  World w(c);
+  double xmax = 0;
+  for (int k = 0; k < 4000; ++k) {
+    w.step();
+    xmax = std::max(xmax, w.robot(0).position[0]);
+  }
+  // The east wall's face is at x = 3.5 m and the sphere's radius 0.25 m; the
+  // soft contact (kp = 2000 N/m) lets it dent in by several centimetres at
+  // this speed, but the centre never reaches the wall and it comes back out.
+  EXPECT_GT(xmax, 3.2);
+  EXPECT_LT(xmax, 3.45);
+  EXPECT_LT(w.robot(0).position[0], 3.26);
+}
+
+TEST(RobotEnvironment, MazeMapParses) {
+  const auto l = parse_maze("; comment\n####\n#RB#\n# .#\n####\n", "m", 2.0);
+  ASSERT_EQ(l.starts.size(), 1u);
+  EXPECT_DOUBLE_EQ(l.starts[0][0], 2.0);
+  EXPECT_DOUBLE_EQ(l.starts[0][1], 4.0);
+  ASSERT_EQ(l.blocks.size(), 1u);
+  EXPECT_DOUBLE_EQ(l.blocks[0][0], 4.0);
+  // Rows of walls merge: top and bottom are one box each, the sides two cells.
+  ASSERT_EQ(l.walls.size(), 6u);
+  EXPECT_DOUBLE_EQ(l.walls[0].sx, 8.0);
+  EXPECT_DOUBLE_EQ(l.walls[0].cx, 3.0);
+  EXPECT_TRUE(l.ground);
+}
+
+TEST(RobotEnvironment, MazeErrorsNameLineAndColumn) {
+  try {
+    parse_maze("; c\n###\n#R#\n#x#\n", "bad.txt");
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("bad.txt: line 4, column 2"), std::string::npos)
+        << e.what();
+  }
+  EXPECT_THROW(parse_maze("###\n#.#\n", "nostart"), InputError);
+  EXPECT_THROW(load_maze("/nonexistent/maze.txt"), InputError);
+  EXPECT_NO_THROW(load_maze(default_maze_path()));
+}
+
+TEST(RobotEnvironment, ArenaBlocksAreSeededAndClear) {
+  const auto a = arena_layout(6, 4, 5, 3), b = arena_layout(6, 4, 5, 3);
+  ASSERT_EQ(a.blocks.size(), 5u);
+  EXPECT_EQ(a.walls.size(), 4u);
+  for (std::size_t i = 0; i < 5; ++i) {
+    EXPECT_EQ(a.blocks[i], b.blocks[i]);
+    EXPECT_GT(std::hypot(a.blocks[i][0], a.blocks[i][1]), 0.8);
+    EXPECT_LT(std::abs(a.blocks[i][0]), 2.7);
+  }
+  EXPECT_THROW(arena_layout(1, 4, 0, 1), InputError);
+  EXPECT_THROW(arena_layout(2, 2, 50, 1), InputError);
+}
+
+TEST(RobotConfigCheck, BadValuesAreNamed) {
+  WorldConfig c;
+  c.dt = 0;
+  EXPECT_THROW(World{c}, InputError);
+  c = WorldConfig{};
+  c.robots.front().network.n = 4;
+  EXPECT_THROW(World{c}, InputError);
+  c = WorldConfig{};
+  c.robots.front().noise_sigma = -1;
+  EXPECT_THROW(World{c}, InputError);
+  c = WorldConfig{};
+  c.robots.push_back(c.robots.front());
+  c.layout.starts.resize(1);
+  EXPECT_THROW(World{c}, InputError);  // no start for robot 2
+  EXPECT_THROW(parse_actuator("motor"), InputError);
+}
+
+TEST(RobotSummary, MsdExponentsOfKnownMotions) {
+  const double h = 0.1;
+  std::vector<std::array<double, 2>> line, circle, walk;
+  std::mt19937_64 rng(1);
+  std::normal_distribution<double> n(0.0, 1.0);
+  double wx = 0, wy = 0;
+  for (int k = 0; k < 20000; ++k) {
+    const double t = k * h;
+    line.push_back({0.3 * t, 0.1 * t});
+    circle.push_back({std::cos(t), std::sin(t)});
+    wx += n(rng);
+    wy += n(rng);
+    walk.push_back({wx, wy});
+  }
+  EXPECT_NEAR(fit_msd(line, h, 1, 100).exponent, 2.0, 1e-9);
+  EXPECT_NEAR(fit_msd(walk, h, 1, 100).exponent, 1.0, 0.15);
+  EXPECT_NEAR(fit_msd(circle, h, 10, 500).exponent, 0.0, 0.15);
+  EXPECT_THROW(fit_msd(line, h, 10, 1500), InputError);
+}
+
+TEST(RobotSummary, PeriodsAndWaveformsOfSines) {
+  const double period = 1.7, h = 0.01;
+  std::vector<double> t;
+  std::vector<std::array<double, 3>> a, b;
+  for (int k = 0; k < 6000; ++k) {
+    t.push_back(k * h);
+    const double w = 2 * M_PI * t.back() / period;
+    a.push_back({std::sin(w), std::sin(w - 2.1), std::sin(w - 4.2)});
+    b.push_back({0.5 * std::sin(w + 1.0), 0.5 * std::sin(w - 1.1), 0.5 * std::sin(w - 3.2)});
+  }
+  const auto oa = oscillation(t, a), ob = oscillation(t, b);
+  EXPECT_NEAR(oa.period.period, period, 1e-4);
+  EXPECT_LT(oa.period.jitter, 1e-3);
+  EXPECT_NEAR(oa.amplitude, 2.0, 1e-3);
+  std::vector<std::vector<double>> x1{{}};
+  for (const auto& v : a) x1[0].push_back(v[0]);
+  EXPECT_NEAR(spectral_period(x1, h, 0.1, 10), period, 0.01);
+  const auto m = match_waveforms(oa.cycle, ob.cycle);
+  EXPECT_GT(m.correlation, 0.999);
+  // A constant is no oscillation.
+  std::vector<std::vector<double>> flat{std::vector<double>(1000, 0.1)};
+  EXPECT_TRUE(std::isnan(spectral_period(flat, h, 0.1, 10)));
+}

@@ -1,0 +1,271 @@
+// The scan machinery with a cheap, deterministic line function: ordering for
+// any thread count, resume after an interruption, shards and their merge.
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <sys/wait.h>
+
+#include <algorithm>
+#include <cstdlib>
+#include <thread>
+
+#include "stsp/core/error.hpp"
+#include "stsp/scan/engine.hpp"
+
+using namespace stsp;
+namespace fs = std::filesystem;
+
+namespace {
+
+std::string slurp(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+fs::path temp(const std::string& name) {
+  return fs::temp_directory_path() / ("stsp_test_scan_" + std::to_string(::getpid()) + "_" + name);
+}
+
+constexpr int kLines = 7, kLength = 5;
+
+ScanRun make_run(const fs::path& path, int threads, ShardSpec shard = {}) {
+  ScanRun r;
+  r.definition = "test grid a=0:1:7 b=0:1:5";
+  r.columns = {"a", "b", "kind", "value"};
+  r.lines = kLines;
+  r.line_length = kLength;
+  r.threads = threads;
+  r.shard = shard;
+  r.path = path.string();
+  return r;
+}
+
+// Each point depends on the previous one along the line, like continuation;
+// later lines finish first so the threads complete out of order.
+std::vector<std::vector<Cell>> line_rows(int line, std::atomic<int>* calls = nullptr) {
+  if (calls) ++*calls;
+  std::this_thread::sleep_for(std::chrono::milliseconds(2 * (kLines - line)));
+  std::vector<std::vector<Cell>> rows;
+  double carry = line;
+  for (int k = 0; k < kLength; ++k) {
+    carry = std::sin(carry * 1.7 + k);
+    const bool failed = (line * kLength + k) % 11 == 3;
+    rows.push_back({line / 6.0, k / 4.0, failed ? Cell(std::string("failed: no \"luck\", sorry"))
+                                                : Cell(std::string("cycle")),
+                    failed ? Cell() : Cell(carry)});
+  }
+  return rows;
+}
+
+std::string full_scan(const fs::path& path, int threads) {
+  fs::remove(path);
+  run_scan(make_run(path, threads), [](int l) { return line_rows(l); });
+  return slurp(path);
+}
+
+// The file cut after `rows` data rows plus `extra` bytes of the next row.
+void truncate_after(const fs::path& path, const std::string& full, int rows, int extra) {
+  std::size_t pos = 0;
+  for (int k = 0; k < 2 + rows; ++k) pos = full.find('\n', pos) + 1;
+  std::ofstream(path, std::ios::binary | std::ios::trunc) << full.substr(0, pos + extra);
+}
+
+}  // namespace
+
+TEST(ScanAxis, ParsesRangesAndRejectsBadOnes) {
+  const auto a = ScanAxis::parse("w0", "150:300:4");
+  EXPECT_EQ(a.count, 4);
+  EXPECT_DOUBLE_EQ(a.value(0), 150);
+  EXPECT_DOUBLE_EQ(a.value(1), 200);
+  EXPECT_EQ(a.value(3), 300);
+  EXPECT_EQ(ScanAxis::parse("w0", a.spec()).spec(), a.spec());
+  EXPECT_EQ(ScanAxis::parse("umax", "4").count, 1);
+  for (const char* bad : {"1:2", "1:2:0", "1:2:2.5", "a:2:3", "1:2:3:4", "1:2:1"})
+    EXPECT_THROW(ScanAxis::parse("w0", bad), InputError) << bad;
+  EXPECT_THROW(ShardSpec::parse("3/2"), InputError);
+  EXPECT_THROW(ShardSpec::parse("0/2"), InputError);
+  EXPECT_EQ(ShardSpec::parse("2/5").text(), "2/5");
+}
+
+TEST(Scan, OutputIsIdenticalForAnyThreadCount) {
+  const auto p = temp("threads.csv");
+  const std::string one = full_scan(p, 1);
+  EXPECT_EQ(full_scan(p, 3), one);
+  EXPECT_EQ(full_scan(p, 8), one);
+  // Header, columns, one row per grid point in index order.
+  std::istringstream in(one);
+  std::string line;
+  std::getline(in, line);
+  EXPECT_EQ(line.rfind("# stsp-scan v1; shard 1/1; grid 7x5; test grid", 0), 0u) << line;
+  std::getline(in, line);
+  EXPECT_EQ(line, "index,a,b,kind,value");
+  for (int i = 0; i < kLines * kLength; ++i) {
+    ASSERT_TRUE(std::getline(in, line));
+    EXPECT_EQ(line.substr(0, line.find(',')), std::to_string(i));
+  }
+  EXPECT_FALSE(std::getline(in, line));
+  EXPECT_NE(one.find("\"failed: no \"\"luck\"\", sorry\","), std::string::npos);
+  fs::remove(p);
+}
+
+TEST(Scan, InterruptedAndResumedEqualsUninterrupted) {
+  const auto p = temp("resume.csv");
+  const std::string full = full_scan(p, 2);
+  // Cut inside the first line, on a line boundary, inside a later line, with
+  // and without a half-written row, and after the last row.
+  for (int rows : {0, 3, kLength, 2 * kLength + 2, kLines * kLength - 1, kLines * kLength})
+    for (int extra : {0, 4}) {
+      if (rows == kLines * kLength && extra) continue;
+      truncate_after(p, full, rows, extra);
+      auto run = make_run(p, 2);
+      run.resume = true;
+      std::atomic<int> calls{0};
+      const auto sum = run_scan(run, [&](int l) { return line_rows(l, &calls); });
+      EXPECT_EQ(slurp(p), full) << rows << " rows + " << extra << " bytes";
+      EXPECT_EQ(sum.rows_skipped, rows);
+      EXPECT_EQ(sum.rows_written, kLines * kLength - rows);
+      // Only the line that was cut and the ones after it are recomputed.
+      EXPECT_EQ(calls.load(), kLines - rows / kLength) << rows;
+    }
+  fs::remove(p);
+}
+
+TEST(Scan, RefusesToOverwriteOrResumeAnotherScan) {
+  const auto p = temp("guard.csv");
+  const std::string full = full_scan(p, 1);
+  EXPECT_THROW(run_scan(make_run(p, 1), [](int l) { return line_rows(l); }), InputError);
+  auto other = make_run(p, 1);
+  other.resume = true;
+  other.definition = "test grid a=0:2:7 b=0:1:5";
+  EXPECT_THROW(run_scan(other, [](int l) { return line_rows(l); }), InputError);
+  EXPECT_EQ(slurp(p), full);  // untouched
+  fs::remove(p);
+}
+
+TEST(Scan, ShardsMergeIntoTheUnshardedTable) {
+  const auto p = temp("whole.csv");
+  const std::string full = full_scan(p, 1);
+  std::vector<std::string> parts;
+  for (int i = 1; i <= 3; ++i) {
+    const auto sp = temp("shard" + std::to_string(i) + ".csv");
+    fs::remove(sp);
+    run_scan(make_run(sp, 2, ShardSpec{i, 3}), [](int l) { return line_rows(l); });
+    parts.push_back(sp.string());
+  }
+  const auto merged = temp("merged.csv");
+  // Any order of the inputs.
+  merge_scan_files({parts[2], parts[0], parts[1]}, merged.string());
+  EXPECT_EQ(slurp(merged), full);
+  EXPECT_THROW(merge_scan_files({parts[0], parts[1]}, merged.string()), InputError);
+  EXPECT_THROW(merge_scan_files({parts[0], parts[1], parts[1]}, merged.string()), InputError);
+  // A shard cut short is refused, then accepted once resumed.
+  const std::string s2 = slurp(parts[1]);
+  truncate_after(parts[1], s2, 2, 3);
+  EXPECT_THROW(merge_scan_files(parts, merged.string()), InputError);
+  truncate_after(parts[1], s2, 2, 0);
+  EXPECT_THROW(merge_scan_files(parts, merged.string()), InputError);
+  auto run = make_run(parts[1], 1, ShardSpec{2, 3});
+  run.resume = true;
+  run_scan(run, [](int l) { return line_rows(l); });
+  merge_scan_files(parts, merged.string());
+  EXPECT_EQ(slurp(merged), full);
+  for (const auto& s : parts) fs::remove(s);
+  fs::remove(merged);
+  fs::remove(p);
+}
+
+TEST(Scan, AnExceptionStopsTheScanLeavingAResumablePrefix) {
+  const auto p = temp("error.csv");
+  const std::string full = full_scan(p, 1);
+  fs::remove(p);
+  EXPECT_THROW(run_scan(make_run(p, 2),
+                        [](int l) {
+                          if (l == 4) throw NumericalError("line 4 broke");
+                          return line_rows(l);
+                        }),
+               NumericalError);
+  const std::string prefix = slurp(p);
+  EXPECT_EQ(full.compare(0, prefix.size(), prefix), 0);
+  EXPECT_LT(prefix.size(), full.size());
+  auto run = make_run(p, 2);
+  run.resume = true;
+  run_scan(run, [](int l) { return line_rows(l); });
+  EXPECT_EQ(slurp(p), full);
+  fs::remove(p);
+}
+
+// ---------------------------------------------------------------- stsp scan
+
+namespace {
+
+int run_cli(const std::string& args) {
+  const std::string cmd = std::string(STSP_CLI_PATH) + " " + args + " 2>/dev/null";
+  const int st = std::system(cmd.c_str());
+  return WIFEXITED(st) ? WEXITSTATUS(st) : -1;
+}
+
+const std::string kGrid = "scan --w0 185:195:2 --z0 560:640:3 --progress never";
+
+}  // namespace
+
+TEST(ScanCli, ShardsMergeAndResumeGiveTheUnshardedTable) {
+  const auto whole = temp("cli_whole.csv"), a = temp("cli_a.csv"), b = temp("cli_b.csv"),
+             merged = temp("cli_merged.csv");
+  for (const auto& f : {whole, a, b, merged}) fs::remove(f);
+  ASSERT_EQ(run_cli(kGrid + " --threads 2 -o " + whole.string()), 0);
+  const std::string full = slurp(whole);
+  // Every grid point is a classified row: the C1 neighbourhood oscillates.
+  EXPECT_EQ(std::count(full.begin(), full.end(), '\n'), 2 + 6);
+  EXPECT_EQ(full.find(",failed,"), std::string::npos);
+  EXPECT_NE(full.find(",cycle,continued,"), std::string::npos);
+  ASSERT_EQ(run_cli(kGrid + " --shard 1/2 --threads 2 -o " + a.string()), 0);
+  ASSERT_EQ(run_cli(kGrid + " --shard 2/2 --threads 1 -o " + b.string()), 0);
+  ASSERT_EQ(run_cli("scan --merge " + b.string() + " " + a.string() + " -o " + merged.string()), 0);
+  EXPECT_EQ(slurp(merged), full);
+  // Interrupted in the middle of a row, then resumed.
+  truncate_after(whole, full, 4, 7);
+  EXPECT_EQ(run_cli(kGrid + " -o " + whole.string()), 2);  // refuses to overwrite
+  ASSERT_EQ(run_cli(kGrid + " --resume -o " + whole.string()), 0);
+  EXPECT_EQ(slurp(whole), full);
+  // A resume with another definition is refused and leaves the file alone.
+  EXPECT_EQ(run_cli("scan --w0 185:195:2 --z0 560:650:3 --resume -o " + whole.string()), 2);
+  EXPECT_EQ(slurp(whole), full);
+  for (const auto& f : {whole, a, b, merged}) fs::remove(f);
+}
+
+#include "stsp/scan/phase_scan.hpp"
+
+// A point with no periodic return is classified by its Lyapunov spectrum. At
+// U_max = 4, (w0, z0) = (180, 50) the isolated network is chaotic (λ1 ≈ 0.33
+// with a zero exponent beside it); with the spectrum switched off the same
+// point stays "unresolved".
+TEST(PhaseScan, AperiodicPointsAreClassifiedByTheirLyapunovSpectrum) {
+  stsp::StspParameters base;
+  base.umax = 4;
+  const auto w0 = stsp::ScanAxis::parse("w0", "180"), z0 = stsp::ScanAxis::parse("z0", "50");
+  auto kind_and_reason = [&](double duration) {
+    stsp::PhaseScanOptions o;
+    o.lyapunov_duration = duration;
+    const stsp::PhaseScan scan(base, w0, z0, o);
+    const auto cols = scan.columns();
+    const auto row = scan.line(0).at(0);
+    auto cell = [&](const std::string& name) {
+      const auto i = std::find(cols.begin(), cols.end(), name) - cols.begin();
+      const auto* s = std::get_if<std::string>(&row.at(static_cast<std::size_t>(i)));
+      return s ? *s : std::string();
+    };
+    return std::make_pair(cell("kind"), cell("reason"));
+  };
+  const auto [kind, reason] = kind_and_reason(200.0);
+  EXPECT_EQ(kind, "chaos") << reason;
+  EXPECT_NE(reason.find("lyapunov chaos: l1 = "), std::string::npos) << reason;
+  EXPECT_EQ(kind_and_reason(0.0).first, "unresolved");
+}

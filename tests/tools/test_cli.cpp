@@ -1,0 +1,262 @@
+// End-to-end checks of the `stsp` binary: what a user sees.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <array>
+#include <cmath>
+#include <cstdlib>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <map>
+#include <algorithm>
+#include <unistd.h>
+
+#include "cli_run.hpp"
+#include "stsp/io/parse.hpp"
+
+namespace fs = std::filesystem;
+
+namespace {
+
+using stsp_test::CliRun;
+CliRun run(const std::string& args) { return stsp_test::run_cli(args); }
+
+int lines(const std::string& s) { return static_cast<int>(std::count(s.begin(), s.end(), '\n')); }
+
+// Parses CSV output into columns by name, every cell as text.
+std::map<std::string, std::vector<std::string>> text_columns(const std::string& csv) {
+  std::istringstream in(csv);
+  std::string line;
+  std::getline(in, line);
+  const auto names = stsp::split(line, ',');
+  std::map<std::string, std::vector<std::string>> out;
+  while (std::getline(in, line)) {
+    const auto f = stsp::split(line, ',');
+    for (std::size_t i = 0; i < names.size(); ++i) out[names[i]].push_back(i < f.size() ? f[i] : "");
+  }
+  return out;
+}
+
+// The same as numbers; text cells (names, status) and empty cells become NaN.
+std::map<std::string, std::vector<double>> columns(const std::string& csv) {
+  std::map<std::string, std::vector<double>> out;
+  for (const auto& [name, cells] : text_columns(csv))
+    for (const auto& c : cells) {
+      char* end = nullptr;
+      const double v = std::strtod(c.c_str(), &end);
+      out[name].push_back(!c.empty() && *end == 0 ? v : NAN);
+    }
+  return out;
+}
+
+}  // namespace
+
+TEST(Cli, BadInputGivesOneLineAndNonZeroStatus) {
+  const char* cases[] = {
+      "simulate --no-such-flag",                 // unknown flag
+      "simulate --w0 abc",                       // not a number
+      "simulate --w0 nan",                       // NaN
+      "simulate --umax 0.5",                     // out of range
+      "simulate --tu 0",                         // out of range
+      "simulate --preset C9",                    // unknown preset
+      "simulate --preset all",                   // one set only
+      "simulate --model nope",                   // unknown model
+      "simulate --x0 1,2",                       // wrong state size
+      "simulate --dt -1",                        // bad grid
+      "simulate --rtol 2",                       // bad tolerance
+      "simulate --integrator euler",             // unknown integrator
+      "simulate --format xml",                   // unknown format
+      "simulate --output /no/such/dir/out.csv",  // unwritable output
+      "frobnicate",                              // unknown subcommand
+  };
+  for (const char* c : cases) {
+    const CliRun r = run(c);
+    EXPECT_EQ(r.status, 2) << c << "\n" << r.err;
+    EXPECT_EQ(lines(r.err), 1) << c << "\n" << r.err;
+    EXPECT_TRUE(r.out.empty()) << c;
+  }
+  EXPECT_NE(run("simulate --w0 nan").err.find("w0 = nan"), std::string::npos);
+  EXPECT_NE(run("simulate --preset C9").err.find("'C9'"), std::string::npos);
+}
+
+TEST(Cli, IntegratorFailureLeavesNoFileBehind) {
+  const fs::path dir = fs::temp_directory_path() / "stsp_cli_fail";
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  const fs::path out = dir / "series.csv";
+  // 100 steps of at most 1 ms cannot cover 1 s: CVODE stops with
+  // CV_TOO_MUCH_WORK after the output file was opened.
+  const CliRun r = run("simulate --preset C1 --t-end 10 --dt 1 --max-step 1e-3 --max-steps 100 "
+                       "--output " + out.string());
+  EXPECT_EQ(r.status, 3) << r.err;
+  EXPECT_EQ(lines(r.err), 1) << r.err;
+  EXPECT_NE(r.err.find("CV_TOO_MUCH_WORK"), std::string::npos) << r.err;
+  EXPECT_TRUE(fs::is_empty(dir)) << "partial output left behind";
+  fs::remove_all(dir);
+}
+
+TEST(Cli, HelpListsOptionsWithDefaults) {
+  const CliRun r = run("simulate --help");
+  EXPECT_EQ(r.status, 0);
+  for (const char* s : {"--t-end", "[s]", "--rtol", "--preset", "--static-synapses", "--format"})
+    EXPECT_NE(r.out.find(s), std::string::npos) << s;
+}
+
+TEST(Cli, C1ShowsSequentialActivationAndStaticSynapsesSettle) {
+  const CliRun r = run("simulate --preset C1 --t-end 60 --dt 0.01 --format csv");
+  ASSERT_EQ(r.status, 0) << r.err;
+  auto c = columns(r.out);
+  const auto& t = c["t"];
+  ASSERT_NEAR(t.back(), 60.0, 1e-12);
+  // Over the last 20 s every neuron takes its turn: each one's firing rate
+  // comes close to 1 while the others are near 0, and the turns repeat.
+  for (const char* y : {"y1", "y2", "y3"}) {
+    int high_episodes = 0;
+    bool high = false;
+    for (std::size_t k = 0; k < t.size(); ++k) {
+      if (t[k] < 40) continue;
+      const bool now = c[y][k] > 0.9;
+      if (now && !high) ++high_episodes;
+      high = now;
+    }
+    EXPECT_GE(high_episodes, 3) << y;
+  }
+  const CliRun s = run("simulate --preset C1 --t-end 60 --dt 0.01 --format csv --static-synapses");
+  ASSERT_EQ(s.status, 0) << s.err;
+  auto cs = columns(s.out);
+  for (const char* x : {"x1", "x2", "x3"}) {
+    const auto& v = cs[x];
+    const auto [lo, hi] = std::minmax_element(v.end() - 1000, v.end());
+    EXPECT_LT(*hi - *lo, 1e-6) << x << " still moves with static synapses";
+  }
+}
+
+TEST(Cli, JsonAndOtherModelsAndNetworkSizes) {
+  const CliRun j = run("simulate --model van-der-pol --param mu=2 --t-end 1 --dt 0.5 --format json");
+  ASSERT_EQ(j.status, 0) << j.err;
+  EXPECT_EQ(j.out.front(), '[');
+  EXPECT_NE(j.out.find("\"x\":"), std::string::npos);
+  EXPECT_NE(j.out.find("\"v\":"), std::string::npos);
+  EXPECT_EQ(std::count(j.out.begin(), j.out.end(), '{'), 3);  // t = 0, 0.5, 1
+  const CliRun five = run("simulate --neurons 5 --t-end 2 --dt 1 --format csv");
+  ASSERT_EQ(five.status, 0) << five.err;
+  EXPECT_NE(five.out.find("phi5"), std::string::npos);
+  EXPECT_NE(five.out.find("xt5"), std::string::npos);
+  const CliRun two = run("simulate --neurons 2 --t-end 2 --dt 1 --format csv --integrator dopri5");
+  ASSERT_EQ(two.status, 0) << two.err;
+  EXPECT_EQ(run("simulate --model lorenz --w0 3").status, 2);
+  EXPECT_EQ(run("simulate --model lorenz --param nope=3").status, 2);
+}
+
+// `stsp robot` (issue 6).
+// The main job's table: one row per set, with the simulation, orbit and
+// Lyapunov columns telling one consistent story for C1 and S2.
+TEST(Cli, AnalyseRowsAgreeAcrossMethods) {
+  const CliRun r = run("analyse --preset C1,S2 --lyapunov-duration 100 --format csv");
+  ASSERT_EQ(r.status, 0) << r.err;
+  ASSERT_EQ(lines(r.out), 3);
+  auto c = columns(r.out);
+  for (int k = 0; k < 2; ++k) {
+    SCOPED_TRACE(k);
+    // The period from crossings of a sampled run against the shooting period.
+    EXPECT_NEAR(c["sim_period_s"][k], c["orbit_period_s"][k], 1e-5 * c["orbit_period_s"][k]);
+    EXPECT_LT(c["mu_trivial_err"][k], 1e-6);
+    EXPECT_LT(c["mu_lead_abs"][k], 1.0);
+    // A stable cycle has its leading Lyapunov exponent at zero.
+    EXPECT_LT(std::abs(c["lyap_leading"][k]), 5 * c["lyap_leading_se"][k] + 0.01);
+    EXPECT_LT(c["static_x1_range"][k], 1e-6);  // static synapses: at rest
+  }
+  EXPECT_NEAR(c["orbit_period_s"][0], 4.603166, 1e-5);  // C1, as stsp orbit gives it
+  const auto t = text_columns(r.out);
+  for (int k = 0; k < 2; ++k) {
+    EXPECT_EQ(t.at("orbit_kind")[k], "cycle");
+    EXPECT_EQ(t.at("orbit_stability")[k], "stable");
+    EXPECT_EQ(t.at("orbit_symmetry")[k], "rotating wave Z3");
+    EXPECT_EQ(t.at("lyap_verdict")[k], "limit cycle");
+    EXPECT_EQ(t.at("peak_order")[k], "1-3-2");
+  }
+}
+
+TEST(CliRobot, SummaryRowAndSeries) {
+  const fs::path dir = fs::temp_directory_path() / ("stsp_cli_robot_" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  const auto series = dir / "series.csv";
+  const auto r = run("robot --preset C1 --t-end 4 --sample 0.02 --format csv --series " +
+                     series.string());
+  ASSERT_EQ(r.status, 0) << r.err;
+  auto summary = columns(r.out);
+  ASSERT_EQ(lines(r.out), 2);
+  EXPECT_GT(summary["distance_m"][0], 0.5);
+  std::ifstream in(series);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  auto s = columns(ss.str());
+  ASSERT_EQ(s["t"].size(), 201u);  // 0, 0.02, ..., 4
+  EXPECT_DOUBLE_EQ(s["t"].back(), 4.0);
+  EXPECT_EQ(s.count("xa3") + s.count("phi3") + s.count("qw"), 3u);
+  // Same inputs, same bytes.
+  const auto again = run("robot --preset C1 --t-end 4 --sample 0.02 --format csv");
+  EXPECT_EQ(again.out, r.out);
+  fs::remove_all(dir);
+}
+
+TEST(CliRobot, AllPresetsGiveOneRowEach) {
+  const auto r = run("robot --preset all --t-end 2 --format csv");
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_EQ(lines(r.out), 10);
+}
+
+TEST(CliRobot, BadInputAndBlowUp) {
+  const fs::path dir = fs::temp_directory_path() / ("stsp_cli_robot_bad_" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  const auto map = dir / "bad.txt";
+  std::ofstream(map) << "####\n#R.#\n#.?#\n####\n";
+  const std::pair<std::string, std::string> cases[] = {
+      {"robot --preset C1 --dt 0", "dt"},
+      {"robot --preset C1 --sample 0.0015", "whole multiple"},
+      {"robot --preset C1 --environment moon", "moon"},
+      {"robot --preset C1 --environment maze --map " + map.string(), "line 3, column 3"},
+      {"robot --preset C1 --neurons 4", "three rods"},
+      {"robot --preset C1 --actuator motor", "motor"},
+      {"robot --preset C1 --series -", "both go to stdout"},
+  };
+  for (const auto& [args, needle] : cases) {
+    const auto r = run(args);
+    EXPECT_EQ(r.status, 2) << args;
+    EXPECT_NE(r.err.find(needle), std::string::npos) << args << ": " << r.err;
+    EXPECT_EQ(lines(r.err), 1) << r.err;
+    EXPECT_TRUE(r.out.empty()) << args;
+  }
+  // A free fall without ground leaves the world: status 3 and its time, no file.
+  const auto out = dir / "fall.csv";
+  const auto r = run("robot --preset C1 --environment air --gravity -9.81 --world-limit 20 "
+                     "--t-end 10 --series " + out.string() + " -o " + (dir / "s.csv").string());
+  EXPECT_EQ(r.status, 3) << r.err;
+  EXPECT_NE(r.err.find("left the world"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("t = 2.0"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(out));
+  // With several presets the failure is a row, and the other rows still come.
+  const auto all = run("robot --preset C1,S2 --environment air --gravity -9.81 --world-limit 20 "
+                       "--t-end 3 --format csv");
+  EXPECT_EQ(all.status, 0) << all.err;
+  EXPECT_EQ(lines(all.out), 3);
+  EXPECT_NE(all.out.find("failed: robot 1 left the world"), std::string::npos) << all.out;
+  fs::remove_all(dir);
+}
+
+TEST(CliRobot, CompareIsolatedAirGround) {
+  const auto r = run("robot --preset C1 --compare --t-end 40 --transient 20 --format csv");
+  ASSERT_EQ(r.status, 0) << r.err;
+  auto c = columns(r.out);
+  ASSERT_EQ(c["period_s"].size(), 3u);
+  // The isolated cycle and the suspended robot's weights share their period
+  // to within a few per cent and their waveforms closely.
+  EXPECT_NEAR(c["period_ratio"][1], 1.0, 0.05);
+  EXPECT_GT(c["waveform_correlation"][1], 0.9);
+  // Two methods for the isolated period: crossings of the sampled run and
+  // shooting, whose trivial Floquet multiplier checks it.
+  EXPECT_NEAR(c["shooting_period_s"][0], c["period_s"][0], 1e-4 * c["period_s"][0]);
+  EXPECT_LT(c["trivial_multiplier_distance"][0], 1e-6);
+}
