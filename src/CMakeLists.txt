@@ -34,6 +34,9 @@ add_library(stsp
   robot/environment.cpp
   robot/world.cpp
   robot/summary.cpp
+  signal/msd.cpp
+  signal/period.cpp
+  signal/waveform.cpp
 )
 add_library(stsp::stsp ALIAS stsp)
 # Boost 1.74's uBLAS (the state type of odeint's Rosenbrock stepper) calls

@@ -23,6 +23,7 @@ add_dependencies(test_scan stsp_tool)
 stsp_test(test_lyapunov lyapunov/test_lyapunov.cpp)
 stsp_test(test_cli tools/test_cli.cpp)
 stsp_test(test_robot robot/test_robot.cpp)
+stsp_test(test_signal signal/test_signal.cpp)
 add_dependencies(test_cli stsp_tool)
 add_dependencies(test_lyapunov stsp_tool)
 

@@ -9,7 +9,7 @@
 #include "stsp/lyapunov/spectrum.hpp"
 #include "stsp/model/factory.hpp"
 #include "stsp/orbit/attractor.hpp"
-#include "stsp/robot/summary.hpp"
+#include "stsp/signal/period.hpp"
 
 namespace stsp::cli {
 
@@ -64,7 +64,7 @@ SimulationSummary summarise(const Model& m, double transient, double window,
   const auto x1 = tr.x.row(0);
   s.x_range = x1.maxCoeff() - x1.minCoeff();
   const std::vector<double> v(x1.begin(), x1.end());
-  const robot::PeriodEstimate pe = robot::crossing_period(tr.t, v);
+  const signal::PeriodEstimate pe = signal::crossing_period(tr.t, v);
   if (!std::isfinite(pe.period)) return s;
   s.period = pe.period;
   s.period_jitter = pe.jitter;

@@ -9,12 +9,14 @@
 #include "stsp/core/error.hpp"
 #include "stsp/orbit/attractor.hpp"
 #include "stsp/robot/summary.hpp"
+#include "stsp/signal/waveform.hpp"
 
 namespace stsp::cli {
 
 namespace {
 
 using namespace stsp::robot;
+using namespace stsp::signal;
 
 struct RobotOptions {
   ModelOptions model;
