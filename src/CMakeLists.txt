@@ -28,6 +28,8 @@ add_library(stsp
   lyapunov/spectrum.cpp
   continuation/arclength.cpp
   continuation/equilibrium_branch.cpp
+  continuation/collocation.cpp
+  continuation/cycle_engine.cpp
   continuation/cycle_branch.cpp
   scan/engine.cpp
   scan/phase_scan.cpp

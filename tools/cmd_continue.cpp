@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include <iostream>
+#include <numbers>
 
 #include "cli_common.hpp"
 #include "stsp/continuation/equilibrium_branch.hpp"
@@ -21,11 +22,15 @@ struct ContinueCliOptions {
   std::string parameter;
   double to = 0;
   std::string branch = "cycle";
-  int segments = 1;
+  int intervals = 60, degree = 4;
+  double max_period = 0;
+  double mesh_tolerance = 1e-9;
+  std::vector<double> at;
   std::string x0;
   double ds = 0, ds_max = 0;
   int max_points = 5000;
   bool special_only = false;
+  bool full_period = false;
 };
 
 // Start of an equilibrium branch: the given state, else the least unstable
@@ -79,14 +84,20 @@ void write_equilibrium_branch(const ContinueCliOptions& o, const Model& m,
 
 void write_cycle_branch(const ContinueCliOptions& o, const Model& m, const CycleBranch& br) {
   const Format f = o.output.resolve_format();
-  std::vector<std::string> cols{"index",   "type",     o.parameter, "period",     "amplitude",
-                                "stability", "outside", "mult1_abs", "mult1_arg", "mult2_abs",
-                                "mult2_arg", "trivial_dist", "residual"};
+  std::vector<std::string> cols{"index",     "type",      o.parameter,  "period",   "amplitude",
+                                "stability", "outside",   "mult1_abs",  "mult1_arg", "mult2_abs",
+                                "mult2_arg", "trivial_dist", "residual", "local_error",
+                                "distance",  "tolerance"};
   for (const auto& s : m.state_names()) cols.push_back(s);
   OutputFile out(o.output.output);
   TableWriter w(out.stream(), f, cols, o.output.precision);
+  // Special points sit in `points` in the order of `special`.
+  std::size_t sp = 0;
   for (std::size_t k = 0; k < br.points.size(); ++k) {
     const auto& pt = br.points[k];
+    const CycleSpecialPoint* s = nullptr;
+    if (!pt.type.empty() && pt.type != "EP" && pt.type != "H" && sp < br.special.size())
+      s = &br.special[sp++];
     if (o.special_only && pt.type.empty()) continue;
     const auto& fl = pt.floquet;
     // The two largest nontrivial multipliers.
@@ -97,14 +108,68 @@ void write_cycle_branch(const ContinueCliOptions& o, const Model& m, const Cycle
       mult.emplace_back(std::arg(fl.multipliers[i]));
     }
     while (mult.size() < 4) mult.emplace_back();
-    std::vector<Cell> row{static_cast<std::int64_t>(k), pt.type, pt.p, pt.period, pt.amplitude,
-                          stability_name(fl.stability), static_cast<std::int64_t>(pt.outside),
-                          mult[0], mult[1], mult[2], mult[3], fl.trivial_distance, pt.residual};
+    // The Hopf end is the equilibrium the cycle shrank onto.
+    const bool hopf = pt.type == "H" && br.hopf_end;
+    std::vector<Cell> row{static_cast<std::int64_t>(k),
+                          pt.type,
+                          pt.p,
+                          pt.period,
+                          pt.amplitude,
+                          hopf ? br.hopf_end->hopf.point.spectrum.stability
+                               : stability_name(fl.stability),
+                          static_cast<std::int64_t>(pt.outside),
+                          mult[0],
+                          mult[1],
+                          mult[2],
+                          mult[3],
+                          hopf ? Cell() : Cell(fl.trivial_distance),
+                          hopf ? Cell(br.hopf_end->hopf.point.residual) : Cell(pt.residual),
+                          hopf ? Cell() : Cell(pt.local_error),
+                          s ? Cell(s->distance) : hopf ? Cell(std::abs(br.hopf_end->hopf.critical_re)) : Cell(),
+                          s ? Cell(s->tolerance) : Cell()};
     for (Eigen::Index i = 0; i < pt.x0.size(); ++i) row.emplace_back(pt.x0[i]);
     w.row(row);
   }
   w.finish();
   out.commit();
+}
+
+// The table, then a summary on stderr: every special point with the check
+// it passed, how the branch ended.
+void report_cycle_branch(const ContinueCliOptions& o, const Model& m, const CycleBranch& br) {
+  if (br.points.empty()) throw NumericalError(br.status);
+  write_cycle_branch(o, m, br);
+  std::cerr << fmt::format(
+      "{} points, {} special ({} steps, {} condensed Jacobians, mesh {} intervals x {} Gauss "
+      "points{}); {}\n",
+      br.points.size(), br.special.size(), br.steps, br.factorizations, br.intervals, br.degree,
+      br.symmetry_order > 1 ? fmt::format(" on 1/{} of the period", br.symmetry_order) : "",
+      br.status);
+  for (const auto& s : br.special) {
+    if (s.type == "UZ") {
+      std::cerr << fmt::format("  UZ at {} = {:.12g} (period {:.12g})\n", o.parameter, s.point.p,
+                               s.point.period);
+      continue;
+    }
+    std::cerr << fmt::format(
+        "  {} at {} = {:.12g} (period {:.10g}; multiplier |mu| = {:.10f}, arg = {:.6f}: {} = "
+        "{:.1e} <= {:.1e}{})\n",
+        s.type, o.parameter, s.point.p, s.point.period, std::abs(s.critical), std::arg(s.critical),
+        s.type == "LPC" ? "|mu - 1|" : "||mu| - 1|", s.distance, s.tolerance,
+        s.multiplicity > 1 ? fmt::format(", multiplicity {}", s.multiplicity) : "");
+  }
+  if (br.hopf_end) {
+    const auto& e = *br.hopf_end;
+    std::cerr << fmt::format(
+        "  ends at the Hopf point {} = {:.12g} of the equilibrium{} (omega = {:.10g}, x{}): the "
+        "branch extrapolates to {:.12g} ({:.1e} from it), its period to {:.12g} (2 pi / omega = "
+        "{:.12g})\n",
+        o.parameter, e.hopf.point.p, e.pattern.empty() ? "" : " with pattern " + e.pattern,
+        e.hopf.omega, e.hopf.multiplicity, e.p_extrapolated, std::abs(e.p_extrapolated - e.hopf.point.p),
+        e.period_extrapolated, 2 * std::numbers::pi / e.hopf.omega);
+  }
+  for (const auto& n : br.notes) std::cerr << "  note: " << n << '\n';
+  if (br.failed) throw NumericalError("branch incomplete: " + br.status);
 }
 
 void run_cycle_continue(const ContinueCliOptions& o, const Model& m, const ContinuationOptions& co) {
@@ -119,17 +184,14 @@ void run_cycle_continue(const ContinueCliOptions& o, const Model& m, const Conti
                            a.character.symmetry);
   CycleContinuationOptions cc;
   cc.base = co;
-  cc.segments = o.segments;
-  const CycleBranch br = continue_cycle(m, a.orbit.x0(), a.orbit.period, cc);
-  if (br.points.empty()) throw NumericalError(br.status);
-  write_cycle_branch(o, m, br);
-  std::cerr << fmt::format("{} points, {} special; {}\n", br.points.size(), br.special.size(),
-                           br.status);
-  for (const auto& s : br.special)
-    std::cerr << fmt::format("  {} at {} = {:.10g} (critical multiplier |mu| = {:.8f}, arg = {:.6f})\n",
-                             s.type, o.parameter, s.point.p, std::abs(s.critical),
-                             std::arg(s.critical));
-  if (br.failed) throw NumericalError("branch incomplete: " + br.status);
+  cc.intervals = o.intervals;
+  cc.degree = o.degree;
+  if (o.max_period > 0) cc.max_period = o.max_period;
+  cc.at = o.at;
+  cc.mesh_tolerance = o.mesh_tolerance;
+  cc.use_symmetry = !o.full_period;
+  cc.max_intervals = std::max(cc.max_intervals, o.intervals);
+  report_cycle_branch(o, m, continue_cycle(m, a.orbit.x0(), a.orbit.period, cc));
 }
 
 void run_continue(const ContinueCliOptions& o) {
@@ -177,14 +239,25 @@ void register_continue(CLI::App& root) {
                   "cycle (the periodic orbit reached from --x0 or the default start) or "
                   "equilibrium")
       ->capture_default_str();
-  sub->add_option("--segments", opts->segments, "shooting segments (cycle branch)")
+  sub->add_option("--intervals", opts->intervals, "collocation mesh intervals (cycle branch)")
       ->capture_default_str();
+  sub->add_option("--degree", opts->degree, "Gauss points per mesh interval (cycle branch)")
+      ->capture_default_str();
+  sub->add_option("--mesh-tolerance", opts->mesh_tolerance,
+                  "refine the cycle mesh where |mu_trivial - 1| exceeds this")
+      ->capture_default_str();
+  sub->add_option("--max-period", opts->max_period,
+                  "end a cycle branch where its period reaches this (0: no limit)");
+  sub->add_option("--at", opts->at, "parameter values at which to write a point (comma-separated)")
+      ->delimiter(',');
   sub->add_option("--x0", opts->x0, "start state (default: found by the equilibrium search)");
   sub->add_option("--ds", opts->ds, "first arclength step (0: |to - from| / 200)");
   sub->add_option("--ds-max", opts->ds_max, "largest arclength step (0: |to - from| / 20)");
   sub->add_option("--max-points", opts->max_points, "largest number of branch points")
       ->capture_default_str();
   sub->add_flag("--special-only", opts->special_only, "write only end and special points");
+  sub->add_flag("--full-period", opts->full_period,
+                "collocate the whole period even of an orbit with a spatio-temporal symmetry");
   sub->callback([opts] { run_continue(*opts); });
 }
 

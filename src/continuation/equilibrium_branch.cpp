@@ -346,4 +346,86 @@ EquilibriumBranch continue_equilibrium(const Model& m, ConstVecRef x0,
   return br;
 }
 
+std::optional<SpecialPoint> locate_hopf(const Model& m, const std::string& parameter,
+                                        ConstVecRef x_guess, double p_guess, double omega_guess,
+                                        double p_step) {
+  auto mm = m.clone();
+  const int n = m.dim();
+  Vec x = x_guess;
+  Mat J(n, n);
+  NewtonOptions no;
+  no.ftol = 1e-12;
+  std::complex<double> lam(0.0, omega_guess);
+  struct Eval {
+    double re = 0;
+    Vec x;
+    Spectrum spectrum;
+    std::complex<double> lam;
+    double residual = 0;
+  };
+  auto eval = [&](double p) -> std::optional<Eval> {
+    try {
+      mm->set_parameter(parameter, p);
+    } catch (const InputError&) {
+      return std::nullopt;
+    }
+    const NewtonResult nr = newton_equilibrium(*mm, x, no);
+    if (!nr.converged) return std::nullopt;
+    x = nr.x;
+    mm->jacobian(0.0, x, J);
+    Eval e;
+    e.x = x;
+    e.residual = nr.residual;
+    e.spectrum = analyse_spectrum(J);
+    double best = INFINITY;
+    for (Eigen::Index k = 0; k < e.spectrum.eigenvalues.size(); ++k) {
+      const auto l = e.spectrum.eigenvalues[k];
+      if (l.imag() <= 0) continue;
+      const double d = std::abs(l - lam);
+      if (d < best) {
+        best = d;
+        e.lam = l;
+      }
+    }
+    if (!std::isfinite(best)) return std::nullopt;
+    lam = e.lam;  // follow the pair
+    e.re = e.lam.real();
+    return e;
+  };
+  double p0 = p_guess, p1 = p_guess + p_step;
+  auto e0 = eval(p0);
+  if (!e0) return std::nullopt;
+  auto e1 = eval(p1);
+  if (!e1) return std::nullopt;
+  for (int it = 0; it < 40; ++it) {
+    if (e1->re == e0->re) break;
+    const double p2 = p1 - e1->re * (p1 - p0) / (e1->re - e0->re);
+    auto e2 = eval(p2);
+    if (!e2) return std::nullopt;
+    p0 = p1;
+    e0 = e1;
+    p1 = p2;
+    e1 = e2;
+    if (std::abs(p1 - p0) <= 1e-14 * (1.0 + std::abs(p1)) || e1->re == 0) break;
+  }
+  const double radius = e1->spectrum.eigenvalues.cwiseAbs().maxCoeff();
+  if (!(std::abs(e1->re) <= 1e-9 * std::max(1.0, radius))) return std::nullopt;
+  SpecialPoint sp;
+  sp.type = "H";
+  sp.point.p = p1;
+  sp.point.x = e1->x;
+  sp.point.residual = e1->residual;
+  sp.point.spectrum = e1->spectrum;
+  sp.point.type = "H";
+  sp.critical_re = e1->re;
+  sp.omega = e1->lam.imag();
+  sp.multiplicity = 0;
+  for (Eigen::Index k = 0; k < e1->spectrum.eigenvalues.size(); ++k) {
+    const auto l = e1->spectrum.eigenvalues[k];
+    if (l.imag() > 0 && std::abs(l - e1->lam) <= 1e-6 * std::max(1.0, std::abs(e1->lam)))
+      ++sp.multiplicity;
+  }
+  return sp;
+}
+
 }  // namespace stsp

@@ -3,6 +3,7 @@
 // Model, with adaptive steps and detection of Hopf points, folds (limit
 // points) and branch points, each located by bisection on its test function.
 #include <cmath>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -73,5 +74,14 @@ struct EquilibriumBranch {
 // returned with the reason in `status`.
 EquilibriumBranch continue_equilibrium(const Model& m, ConstVecRef x0,
                                        const ContinuationOptions& opts);
+
+// The Hopf point of the equilibrium near x_guess whose critical pair has a
+// frequency near omega_guess, closest to p_guess in the named parameter: a
+// secant iteration in the parameter on the real part of that pair (a double
+// pair of a symmetric state is one root), with Newton for the equilibrium at
+// each value; p_step is the first secant step. nullopt without convergence.
+std::optional<SpecialPoint> locate_hopf(const Model& m, const std::string& parameter,
+                                        ConstVecRef x_guess, double p_guess, double omega_guess,
+                                        double p_step);
 
 }  // namespace stsp
