@@ -186,53 +186,50 @@ bool CollocationJacobian::factor(BvpField& f, const GaussTableau& g, const Discr
   g_ = &g;
   tau_ = U.tau;
   if (!f.prepare(U.z)) return false;
-  const int sd = s * d;
-  lu_.resize(static_cast<std::size_t>(N));
-  Kx_.resize(static_cast<std::size_t>(N));
-  Kz_.resize(static_cast<std::size_t>(N));
-  SX_.resize(static_cast<std::size_t>(N));
-  SZ_.resize(static_cast<std::size_t>(N));
-  P_.resize(static_cast<std::size_t>(N));
-  U_.resize(static_cast<std::size_t>(N));
-  Mat M(sd, sd), rhs(sd, d + nz);
-  Vec G(d);
+  const int sd = s * d, c = d + nz;
+  const auto n = static_cast<std::size_t>(N);
+  lu_.resize(n);
+  KK_.resize(n);
+  SS_.resize(n);
+  P_.resize(n);
+  U_.resize(n);
+  M_.resize(sd, sd);
+  rhs_.resize(sd, c);
+  Vec G(d), X(d);
   Mat Gy(d, d), Gz(d, nz);
   for (int j = 0; j < N; ++j) {
     const auto J = static_cast<std::size_t>(j);
     const double hj = U.h(j);
-    M.setIdentity();
+    M_.setIdentity();
     for (int k = 0; k < s; ++k) {
-      f.linear(U.stage(g, j, k), G, Gy, Gz);
-      for (int l = 0; l < s; ++l) M.block(k * d, l * d, d, d) -= hj * g.A(k, l) * Gy;
-      rhs.block(k * d, 0, d, d) = Gy;
-      rhs.block(k * d, d, d, nz) = Gz;
+      X = U.x.col(j);
+      for (int l = 0; l < s; ++l) X.noalias() += hj * g.A(k, l) * U.K.col(j * s + l);
+      f.linear(X, G, Gy, Gz);
+      for (int l = 0; l < s; ++l) M_.block(k * d, l * d, d, d).noalias() -= (hj * g.A(k, l)) * Gy;
+      rhs_.block(k * d, 0, d, d) = Gy;
+      rhs_.block(k * d, d, d, nz) = Gz;
     }
-    if (!M.allFinite() || !rhs.allFinite()) return false;
-    lu_[J].compute(M);
-    const Mat sol = lu_[J].solve(rhs);
-    Kx_[J] = sol.leftCols(d);
-    Kz_[J] = sol.rightCols(nz);
-    SX_[J].resize(sd, d);
-    SZ_[J].resize(sd, nz);
-    P_[J] = Mat::Identity(d, d);
-    U_[J] = Mat::Zero(d, nz);
+    if (!M_.allFinite() || !rhs_.allFinite()) return false;
+    lu_[J].compute(M_);
+    KK_[J].resize(sd, c);
+    KK_[J].noalias() = lu_[J].solve(rhs_);
+    // Stage values dX = [I 0] dx_j + h (A ⊗ I) dK, the step's derivative
+    // [P U] = [I 0] + h (b^T ⊗ I) dK.
+    SS_[J].setZero(sd, c);
+    P_[J].setIdentity(d, d);
+    U_[J].setZero(d, nz);
     for (int k = 0; k < s; ++k) {
-      Mat sx = Mat::Identity(d, d);
-      Mat sz = Mat::Zero(d, nz);
-      for (int l = 0; l < s; ++l) {
-        sx += hj * g.A(k, l) * Kx_[J].middleRows(l * d, d);
-        sz += hj * g.A(k, l) * Kz_[J].middleRows(l * d, d);
-      }
-      SX_[J].middleRows(k * d, d) = sx;
-      SZ_[J].middleRows(k * d, d) = sz;
-      P_[J] += hj * g.b[k] * Kx_[J].middleRows(k * d, d);
-      U_[J] += hj * g.b[k] * Kz_[J].middleRows(k * d, d);
+      auto Sk = SS_[J].middleRows(k * d, d);
+      Sk.leftCols(d).setIdentity();
+      for (int l = 0; l < s; ++l) Sk.noalias() += (hj * g.A(k, l)) * KK_[J].middleRows(l * d, d);
+      P_[J].noalias() += (hj * g.b[k]) * KK_[J].middleRows(k * d, d).leftCols(d);
+      U_[J].noalias() += (hj * g.b[k]) * KK_[J].middleRows(k * d, d).rightCols(nz);
     }
     if (!P_[J].allFinite() || !U_[J].allFinite()) return false;
   }
   Mat dW(d, nz);
   f.wrap_derivative(U.z, U.x.col(0), dW);
-  U_[static_cast<std::size_t>(N - 1)] -= dW;
+  U_[n - 1] -= dW;
   Mat W(d, d);
   f.wrap(U.z, W);
   return chain_.factor(P_, U_, W);
@@ -353,24 +350,28 @@ bool CollocationJacobian::solve(const Residual& r, const std::vector<SideRow>& r
   const int nb = static_cast<int>(rows.size());
   if (nb != nz) throw std::logic_error("collocation solve: side rows must match the globals");
   const GaussTableau& g = *g_;
-  // κ_j = M_j^{-1} (-r_stage_j) and the chain's right-hand sides w_j.
-  std::vector<Vec> kappa(static_cast<std::size_t>(N));
+  // κ_j = M_j^{-1} (-r_stage_j), its stage values h (A ⊗ I) κ_j, and the
+  // chain's right-hand sides w_j.
+  Mat kappa(sd, N), kX(sd, N);
   Mat w(d, N);
-  Vec rs(sd);
   for (int j = 0; j < N; ++j) {
-    const auto J = static_cast<std::size_t>(j);
     const double hj = tau_[j + 1] - tau_[j];
-    for (int k = 0; k < s; ++k) rs.segment(k * d, d) = -r.stage.col(j * s + k);
-    kappa[J] = lu_[J].solve(rs);
-    Vec wj = -r.step.col(j);
-    for (int k = 0; k < s; ++k) wj -= hj * g.b[k] * kappa[J].segment(k * d, d);
-    w.col(j) = wj;
+    // The stage residuals of interval j are contiguous: d x s, column-major.
+    const Eigen::Map<const Vec> rs(r.stage.data() + static_cast<Eigen::Index>(j) * sd, sd);
+    kappa.col(j).noalias() = -lu_[static_cast<std::size_t>(j)].solve(rs);
+    auto wj = w.col(j);
+    wj = -r.step.col(j);
+    for (int k = 0; k < s; ++k) {
+      wj.noalias() -= hj * g.b[k] * kappa.col(j).segment(k * d, d);
+      auto xk = kX.col(j).segment(k * d, d);
+      xk.setZero();
+      for (int l = 0; l < s; ++l) xk.noalias() += hj * g.A(k, l) * kappa.col(j).segment(l * d, d);
+    }
   }
   // Side rows on the mesh values: C_j (nb x d), D (nb x nz), e (nb).
   std::vector<Mat> C(static_cast<std::size_t>(N), Mat::Zero(nb, d));
   Mat D(nb, nz);
   Vec e(nb);
-  Vec dX0(d);
   for (int i = 0; i < nb; ++i) {
     const SideRow& row = rows[static_cast<std::size_t>(i)];
     D.row(i) = row.glob.transpose();
@@ -378,15 +379,11 @@ bool CollocationJacobian::solve(const Residual& r, const std::vector<SideRow>& r
     if (row.stage.size() == 0) continue;
     for (int j = 0; j < N; ++j) {
       const auto J = static_cast<std::size_t>(j);
-      const double hj = tau_[j + 1] - tau_[j];
-      for (int k = 0; k < s; ++k) {
-        const auto c = row.stage.col(j * s + k);
-        C[J].row(i) += c.transpose() * SX_[J].middleRows(k * d, d);
-        D.row(i) += c.transpose() * SZ_[J].middleRows(k * d, d);
-        dX0.setZero();
-        for (int l = 0; l < s; ++l) dX0 += hj * g.A(k, l) * kappa[J].segment(l * d, d);
-        e[i] -= c.dot(dX0);
-      }
+      const Eigen::Map<const Vec> c(row.stage.data() + static_cast<Eigen::Index>(j) * sd, sd);
+      const Eigen::RowVectorXd cs = c.transpose() * SS_[J];
+      C[J].row(i) = cs.head(d);
+      D.row(i) += cs.tail(nz);
+      e[i] -= c.dot(kX.col(j));
     }
   }
   Mat x;
@@ -396,10 +393,13 @@ bool CollocationJacobian::solve(const Residual& r, const std::vector<SideRow>& r
   dU.x = std::move(x);
   dU.z = std::move(z);
   dU.K.resize(d, N * s);
+  Vec xz(d + nz);
+  xz.tail(nz) = dU.z;
   for (int j = 0; j < N; ++j) {
-    const auto J = static_cast<std::size_t>(j);
-    const Vec dK = kappa[J] + Kx_[J] * dU.x.col(j) + Kz_[J] * dU.z;
-    for (int k = 0; k < s; ++k) dU.K.col(j * s + k) = dK.segment(k * d, d);
+    xz.head(d) = dU.x.col(j);
+    Eigen::Map<Vec> dK(dU.K.data() + static_cast<Eigen::Index>(j) * sd, sd);
+    dK = kappa.col(j);
+    dK.noalias() += KK_[static_cast<std::size_t>(j)] * xz;
   }
   return dU.x.allFinite() && dU.K.allFinite();
 }

@@ -137,7 +137,7 @@ class CollocationJacobian {
   const std::vector<Mat>& steps() const { return P_; }
   // Stage derivatives of a solution of the homogeneous linearised problem
   // with mesh values v_j and no change of the globals: K_j = Kx_j v_j.
-  const Mat& stage_map(int j) const { return Kx_[static_cast<std::size_t>(j)]; }
+  Mat stage_map(int j) const { return KK_[static_cast<std::size_t>(j)].leftCols(d_); }
   // Reciprocal condition estimate of the last solve's final dense block.
   double rcond() const { return chain_.rcond(); }
 
@@ -146,9 +146,10 @@ class CollocationJacobian {
   const GaussTableau* g_ = nullptr;
   Vec tau_;
   std::vector<Eigen::PartialPivLU<Mat>> lu_;  // stage blocks M_j
-  std::vector<Mat> Kx_, Kz_;                  // dK_j = κ_j + Kx_j dx_j + Kz_j dz
-  std::vector<Mat> SX_, SZ_;                  // dX_j likewise (stage values)
+  std::vector<Mat> KK_;                       // dK_j = κ_j + KK_j [dx_j; dz]
+  std::vector<Mat> SS_;                       // dX_j likewise (stage values)
   std::vector<Mat> P_, U_;                    // condensed chain
+  Mat M_, rhs_;                               // work space
   CyclicChain chain_;
 };
 

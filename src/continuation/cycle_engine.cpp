@@ -19,7 +19,7 @@ namespace {
 constexpr double kRangeArclength = 10.0;  // the start-to-target range spans this much arclength
 constexpr double kMaxCorrection = 0.3;    // largest corrector displacement relative to the step
 constexpr double kMeshImbalance = 1.3;    // adapt the mesh when it is this uneven
-constexpr double kTargetCorrection = 0.03; // corrector displacement aimed at, relative to the step
+constexpr double kTargetCorrection = 0.02; // corrector displacement aimed at, relative to the step
 // Beyond these the multipliers do not say whether a special point is one.
 constexpr double kMaxFoldTolerance = 1e-2;
 constexpr double kMaxCrossingTolerance = 1e-4;
@@ -154,35 +154,55 @@ double CycleEngine::dot(const Discrete& a, const Discrete& b) const {
   return sum + wT_ * a.z[kT] * b.z[kT] + wp_ * a.z[kP] * b.z[kP];
 }
 
-SideRow CycleEngine::phase_row(const Discrete& U, const Mat& Xref, const Mat& Kref) const {
-  SideRow r;
-  r.stage = quadrature_weights(g_, U, Kref);
+CycleEngine::Lin CycleEngine::phase_lin(const Discrete& mesh, const Mat& Xref,
+                                        const Mat& Kref) const {
+  Lin l;
+  l.W = quadrature_weights(g_, mesh, Kref);
   // Scaled by the reference's L2 norm so that the row does not vanish with
   // the amplitude (next to a Hopf point).
-  const double scale = std::sqrt(std::max((r.stage.array() * Kref.array()).sum(), 1e-300));
-  r.stage /= scale;
-  r.value = (r.stage.array() * (stages(U) - Xref).array()).sum();
-  r.glob = Vec::Zero(U.z.size());
-  return r;
+  l.W /= std::sqrt(std::max((l.W.array() * Kref.array()).sum(), 1e-300));
+  l.X0 = Xref;
+  l.g = Vec::Zero(mesh.z.size());
+  l.z0 = Vec::Zero(mesh.z.size());
+  return l;
 }
 
-SideRow CycleEngine::arc_row(const Discrete& U, const Discrete& base, const Discrete& tan,
-                             double s) const {
-  SideRow r;
-  r.value = dot(difference(U, base), tan) - s;
-  r.stage = quadrature_weights(g_, U, stages(tan));
-  r.glob = Vec::Zero(U.z.size());
-  r.glob[kT] = wT_ * tan.z[kT];
-  r.glob[kP] = wp_ * tan.z[kP];
-  return r;
+CycleEngine::Lin CycleEngine::arc_lin(const Discrete& base, const Discrete& tan, double s) const {
+  Lin l;
+  l.W = quadrature_weights(g_, base, stages(tan));
+  l.X0 = stages(base);
+  l.g = Vec::Zero(base.z.size());
+  l.g[kT] = wT_ * tan.z[kT];
+  l.g[kP] = wp_ * tan.z[kP];
+  l.z0 = base.z;
+  l.c = s;
+  return l;
 }
 
-SideRow CycleEngine::fix_row(const Discrete& U, int index, double value) const {
-  SideRow r;
-  r.value = U.z[index] - value;
-  r.glob = Vec::Zero(U.z.size());
-  r.glob[index] = 1.0;
-  return r;
+CycleEngine::Lin CycleEngine::fix_lin(int nz, int index, double value) const {
+  Lin l;
+  l.g = Vec::Zero(nz);
+  l.g[index] = 1.0;
+  l.z0 = Vec::Zero(nz);
+  l.c = value;
+  return l;
+}
+
+std::vector<SideRow> CycleEngine::evaluate(const Rows& rows, const Discrete& V) const {
+  std::vector<SideRow> out(rows.size());
+  Mat XV;
+  for (std::size_t i = 0; i < rows.size(); ++i) {
+    const Lin& l = rows[i];
+    SideRow& r = out[i];
+    r.stage = l.W;
+    r.glob = l.g;
+    r.value = l.g.dot(V.z - l.z0) - l.c;
+    if (l.W.size() > 0) {
+      if (XV.size() == 0) XV = stages(V);
+      r.value += (l.W.array() * (XV - l.X0).array()).sum();
+    }
+  }
+  return out;
 }
 
 bool CycleEngine::correct(Discrete& U, const Rows& rows, const CollocationJacobian* chord,
@@ -201,8 +221,8 @@ bool CycleEngine::correct(Discrete& U, const Rows& rows, const CollocationJacobi
   Discrete dU;
   for (iterations = 1; iterations <= o_.max_iterations; ++iterations) {
     if (!collocation_residual(field_, g_, U, r)) return false;
-    if (!J->solve(r, rows(U), dU)) {
-      if (J == &scratch || !refactor() || !J->solve(r, rows(U), dU)) return false;
+    if (!J->solve(r, evaluate(rows, U), dU)) {
+      if (J == &scratch || !refactor() || !J->solve(r, evaluate(rows, U), dU)) return false;
     }
     const double step = increment_size(U, dU);
     U.axpy(1.0, dU);
@@ -221,9 +241,13 @@ bool CycleEngine::correct(Discrete& U, const Rows& rows, const CollocationJacobi
       return true;
     }
     if (step > 10.0 * prev) return false;  // diverging
-    // A chord iteration that contracts slowly: Newton at the current iterate.
+    // A chord iteration that contracts slowly: Newton at the current iterate
+    // when the chord would need more solves than a factorization costs
+    // (about ten on the STSP network).
     fresh = false;
-    if (iterations >= 2 && step > 0.2 * prev) {
+    const double rho = step / prev;
+    if (iterations >= 2 &&
+        (rho > 0.7 || std::log(o_.tolerance / step) / std::log(std::max(rho, 1e-300)) > 10.0)) {
       if (!refactor()) return false;
       fresh = true;
     }
@@ -237,12 +261,11 @@ std::optional<Discrete> CycleEngine::tangent(const Discrete& U, const Mat& Kref,
   Residual r0;
   r0.stage = Mat::Zero(U.dim(), U.K.cols());
   r0.step = Mat::Zero(U.dim(), U.intervals());
-  SideRow ph = phase_row(U, stages(U), Kref);
-  ph.value = 0.0;
-  SideRow orient = arc_row(U, U, prev, 0.0);
-  orient.value = -1.0;
+  auto rows = evaluate({phase_lin(U, stages(U), Kref), arc_lin(U, prev, 0.0)}, U);
+  rows[0].value = 0.0;
+  rows[1].value = -1.0;
   Discrete t;
-  if (!J.solve(r0, {ph, orient}, t)) return std::nullopt;
+  if (!J.solve(r0, rows, t)) return std::nullopt;
   const double nt = norm(t);
   if (!(nt > 0) || !std::isfinite(nt)) return std::nullopt;
   t.axpy(1.0 / nt - 1.0, t);
@@ -256,15 +279,10 @@ bool CycleEngine::floquet(const Discrete& U, const CollocationJacobian& J, Cycle
     if (k == 1) {
       pt.floquet = floquet_analysis(field_.model(), U.x.col(0), U.z[kT], J.steps());
     } else {
-      // The monodromy of the whole orbit is (S^-1 Φ)^k, Φ the reduced
-      // segment's: its factors, k times over.
-      std::vector<Mat> factors;
-      const Mat Sinv = field_.shift().transpose();
-      for (int c = 0; c < k; ++c) {
-        factors.insert(factors.end(), J.steps().begin(), J.steps().end());
-        factors.push_back(Sinv);
-      }
-      pt.floquet = floquet_analysis(field_.model(), U.x.col(0), U.z[kT], factors);
+      // The monodromy of the whole orbit is (S^-1 Φ)^k, Φ the reduced segment's.
+      std::vector<Mat> factors = J.steps();
+      factors.push_back(field_.shift().transpose());
+      pt.floquet = floquet_analysis(field_.model(), U.x.col(0), U.z[kT], factors, k);
     }
   } catch (const NumericalError&) {
     return false;
@@ -516,9 +534,7 @@ void CycleEngine::run_from_orbit(ConstVecRef x0, double period, CycleBranch& br)
   }
   const Mat Xref = stages(U), Kref = U.K;
   const double p = p0_;
-  const Rows rows = [&](const Discrete& V) {
-    return std::vector<SideRow>{phase_row(V, Xref, Kref), fix_row(V, kP, p)};
-  };
+  const Rows rows = {phase_lin(U, Xref, Kref), fix_lin(2, kP, p)};
   int its = 0;
   double res = 0;
   if (!correct(U, rows, nullptr, scratch_, its, res)) {
@@ -551,9 +567,7 @@ std::optional<CycleEngine::Probe> CycleEngine::probe(const Discrete& Ua, const D
   pr.U = Ua;
   pr.U.axpy(s, ta);
   const Mat Xref = stages(Ua);
-  const Rows rows = [&](const Discrete& V) {
-    return std::vector<SideRow>{phase_row(V, Xref, Ua.K), arc_row(V, Ua, ta, s)};
-  };
+  const Rows rows = {phase_lin(Ua, Xref, Ua.K), arc_lin(Ua, ta, s)};
   int its = 0;
   double res = 0;
   if (!correct(pr.U, rows, &Ja, scratch_, its, res)) return std::nullopt;
@@ -568,6 +582,18 @@ std::optional<CycleEngine::Probe> CycleEngine::probe(const Discrete& Ua, const D
   return pr;
 }
 
+std::optional<double> CycleEngine::corrected_parameter(const Discrete& Ua, const Discrete& ta,
+                                                      const CollocationJacobian& Ja, double s) {
+  Discrete U = Ua;
+  U.axpy(s, ta);
+  const Mat Xref = stages(Ua);
+  const Rows rows = {phase_lin(Ua, Xref, Ua.K), arc_lin(Ua, ta, s)};
+  int its = 0;
+  double res = 0;
+  if (!correct(U, rows, &Ja, scratch_, its, res)) return std::nullopt;
+  return U.z[kP];
+}
+
 std::optional<CycleEngine::Probe> CycleEngine::probe_fixed(const Discrete& Ua, const Discrete& ta,
                                                            const CollocationJacobian& Ja,
                                                            double s_guess, int index,
@@ -576,9 +602,7 @@ std::optional<CycleEngine::Probe> CycleEngine::probe_fixed(const Discrete& Ua, c
   pr.U = Ua;
   pr.U.axpy(s_guess, ta);
   const Mat Xref = stages(Ua);
-  const Rows rows = [&](const Discrete& V) {
-    return std::vector<SideRow>{phase_row(V, Xref, Ua.K), fix_row(V, index, value)};
-  };
+  const Rows rows = {phase_lin(Ua, Xref, Ua.K), fix_lin(2, index, value)};
   int its = 0;
   double res = 0;
   if (!correct(pr.U, rows, &Ja, scratch_, its, res)) return std::nullopt;
@@ -618,12 +642,16 @@ void CycleEngine::detect(const Discrete& Ua, const Discrete& ta, const Collocati
   const double fold_tol =
       10.0 * std::sqrt(std::max({a.floquet.trivial_distance, b.floquet.trivial_distance, 1e-16}));
   if ((a.tangent_p > 0) != (b.tangent_p > 0)) {
+    // The parameter's turning point: the extremum of p along the arclength,
+    // by Brent's parabolic search on corrected points alone (the fold's p
+    // is insensitive to the arclength there, so 1e-9 of the step is plenty).
+    const double sign = a.tangent_p > 0 ? -1.0 : 1.0;  // maximise p if it rose
     auto f = [&](double s) -> std::optional<double> {
-      auto pr = probe(Ua, ta, Ja, s, false);
-      if (!pr) return std::nullopt;
-      return pr->pt.tangent_p;
+      auto p = corrected_parameter(Ua, ta, Ja, s);
+      if (!p) return std::nullopt;
+      return sign * *p;
     };
-    const auto root = illinois(f, 0.0, a.tangent_p, s_b, b.tangent_p, xtol, 1e-15);
+    const auto root = brent_minimize(f, 0.0, s_b, 1e-9 * s_b);
     std::optional<Probe> pr;
     if (root) pr = probe(Ua, ta, Ja, *root, true);
     if (pr) {
@@ -792,9 +820,7 @@ bool CycleEngine::refine(Discrete& U, Discrete& t, CollocationJacobian& J, Cycle
   Discrete tv = remesh(g_, t, tau);
   const Mat Xref = stages(V), Kref = V.K;
   const double p = U.z[kP];
-  const Rows rows = [&](const Discrete& W) {
-    return std::vector<SideRow>{phase_row(W, Xref, Kref), fix_row(W, kP, p)};
-  };
+  const Rows rows = {phase_lin(V, Xref, Kref), fix_lin(2, kP, p)};
   int its = 0;
   double res = 0;
   if (!correct(V, rows, nullptr, scratch_, its, res)) return false;
@@ -842,6 +868,9 @@ void CycleEngine::run(Discrete U, Discrete t, CollocationJacobian J, CycleBranch
   const double p_max = std::isnan(o_.base.p_max) ? std::max(p0_, o_.base.target) + span : o_.base.p_max;
   const double cos_turn = std::cos(o_.base.max_turn);
   const double target = o_.base.target;
+  Discrete t_prev;
+  double s_prev = 0;
+  bool curved = false;
   auto finish = [&]() {
     br.factorizations = factorizations_;
     br.intervals = U.intervals();
@@ -865,12 +894,13 @@ void CycleEngine::run(Discrete U, Discrete t, CollocationJacobian J, CycleBranch
     const double step = last ? (target - pa.p) / tp : ds;
     Discrete Ub = U;
     Ub.axpy(step, t);
+    // Second order: the tangent's turn over the last step estimates the
+    // branch's curvature.
+    if (curved && !last) Ub.axpy(0.5 * step * step / s_prev, difference(t, t_prev));
     const Discrete pred = Ub;
     const Mat Xref = stages(U);
-    const Rows rows = [&](const Discrete& V) {
-      return std::vector<SideRow>{phase_row(V, Xref, U.K),
-                                  last ? fix_row(V, kP, target) : arc_row(V, U, t, step)};
-    };
+    const Rows rows = {phase_lin(U, Xref, U.K),
+                       last ? fix_lin(2, kP, target) : arc_lin(U, t, step)};
     int its = 0;
     double res = 0;
     bool ok = correct(Ub, rows, &J, scratch_, its, res);
@@ -900,6 +930,7 @@ void CycleEngine::run(Discrete U, Discrete t, CollocationJacobian J, CycleBranch
       CyclePoint q = pa;
       if (refine(U, t, J, q, M)) {
         pa = q;
+        curved = false;
         if (!br.points.empty() && br.points.back().p == q.p) br.points.back() = q;
         br.intervals = U.intervals();
         continue;
@@ -978,16 +1009,23 @@ void CycleEngine::run(Discrete U, Discrete t, CollocationJacobian J, CycleBranch
 
     const bool shrinking = pb.deviation < pa.deviation;
     U = std::move(Ub);
+    t_prev = std::move(t);
+    s_prev = s_b;
+    curved = s_b > 0;
     t = std::move(*tb);
     J = std::move(Jb);
     pa = pb;
     if (const int M = wanted_intervals(pa, U.intervals()); M < U.intervals()) {
       CyclePoint q = pa;
-      if (refine(U, t, J, q, M) && q.local_error <= o_.mesh_tolerance) pa = q;
+      if (refine(U, t, J, q, M) && q.local_error <= o_.mesh_tolerance) {
+        pa = q;
+        curved = false;
+      }
     } else if (o_.adapt_mesh && mesh_imbalance(g_, U, n_, field_.shift()) > kMeshImbalance) {
       const Vec tau = adapted_mesh(g_, U, n_, field_.shift());
       U = remesh(g_, U, tau);
       t = remesh(g_, t, tau);
+      t_prev = remesh(g_, t_prev, tau);
       t.axpy(1.0 / norm(t) - 1.0, t);
       if (!J.factor(field_, g_, U)) {
         br.failed = true;
@@ -997,9 +1035,10 @@ void CycleEngine::run(Discrete U, Discrete t, CollocationJacobian J, CycleBranch
       }
       ++factorizations_;
     }
-    // The predictor's error grows as the step squared: aim at a corrector
-    // displacement of kTargetCorrection times the step.
-    ds = step * std::clamp(kTargetCorrection / std::max(corr, 1e-12), 0.5, 1.6);
+    // The predictor's error grows as the step cubed (squared for the first,
+    // straight one): aim at a corrector displacement of kTargetCorrection
+    // times the step.
+    ds = step * std::clamp(std::sqrt(kTargetCorrection / std::max(corr, 1e-12)), 0.5, 1.6);
     if (4 * its >= 3 * o_.max_iterations) ds = std::min(ds, 0.7 * step);
     ds = std::min(ds, ds_max);
     // Towards a Hopf point the deviation is the arclength's main part: halve
@@ -1113,9 +1152,7 @@ void CycleEngine::start_along(const Discrete& U0, const Discrete& dir, const Mat
   for (int attempt = 0; attempt < 12; ++attempt, ds *= 0.5) {
     Discrete U = U0;
     U.axpy(ds, dir);
-    const Rows rows = [&](const Discrete& V) {
-      return std::vector<SideRow>{phase_row(V, Xref, Kref), arc_row(V, U0, dir, ds)};
-    };
+    const Rows rows = {phase_lin(U0, Xref, Kref), arc_lin(U0, dir, ds)};
     int its = 0;
     double res = 0;
     // The start is singular (a branch point): Newton at the predicted point.
@@ -1225,13 +1262,12 @@ void CycleEngine::run_from_branch_point(const CycleSpecialPoint& sp, int directi
   r.step.resize(n_, U.intervals());
   for (Eigen::Index k = 0; k < r.stage.size(); ++k) r.stage.data()[k] = gauss(rng);
   for (Eigen::Index k = 0; k < r.step.size(); ++k) r.step.data()[k] = gauss(rng);
-  SideRow ph = phase_row(U, stages(U), U.K);
-  ph.value = 0.0;
-  SideRow orth = arc_row(U, U, tb, 0.0);
-  orth.value = 0.0;
+  auto rows = evaluate({phase_lin(U, stages(U), U.K), arc_lin(U, tb, 0.0)}, U);
+  rows[0].value = 0.0;
+  rows[1].value = 0.0;
   Discrete phi;
   for (int it = 0; it < 2; ++it) {
-    if (!J.solve(r, {ph, orth}, phi, true)) {
+    if (!J.solve(r, rows, phi, true)) {
       br.failed = true;
       br.status = "no second direction at the branch point";
       return;

@@ -72,11 +72,22 @@ class CycleEngine {
     Discrete U, t;
     CyclePoint pt;
   };
-  using Rows = std::function<std::vector<SideRow>(const Discrete&)>;
+  // A linear side condition Σ W∘(X(V) - X0) + g·(V.z - z0) = c on the stage
+  // values X(V) and globals of V (built once, evaluated every iteration).
+  struct Lin {
+    Mat W, X0;
+    Vec g, z0;
+    double c = 0;
+  };
+  using Rows = std::vector<Lin>;
+  std::vector<SideRow> evaluate(const Rows& rows, const Discrete& V) const;
 
-  SideRow phase_row(const Discrete& U, const Mat& Xref, const Mat& Kref) const;
-  SideRow arc_row(const Discrete& U, const Discrete& base, const Discrete& tan, double s) const;
-  SideRow fix_row(const Discrete& U, int index, double value) const;
+  // Phase: ∫ <y - y_ref, y_ref'> = 0 (scaled by |y_ref'|) on ref's mesh.
+  Lin phase_lin(const Discrete& mesh, const Mat& Xref, const Mat& Kref) const;
+  // Pseudo-arclength: <V - base, tan> = s.
+  Lin arc_lin(const Discrete& base, const Discrete& tan, double s) const;
+  // One global fixed: z[index] = value.
+  Lin fix_lin(int nz, int index, double value) const;
 
   // Newton from U (in place). Chord steps on `chord` (factored near U) when
   // given, refactoring into `scratch` when they converge slowly.
@@ -102,6 +113,9 @@ class CycleEngine {
   // Special points and requested values between a (= U_a + 0 t_a) and b.
   std::optional<Probe> probe(const Discrete& Ua, const Discrete& ta, const CollocationJacobian& Ja,
                              double s, bool with_floquet);
+  // The parameter of the corrected point at arclength s (no Jacobian formed).
+  std::optional<double> corrected_parameter(const Discrete& Ua, const Discrete& ta,
+                                            const CollocationJacobian& Ja, double s);
   std::optional<Probe> probe_fixed(const Discrete& Ua, const Discrete& ta,
                                    const CollocationJacobian& Ja, double s_guess, int index,
                                    double value);

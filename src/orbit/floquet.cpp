@@ -116,4 +116,53 @@ FloquetResult floquet_analysis(const Model& m, ConstVecRef x0, double period,
   return r;
 }
 
+FloquetResult floquet_analysis(const Model& m, ConstVecRef x0, double period,
+                               const std::vector<Mat>& reduced_factors, int k,
+                               double marginal_band) {
+  if (k < 1) throw InputError(fmt::format("symmetry order {} must be >= 1", k));
+  if (k == 1) return floquet_analysis(m, x0, period, reduced_factors, marginal_band);
+  // R's eigen-decomposition, raised to the power k: the same eigenvectors
+  // (the trivial one along f), multipliers mu = lambda^k.
+  FloquetResult r = floquet_analysis(m, x0, period, monodromy_from_segments(reduced_factors),
+                                     marginal_band);
+  const PeriodicEigenvalues pe = periodic_eigenvalues(reduced_factors);
+  const int n = m.dim();
+  std::vector<double> logmod(static_cast<std::size_t>(n)), arg(static_cast<std::size_t>(n));
+  Eigen::VectorXcd mono(n);
+  for (int i = 0; i < n; ++i) {
+    logmod[static_cast<std::size_t>(i)] = k * pe.log_modulus[i];
+    arg[static_cast<std::size_t>(i)] = std::arg(std::polar(1.0, k * pe.argument[i]));
+    mono[i] = std::pow(r.monodromy_multipliers[i], k);
+  }
+  std::vector<int> idx(static_cast<std::size_t>(n));
+  std::iota(idx.begin(), idx.end(), 0);
+  std::stable_sort(idx.begin(), idx.end(), [&](int a, int b) {
+    return eigenvalue_before(logmod[static_cast<std::size_t>(a)], std::sin(arg[static_cast<std::size_t>(a)]),
+                             logmod[static_cast<std::size_t>(b)], std::sin(arg[static_cast<std::size_t>(b)]));
+  });
+  std::vector<int> midx(static_cast<std::size_t>(n));
+  std::iota(midx.begin(), midx.end(), 0);
+  std::stable_sort(midx.begin(), midx.end(), [&](int a, int b) {
+    return eigenvalue_before(std::abs(mono[a]), mono[a].imag(), std::abs(mono[b]), mono[b].imag());
+  });
+  r.periodic = pe;
+  r.method = "periodic QR";
+  for (int j = 0; j < n; ++j) {
+    const auto i = static_cast<std::size_t>(idx[static_cast<std::size_t>(j)]);
+    r.modulus[j] = std::exp(logmod[i]);
+    r.argument[j] = arg[i];
+    r.multipliers[j] = std::polar(r.modulus[j], arg[i]);
+    r.exponents[j] = logmod[i] / period;
+    r.monodromy_multipliers[j] = mono[midx[static_cast<std::size_t>(j)]];
+  }
+  // trivial_alignment and flow_invariance stay R's (R f = f as M f = f).
+  classify(r, marginal_band);
+  r.method_agreement = 0;
+  for (int j = 0; j < n; ++j)
+    if (r.modulus[j] >= 1e-6)
+      r.method_agreement =
+          std::max(r.method_agreement, std::abs(r.multipliers[j] - r.monodromy_multipliers[j]));
+  return r;
+}
+
 }  // namespace stsp

@@ -109,39 +109,6 @@ inline Vec integrate_to(const Model& m, const std::string& param, double p, cons
   return integ->state();
 }
 
-// A period doubling by shooting: secant in p on ln|mu| of the multiplier
-// closest to -1.
-inline double pd_by_shooting(const Model& m, const std::string& param, const CycleSpecialPoint& sp) {
-  Vec x = sp.point.x0;
-  double T = sp.point.period;
-  auto g = [&](double p) {
-    const ShotCycle c = shoot_at(m, param, p, x, T);
-    EXPECT_TRUE(c.converged) << "shooting at " << param << " = " << p;
-    if (!c.converged) return double(NAN);
-    x = c.x0;
-    T = c.period;
-    double best = INFINITY, lm = NAN;
-    for (Eigen::Index k = 0; k < c.floquet.multipliers.size(); ++k) {
-      const double d = std::abs(c.floquet.multipliers[k] + 1.0);
-      if (d < best) {
-        best = d;
-        lm = std::log(c.floquet.modulus[k]);
-      }
-    }
-    return lm;
-  };
-  double p0 = sp.point.p, p1 = p0 + 1e-5 * (1 + std::abs(p0));
-  double g0 = g(p0), g1 = g(p1);
-  for (int it = 0; it < 30 && std::abs(p1 - p0) > 1e-13 * (1 + std::abs(p1)); ++it) {
-    const double p2 = p1 - g1 * (p1 - p0) / (g1 - g0);
-    p0 = p1;
-    g0 = g1;
-    p1 = p2;
-    g1 = g(p1);
-  }
-  return p1;
-}
-
 // The parameter of the cycle with period T by shooting: Newton on (x0, p)
 // at the fixed period, phase anchored at the guess.
 inline double p_at_period(const Model& m, const std::string& param, double T, Vec& x0, double p) {

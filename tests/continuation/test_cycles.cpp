@@ -146,7 +146,7 @@ TEST(CycleContinuation, C1DownBranchEndsAtTheSymmetricHopfPoint) {
   EXPECT_EQ(br.special.size(), 3u);
   for (const auto& sp : br.special) EXPECT_LE(sp.distance, sp.tolerance) << sp.type;
   for (const auto* sp : pd) {
-    const double p2 = pd_by_shooting(m, "z0", *sp);
+    const double p2 = pd_by_multiple_shooting(m, "z0", *sp, 8);
     EXPECT_NEAR(sp->point.p, p2, 1e-7) << "PD near z0 = " << sp->point.p;
   }
   EXPECT_NEAR(lpc[0]->point.p, fold_by_shooting(m, "z0", *lpc[0]), 1e-7);

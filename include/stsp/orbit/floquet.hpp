@@ -44,5 +44,12 @@ FloquetResult floquet_analysis(const Model& m, ConstVecRef x0, double period, co
 FloquetResult floquet_analysis(const Model& m, ConstVecRef x0, double period,
                                const std::vector<Mat>& monodromy_factors,
                                double marginal_band = 1e-6);
+// An orbit with the spatio-temporal symmetry x(t + T/k) = S x(t) (S a
+// permutation): its monodromy is R^k for the reduced map R = S^-1 Φ_{T/k},
+// so the multipliers are the k-th powers of R's eigenvalues. reduced_factors
+// are R's factors (the segment's, then S^-1).
+FloquetResult floquet_analysis(const Model& m, ConstVecRef x0, double period,
+                               const std::vector<Mat>& reduced_factors, int k,
+                               double marginal_band = 1e-6);
 
 }  // namespace stsp
