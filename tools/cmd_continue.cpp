@@ -204,6 +204,7 @@ void run_continue(const ContinueCliOptions& o) {
   co.ds = o.ds;
   co.ds_max = o.ds_max;
   co.max_points = o.max_points;
+  co.at = o.at;
   co.validate();
   (void)o.output.resolve_format();
   if (o.branch == "cycle") return run_cycle_continue(o, m, co);
@@ -214,12 +215,18 @@ void run_continue(const ContinueCliOptions& o) {
   write_equilibrium_branch(o, m, br);
   std::cerr << fmt::format("{} points, {} special; {}\n", br.points.size(), br.special.size(),
                            br.status);
-  for (const auto& s : br.special)
-    std::cerr << fmt::format("  {} at {} = {:.10g} (critical Re = {:.2e}{})\n", s.type,
-                             o.parameter, s.point.p, s.critical_re,
-                             s.type == "H" ? fmt::format(", omega = {:.8g}, x{}", s.omega,
-                                                         s.multiplicity)
-                                           : "");
+  for (const auto& s : br.special) {
+    if (s.type == "UZ") {
+      std::cerr << fmt::format("  UZ at {} = {:.12g}\n", o.parameter, s.point.p);
+      continue;
+    }
+    std::cerr << fmt::format("  {} at {} = {:.12g} (critical Re = {:.2e}, |Re| <= {:.1e}{}{})\n",
+                             s.type, o.parameter, s.point.p, s.critical_re, s.tolerance,
+                             s.type == "H" ? fmt::format(", omega = {:.10g}", s.omega) : "",
+                             s.multiplicity > 1 ? fmt::format(", multiplicity {}", s.multiplicity)
+                                                : "");
+  }
+  for (const auto& n : br.notes) std::cerr << "  note: " << n << '\n';
   if (br.failed) throw NumericalError("branch incomplete: " + br.status);
 }
 

@@ -244,3 +244,108 @@ TEST(Continuation, StspSymmetricEquilibriumBranchInZ0) {
     }
   }
 }
+
+namespace {
+
+IsolatedNetwork c1_network() {
+  for (const auto& pr : load_presets())
+    if (pr.name == "C1") return IsolatedNetwork(pr.apply());
+  throw std::runtime_error("no preset C1");
+}
+
+// The equilibrium of the search with the given pattern and stability.
+Vec equilibrium_with(const Model& m, const std::string& pattern, bool stable) {
+  const auto res = find_equilibria(m, equilibrium_seeds(m, 100, 2));
+  for (const auto& e : res.equilibria)
+    if (e.symmetry.pattern == pattern && (e.spectrum.unstable == 0) == stable) return e.x;
+  throw std::runtime_error("no such equilibrium");
+}
+
+}  // namespace
+
+// Down from the stable one-winner focus at C1 the count of unstable
+// eigenvalues goes from 2 to 3 near z0 = 540.61 (a real eigenvalue through
+// zero, next to an unstable complex pair): a branch point, located so that
+// its eigenvalue is zero to rounding, and a second method agrees: Newton at
+// fixed z0 just either side of it finds the count on each side.
+TEST(Continuation, WinnerTakeAllBranchPointNearZ0_540IsFoundAndExact) {
+  IsolatedNetwork m = c1_network();
+  const auto br = continue_equilibrium(m, equilibrium_with(m, "2+1", true), towards("z0", 0.0));
+  const SpecialPoint* bp = nullptr;
+  for (const auto* s : of_type(br, "BP"))
+    if (std::abs(s->point.p - 540.61) < 0.1) bp = s;
+  ASSERT_NE(bp, nullptr) << "no BP near z0 = 540.61; notes: " << br.notes.size();
+  EXPECT_LE(std::abs(bp->critical_re), bp->tolerance);
+  for (const double side : {-1.0, 1.0}) {
+    IsolatedNetwork q = m;
+    q.set_parameter("z0", bp->point.p + side * 1e-7 * bp->point.p);
+    const auto e = newton_equilibrium(q, bp->point.x, {});
+    ASSERT_TRUE(e.converged);
+    Mat J(q.dim(), q.dim());
+    q.jacobian(0.0, e.x, J);
+    const auto s = analyse_spectrum(J);
+    EXPECT_EQ(s.unstable, side > 0 ? 2 : 3) << "z0 " << (side > 0 ? "above" : "below");
+  }
+}
+
+// Where the symmetric state's double real eigenvalue crosses zero (w0 near
+// 57.1893, both copies of a 2+1 family branching off at once) there is one
+// branch point of multiplicity 2, not two points.
+TEST(Continuation, DoubleBranchPointIsOnePointWithItsMultiplicity) {
+  IsolatedNetwork m = c1_network();
+  const auto br = continue_equilibrium(m, equilibrium_with(m, "3", false), towards("w0", 0.0));
+  ASSERT_TRUE(br.completed) << br.status;
+  const auto bps = of_type(br, "BP");
+  ASSERT_EQ(bps.size(), 1u);
+  EXPECT_NEAR(bps[0]->point.p, 57.1893, 1e-3);
+  EXPECT_EQ(bps[0]->multiplicity, 2);
+  EXPECT_LE(std::abs(bps[0]->critical_re), bps[0]->tolerance);
+}
+
+// The crossing branch at Lorenz's pitchfork (rho = 1) is the pair of
+// nontrivial equilibria x = y = ±sqrt(b (rho - 1)), z = rho - 1, one on
+// each side.
+TEST(Continuation, BranchSwitchingAtLorenzPitchforkFollowsTheNontrivialEquilibria) {
+  Lorenz m(10.0, 0.5);  // sigma, rho; b = 8/3
+  const double b = 8.0 / 3.0;
+  const auto br = continue_equilibrium(m, Vec::Zero(3), towards("rho", 2.0));
+  const auto bp = of_type(br, "BP");
+  ASSERT_EQ(bp.size(), 1u);
+  for (const int dir : {1, -1}) {
+    const auto other = continue_equilibrium_from_bp(m, *bp[0], towards("rho", 2.0), dir);
+    ASSERT_TRUE(other.completed) << other.status;
+    const auto& end = other.points.back();
+    EXPECT_NEAR(end.p, 2.0, 1e-12);
+    EXPECT_NEAR(std::abs(end.x[0]), std::sqrt(b * (end.p - 1.0)), 1e-9);
+    EXPECT_NEAR(end.x[1], end.x[0], 1e-9);
+    EXPECT_NEAR(end.x[2], end.p - 1.0, 1e-9);
+  }
+}
+
+// --at: a point exactly at each requested value, and nowhere else.
+TEST(Continuation, EquilibriumPointsAtRequestedValuesAreExact) {
+  IsolatedNetwork m = c1_network();
+  auto o = towards("z0", 0.0);
+  o.at = {500.0, 250.5, 1e6};
+  const auto br = continue_equilibrium(m, equilibrium_with(m, "3", false), o);
+  // The branch folds, so it passes a value as often as its other points
+  // straddle it.
+  std::vector<double> ps;
+  for (const auto& pt : br.points)
+    if (pt.type != "UZ") ps.push_back(pt.p);
+  int crossings = 0;
+  for (std::size_t k = 1; k < ps.size(); ++k)
+    for (const double v : {500.0, 250.5})
+      if ((ps[k - 1] - v) * (ps[k] - v) < 0) ++crossings;
+  const auto uz = of_type(br, "UZ");
+  EXPECT_GE(uz.size(), 2u);
+  EXPECT_EQ(static_cast<int>(uz.size()), crossings);
+  for (const auto* s : uz) {
+    EXPECT_TRUE(s->point.p == 500.0 || s->point.p == 250.5) << s->point.p;
+    IsolatedNetwork q = m;
+    q.set_parameter("z0", s->point.p);
+    Vec f(q.dim());
+    q.rhs(0.0, s->point.x, f);
+    EXPECT_LT(f.lpNorm<Eigen::Infinity>(), 1e-9);
+  }
+}

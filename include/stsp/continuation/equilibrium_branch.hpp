@@ -29,6 +29,7 @@ struct ContinuationOptions {
   int newton_max_iterations = 10;
   double max_turn = 0.3;      // largest angle between successive tangents [rad]
   double locate_tol = 1e-11;  // relative arclength accuracy of special points
+  std::vector<double> at;     // parameter values at which a point is written exactly ("UZ")
   void validate() const;      // throws InputError naming the bad option
 };
 
@@ -45,24 +46,33 @@ struct EquilibriumPoint {
 
 // A located special point. Types: "H" Hopf (a complex pair crosses the
 // imaginary axis; `multiplicity` pairs at once on a symmetric state), "LP"
-// fold, "BP" branch point (a real eigenvalue crosses zero without a fold,
-// e.g. a symmetry-breaking pitchfork). Hopf detection counts eigenvalues in
-// the right half plane, so neutral saddles (real pairs λ, -λ) never fire it
-// and equivariant Hopf points with double pairs are not missed (a bialternate
-// product would miss those: its factor 2 Re λ appears squared).
+// fold (the parameter's turning point), "BP" branch point (a real
+// eigenvalue crosses zero without a fold, e.g. a symmetry-breaking
+// pitchfork; `multiplicity` at once where a symmetry makes it double), "UZ"
+// a requested parameter value. Crossings are found from the count of
+// eigenvalues in the right half plane together with the sign of det J, so
+// neutral saddles (real pairs λ, -λ) never fire them, equivariant Hopf
+// points with double pairs are not missed (a bialternate product would miss
+// those: its factor 2 Re λ appears squared), and a pair and a real
+// eigenvalue crossing within one step are told apart. Each is located by a
+// secant iteration on the real part of its eigenvalue (or of its cluster's
+// mean) and reported only where |critical_re| <= tolerance.
 struct SpecialPoint {
   std::string type;
   EquilibriumPoint point;
   int after_index = 0;     // lies between branch points after_index and after_index + 1
   double critical_re = 0;  // real part of the critical eigenvalue(s): the location check
+  double tolerance = 0;    // the bound |critical_re| met
   double omega = 0;        // Hopf: imaginary part of the critical pair (angular frequency)
-  int multiplicity = 1;
+  int multiplicity = 1;    // eigenvalues (pairs for H) on the axis at once
+  Vec tangent;             // the branch's unit tangent there, (dx, dp) / |(dx, dp)|
 };
 
 struct EquilibriumBranch {
   std::string parameter;
   std::vector<EquilibriumPoint> points;
   std::vector<SpecialPoint> special;
+  std::vector<std::string> notes;  // candidates rejected by their check
   bool completed = false;  // reached the target
   bool failed = false;     // stopped by a numerical failure (not by folding away or max_points)
   std::string status;      // "reached target" or why it stopped
@@ -74,6 +84,13 @@ struct EquilibriumBranch {
 // returned with the reason in `status`.
 EquilibriumBranch continue_equilibrium(const Model& m, ConstVecRef x0,
                                        const ContinuationOptions& opts);
+
+// The branch crossing the one through the branch point bp (a "BP" of a
+// previous continuation in the same parameter): the null space of [f_x f_p]
+// is two-dimensional there, and the new branch leaves along its direction
+// orthogonal to bp.tangent; direction (+1 or -1) picks the side.
+EquilibriumBranch continue_equilibrium_from_bp(const Model& m, const SpecialPoint& bp,
+                                               const ContinuationOptions& opts, int direction = 1);
 
 // The Hopf point of the equilibrium near x_guess whose critical pair has a
 // frequency near omega_guess, closest to p_guess in the named parameter: a
