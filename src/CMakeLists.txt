@@ -33,6 +33,7 @@ add_library(stsp
   scan/phase_scan.cpp
   robot/environment.cpp
   robot/world.cpp
+  robot/state.cpp
   robot/summary.cpp
   signal/msd.cpp
   signal/period.cpp

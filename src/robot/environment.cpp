@@ -1,5 +1,6 @@
 #include "stsp/robot/environment.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <fmt/format.h>
@@ -34,11 +35,12 @@ std::string environment_name(EnvironmentKind k) {
   return "?";
 }
 
-Layout open_layout(bool ground) {
+Layout open_layout(bool ground, int robots) {
+  if (robots < 1) throw InputError(fmt::format("robot count {} must be >= 1", robots));
   Layout l;
   l.ground = ground;
-  // Enough starts for a few robots side by side, 1.5 m apart.
-  for (int i = 0; i < 8; ++i) l.starts.push_back({1.5 * i, 0.0});
+  // Side by side, 1.5 m apart: three diameters between neighbours.
+  for (int i = 0; i < std::max(8, robots); ++i) l.starts.push_back({1.5 * i, 0.0});
   return l;
 }
 
@@ -107,20 +109,33 @@ std::filesystem::path default_maze_path() {
   return std::filesystem::path(STSP_SOURCE_DATA_DIR) / "maze.txt";
 }
 
-Layout arena_layout(double width, double height, int blocks, std::uint64_t seed) {
+Layout arena_layout(double width, double height, int blocks, std::uint64_t seed,
+                    int robots) {
   Layout l;
   const double t = 0.2;  // wall thickness [m]
   if (!(std::isfinite(width) && std::isfinite(height) && width >= 2.0 && height >= 2.0))
     throw InputError(
         fmt::format("arena {} x {} m is too small: each side must be >= 2 m", width, height));
   if (blocks < 0) throw InputError(fmt::format("block count {} must be >= 0", blocks));
+  if (robots < 1) throw InputError(fmt::format("robot count {} must be >= 1", robots));
   const double hx = 0.5 * width, hy = 0.5 * height;
   l.walls = {{0.0, hy + 0.5 * t, width + 2 * t, t},
              {0.0, -hy - 0.5 * t, width + 2 * t, t},
              {hx + 0.5 * t, 0.0, t, height},
              {-hx - 0.5 * t, 0.0, t, height}};
-  l.starts.push_back({0.0, 0.0});
-  // Rejection sampling: blocks clear of the walls, the start and each other.
+  // Starts on a grid 1 m apart (two diameters), as square as it goes,
+  // centred on the origin; each keeps 0.5 m from the walls.
+  const double spacing = 1.0;
+  const int cols = static_cast<int>(std::ceil(std::sqrt(static_cast<double>(robots))));
+  const int rows = (robots + cols - 1) / cols;
+  if (0.5 * (cols - 1) * spacing + 0.5 > hx || 0.5 * (rows - 1) * spacing + 0.5 > hy)
+    throw InputError(fmt::format("{} robots do not fit into a {} x {} m arena (a {} x {} grid "
+                                 "of starts {} m apart)",
+                                 robots, width, height, cols, rows, spacing));
+  for (int i = 0; i < robots; ++i)
+    l.starts.push_back({(i % cols - 0.5 * (cols - 1)) * spacing,
+                        (0.5 * (rows - 1) - i / cols) * spacing});
+  // Rejection sampling: blocks clear of the walls, the starts and each other.
   std::mt19937_64 rng(seed);
   std::uniform_real_distribution<double> ux(-hx + 0.4, hx - 0.4), uy(-hy + 0.4, hy - 0.4);
   for (int b = 0, tries = 0; b < blocks; ++tries) {
@@ -128,7 +143,8 @@ Layout arena_layout(double width, double height, int blocks, std::uint64_t seed)
       throw InputError(fmt::format("{} blocks do not fit into a {} x {} m arena", blocks, width,
                                    height));
     const std::array<double, 2> p{ux(rng), uy(rng)};
-    bool ok = std::hypot(p[0], p[1]) > 0.8;
+    bool ok = true;
+    for (const auto& q : l.starts) ok = ok && std::hypot(p[0] - q[0], p[1] - q[1]) > 0.8;
     for (const auto& q : l.blocks) ok = ok && std::hypot(p[0] - q[0], p[1] - q[1]) > 0.6;
     if (!ok) continue;
     l.blocks.push_back(p);

@@ -29,35 +29,79 @@ long steps_in(double interval, double dt, const std::string& what) {
   return n;
 }
 
+void ParameterRamp::validate() const {
+  if (!(std::isfinite(w0_from) && w0_from > 0 && std::isfinite(z0_from) && z0_from > 0))
+    throw InputError(fmt::format("ramp start (w0, z0) = ({}, {}) must be positive", w0_from,
+                                 z0_from));
+  if (!(std::isfinite(duration) && duration > 0))
+    throw InputError(fmt::format("ramp time {} s must be > 0", duration));
+  if (!(std::isfinite(start) && start >= 0))
+    throw InputError(fmt::format("ramp start time {} s must be >= 0", start));
+}
+
+std::array<double, 2> ParameterRamp::at(double t, double w0_to, double z0_to) const {
+  const double s = (t - start) / duration;
+  if (s <= 0) return {w0_from, z0_from};
+  if (s >= 1) return {w0_to, z0_to};
+  return {w0_from + s * (w0_to - w0_from), z0_from + s * (z0_to - z0_from)};
+}
+
 RunRecord run(World& world, double t_end, double track_interval, double sample_interval,
               const std::function<void(const World&)>& on_sample) {
+  RunOptions o;
+  o.track_interval = track_interval;
+  o.sample_interval = sample_interval;
+  o.on_sample = on_sample;
+  return run(world, t_end, o);
+}
+
+RunRecord run(World& world, double t_end, const RunOptions& o) {
   const double dt = world.config().dt;
-  const long track_every = steps_in(track_interval, dt, "track interval");
-  const long sample_every = sample_interval > 0 ? steps_in(sample_interval, dt, "--sample") : 0;
+  const long track_every = steps_in(o.track_interval, dt, "track interval");
+  const long sample_every =
+      o.sample_interval > 0 ? steps_in(o.sample_interval, dt, "--sample") : 0;
+  if (o.ramp) o.ramp->validate();
+  const auto set_parameters = [&] {
+    for (int i = 0; i < world.robot_count(); ++i) {
+      StspParameters p = world.config().robots[static_cast<std::size_t>(i)].network;
+      const auto wz = o.ramp->at(world.time(), p.w0, p.z0);
+      p.w0 = wz[0];
+      p.z0 = wz[1];
+      world.set_network_parameters(i, p);
+    }
+  };
   const long end = std::lround(t_end / dt);
   if (!(std::isfinite(t_end) && static_cast<double>(end) * dt >= world.time()))
     throw InputError(fmt::format("end time {} s lies before the world's time {} s", t_end,
                                  world.time()));
   RunRecord rec;
   rec.tracks.resize(static_cast<std::size_t>(world.robot_count()));
-  for (auto& tr : rec.tracks) tr.interval = track_interval;
-  for (long k = world.steps();; world.step(), ++k) {
+  for (auto& tr : rec.tracks) tr.interval = o.track_interval;
+  for (long k = world.steps();; ++k) {
     if (k % track_every == 0) {
+      const auto d = world.diagnostics();
       for (int i = 0; i < world.robot_count(); ++i) {
         const auto s = world.robot(i);
-        auto& tr = rec.tracks[static_cast<std::size_t>(i)];
+        const auto ii = static_cast<std::size_t>(i);
+        auto& tr = rec.tracks[ii];
         tr.t.push_back(world.time());
         tr.path.push_back(world.path_length(i));
         tr.xy.push_back({s.position[0], s.position[1]});
         tr.xa.push_back(s.xa);
         tr.xt.push_back(s.xt);
+        std::array<double, 9> net{};
+        for (std::size_t c = 0; c < 9; ++c) net[c] = s.network[static_cast<Eigen::Index>(c)];
+        tr.network.push_back(net);
+        tr.max_slider_error = std::max(tr.max_slider_error, d.robot_slider_error[ii]);
+        tr.max_kinetic_energy = std::max(tr.max_kinetic_energy, d.robot_kinetic_energy[ii]);
       }
-      const auto d = world.diagnostics();
       rec.max_slider_error = std::max(rec.max_slider_error, d.slider_error);
       rec.max_kinetic_energy = std::max(rec.max_kinetic_energy, d.kinetic_energy);
     }
-    if (sample_every && k % sample_every == 0 && on_sample) on_sample(world);
+    if (sample_every && k % sample_every == 0 && o.on_sample) o.on_sample(world);
     if (k >= end) break;
+    if (o.ramp) set_parameters();
+    world.step();
   }
   return rec;
 }

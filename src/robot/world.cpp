@@ -5,6 +5,7 @@
 #include <cstdarg>
 #include <fmt/format.h>
 #include <random>
+#include <sstream>
 
 #include "ode.hpp"
 #include "stsp/core/error.hpp"
@@ -114,6 +115,9 @@ void WorldConfig::validate() const {
   require(positive(world_limit), fmt::format("world limit {} must be > 0 m", world_limit));
   require(quick_iterations >= 0,
           fmt::format("quick-step iterations {} must be >= 0", quick_iterations));
+  require(non_negative(block_idle_speed2) && non_negative(block_idle_spin2) &&
+              block_idle_steps >= 1,
+          "block rest thresholds must be >= 0 and the rest steps >= 1");
   body.validate();
   surface.validate();
   servo.validate();
@@ -129,11 +133,23 @@ void WorldConfig::validate() const {
                         r.initial_network.size()));
     require(r.initial_network.allFinite(),
             fmt::format("robot {} initial network state is not finite", i + 1));
+    // u and phi live in [1, U_max] and [0, 1]; a start outside leaves the
+    // model's invariant set.
+    for (int j = 0; r.initial_network.size() == 9 && j < 3; ++j) {
+      const double u = r.initial_network[3 + j], phi = r.initial_network[6 + j];
+      require(u >= 1.0 && u <= r.network.umax,
+              fmt::format("robot {} initial u{} = {} lies outside [1, U_max = {}]", i + 1, j + 1,
+                          u, r.network.umax));
+      require(phi >= 0.0 && phi <= 1.0,
+              fmt::format("robot {} initial phi{} = {} lies outside [0, 1]", i + 1, j + 1, phi));
+    }
     require(non_negative(r.noise_sigma),
             fmt::format("robot {} sensor noise sigma {} must be >= 0", i + 1, r.noise_sigma));
     for (double v : r.fixed_targets)
       require(std::isfinite(v) && std::abs(v) <= body.radius,
               fmt::format("robot {} fixed target {} must lie in [-R, R]", i + 1, v));
+    require(std::isfinite(r.heading),
+            fmt::format("robot {} initial heading is not finite", i + 1));
     for (double v : r.velocity)
       require(std::isfinite(v), fmt::format("robot {} initial velocity is not finite", i + 1));
     for (double v : r.angular_velocity)
@@ -156,11 +172,54 @@ V3 body_axis(dBodyID b, int i) {
 
 double dot(const V3& a, const V3& b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
 
+using Quaternion = std::array<double, 4>;
+
+// The sensor noise of one robot: standard normal draws. Its whole state (the
+// engine's words and the distribution's cached second value) round-trips
+// through the standard's textual stream format.
+class NormalSource {
+ public:
+  explicit NormalSource(std::uint64_t seed) : engine_(seed) {}
+  double draw() { return normal_(engine_); }
+  std::string state() const {
+    std::ostringstream os;
+    os << engine_ << ' ' << normal_;
+    return os.str();
+  }
+  void set_state(const std::string& text) {
+    std::istringstream is(text);
+    std::mt19937_64 e;
+    std::normal_distribution<double> n;
+    is >> e >> n;
+    if (is.fail() || !(is >> std::ws).eof())
+      throw InputError(fmt::format("noise generator state is not a state of {}", name()));
+    engine_ = e;
+    normal_ = n;
+  }
+  static std::string name() { return "mt19937_64+std::normal_distribution"; }
+
+ private:
+  std::mt19937_64 engine_;
+  std::normal_distribution<double> normal_{0.0, 1.0};
+};
+
+// ODE normalises a quaternion whenever one is set, and normalising is not
+// idempotent in floating point, so an orientation read back and set again
+// may move by an ulp. Renormalising once after each step, and remembering
+// what was handed to ODE, makes the orientation an exact function of a value
+// that can be stored: setting it again gives the same bits.
+void renormalise(dBodyID b, Quaternion& handed) {
+  const dReal* q = dBodyGetQuaternion(b);
+  handed = {q[0], q[1], q[2], q[3]};
+  dBodySetQuaternion(b, handed.data());
+}
+
 struct RobotBody {
   ode::Body shell;
   std::array<ode::Body, 3> weights;
   ode::Geom shell_geom;
   std::array<ode::Joint, 3> sliders;
+  std::array<Quaternion, 4> handed{};  // shell, weights: see renormalise()
 
   OpenNetwork net;
   Controller controller;
@@ -170,8 +229,7 @@ struct RobotBody {
   std::array<double, 3> last_error{};
   bool servo_started = false;
   double noise_sigma;
-  std::mt19937_64 rng;
-  std::normal_distribution<double> normal{0.0, 1.0};
+  NormalSource noise;
   double path = 0.0;
   std::array<double, 2> last_xy{};
 
@@ -182,7 +240,7 @@ struct RobotBody {
         s(c.initial_network.size() ? c.initial_network : net.default_initial_state()),
         k1(9), k2(9), k3(9), k4(9), tmp(9), xa_in(3),
         noise_sigma(c.noise_sigma),
-        rng(seed) {}
+        noise(seed) {}
 
   double target(int i) const {
     if (controller == Controller::Fixed) return fixed_targets[i];
@@ -194,6 +252,8 @@ struct RobotBody {
 struct BlockBody {
   ode::Body body;
   ode::Geom geom;
+  Quaternion handed{1.0, 0.0, 0.0, 0.0};
+  int idle_steps = 0;
 };
 
 }  // namespace
@@ -248,9 +308,8 @@ struct World::Impl {
       dBodySetMass(bb.body.get(), &m);
       dBodySetPosition(bb.body.get(), p[0], p[1], 0.5 * L.block_size);
       // A block at rest is taken out of the solver until something touches
-      // it (ODE's auto-disable; deterministic): four resting box contacts
-      // would otherwise triple the constraint rows of every step.
-      dBodySetAutoDisableFlag(bb.body.get(), 1);
+      // it (see retire_idle_blocks): four resting box contacts would
+      // otherwise triple the constraint rows of every step.
       bb.geom.reset(dCreateBox(space.get(), L.block_size, L.block_size, L.block_size));
       dGeomSetBody(bb.geom.get(), bb.body.get());
       blocks.push_back(std::move(bb));
@@ -284,6 +343,7 @@ struct World::Impl {
   void build_robot(RobotBody& r, const RobotConfig& rc, std::array<double, 2> xy) {
     const auto& b = cfg.body;
     const double z = b.radius;
+    r.handed.fill({1.0, 0.0, 0.0, 0.0});
     r.shell.reset(dBodyCreate(world.get()));
     dMass m;
     // LPZRobots' sphere primitive gives the shell the inertia of a solid
@@ -307,6 +367,16 @@ struct World::Impl {
       dJointSetSliderAxis(j.get(), i == 0, i == 1, i == 2);
       dJointSetSliderParam(j.get(), dParamLoStop, -stop);
       dJointSetSliderParam(j.get(), dParamHiStop, stop);
+    }
+    // The joints are made with the rods on the world axes; turning all four
+    // bodies together about the vertical through the centre keeps them.
+    if (rc.heading != 0.0) {
+      const Quaternion q{std::cos(0.5 * rc.heading), 0.0, 0.0, std::sin(0.5 * rc.heading)};
+      const auto bs = bodies(r);
+      for (std::size_t j = 0; j < bs.size(); ++j) {
+        dBodySetQuaternion(bs[j], q.data());
+        r.handed[j] = q;
+      }
     }
     for (dBodyID body : bodies(r)) {
       dBodySetLinearVel(body, rc.velocity[0], rc.velocity[1], rc.velocity[2]);
@@ -347,7 +417,7 @@ struct World::Impl {
     for (int i = 0; i < 3; ++i) {
       dJointID j = r.sliders[static_cast<std::size_t>(i)].get();
       const double xa = dJointGetSliderPosition(j);
-      r.xa_in[i] = r.noise_sigma > 0 ? xa * (1.0 + r.noise_sigma * r.normal(r.rng)) : xa;
+      r.xa_in[i] = r.noise_sigma > 0 ? xa * (1.0 + r.noise_sigma * r.noise.draw()) : xa;
     }
     if (r.controller == Controller::Network) r.net.rhs(r.s, r.xa_in, r.k1);
     for (int i = 0; i < 3; ++i) {
@@ -427,6 +497,35 @@ struct World::Impl {
       fail("fell through the ground");
   }
 
+  // A block that has stayed (nearly) still for block_idle_steps steps leaves
+  // the solver; ODE puts it back as soon as a contact joins it to a moving
+  // body. ODE has this built in, but keeps its counters where they cannot be
+  // read or set, and a snapshot has to hold them.
+  void retire_idle_blocks() {
+    for (auto& bl : blocks) {
+      dBodyID b = bl.body.get();
+      if (!dBodyIsEnabled(b)) {
+        bl.idle_steps = 0;
+        continue;
+      }
+      const V3 v = vec3(dBodyGetLinearVel(b)), w = vec3(dBodyGetAngularVel(b));
+      if (dot(v, v) <= cfg.block_idle_speed2 && dot(w, w) <= cfg.block_idle_spin2) {
+        if (++bl.idle_steps >= cfg.block_idle_steps) {
+          dBodyDisable(b);
+          bl.idle_steps = 0;
+        }
+      } else {
+        bl.idle_steps = 0;
+      }
+    }
+  }
+
+  dGeomID moving_geom(int index) const {
+    const int n = static_cast<int>(robots.size());
+    return index < n ? robots[static_cast<std::size_t>(index)].shell_geom.get()
+                     : blocks[static_cast<std::size_t>(index - n)].geom.get();
+  }
+
   void step() {
     for (auto& r : robots) control_and_apply(r);
     dSpaceCollide(space.get(), this, &Impl::near_callback);
@@ -438,6 +537,16 @@ struct World::Impl {
     solver_messages += ode::messages() - before;
     dJointGroupEmpty(contacts.get());
     ++k;
+    // Bodies that moved in this step (every enabled one) are renormalised;
+    // disabled ones kept their orientation and stay untouched, so their
+    // geoms stay where they are in the collision space.
+    for (auto& r : robots) {
+      const auto bs = bodies(r);
+      for (std::size_t j = 0; j < bs.size(); ++j) renormalise(bs[j], r.handed[j]);
+    }
+    for (auto& bl : blocks)
+      if (dBodyIsEnabled(bl.body.get())) renormalise(bl.body.get(), bl.handed);
+    retire_idle_blocks();
     for (std::size_t i = 0; i < robots.size(); ++i) {
       auto& r = robots[i];
       advance_network(r);
@@ -484,6 +593,144 @@ RobotState World::robot(int i) const {
   return st;
 }
 
+void World::set_network_parameters(int i, const StspParameters& p) {
+  auto& r = impl_->robots.at(static_cast<std::size_t>(i));
+  const auto& old = r.net.params();
+  p.validate();
+  require(p.n == old.n && p.p == old.p && p.r == old.r,
+          fmt::format("robot {}: n, p and r are tied to the body and cannot change in a run",
+                      i + 1));
+  r.net.mutable_params() = p;
+}
+
+std::string World::noise_generator() { return NormalSource::name(); }
+
+namespace {
+
+BodySnapshot body_snapshot(dBodyID b, const Quaternion& handed) {
+  BodySnapshot s;
+  s.position = vec3(dBodyGetPosition(b));
+  s.velocity = vec3(dBodyGetLinearVel(b));
+  s.angular_velocity = vec3(dBodyGetAngularVel(b));
+  s.quaternion = handed;
+  return s;
+}
+
+bool finite(const BodySnapshot& s) {
+  auto ok = [](const auto& a) {
+    return std::all_of(a.begin(), a.end(), [](double v) { return std::isfinite(v); });
+  };
+  return ok(s.position) && ok(s.velocity) && ok(s.angular_velocity) && ok(s.quaternion);
+}
+
+void set_body(dBodyID b, const BodySnapshot& s, Quaternion& handed, const std::string& what) {
+  require(finite(s), fmt::format("{}: a value is not finite", what));
+  const auto& q = s.quaternion;
+  require(q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3] > 0.5,
+          fmt::format("{}: the quaternion is not a rotation", what));
+  dBodySetPosition(b, s.position[0], s.position[1], s.position[2]);
+  dBodySetQuaternion(b, q.data());
+  handed = q;
+  dBodySetLinearVel(b, s.velocity[0], s.velocity[1], s.velocity[2]);
+  dBodySetAngularVel(b, s.angular_velocity[0], s.angular_velocity[1], s.angular_velocity[2]);
+}
+
+}  // namespace
+
+WorldSnapshot World::snapshot() const {
+  const auto& I = *impl_;
+  WorldSnapshot s;
+  s.steps = I.k;
+  s.solver_messages = I.solver_messages;
+  for (const auto& r : I.robots) {
+    RobotSnapshot rs;
+    rs.network = r.s;
+    rs.shell = body_snapshot(r.shell.get(), r.handed[0]);
+    for (std::size_t j = 0; j < 3; ++j) {
+      rs.weights[j] = body_snapshot(r.weights[j].get(), r.handed[j + 1]);
+      rs.slider_position[j] = dJointGetSliderPosition(r.sliders[j].get());
+      rs.slider_rate[j] = dJointGetSliderPositionRate(r.sliders[j].get());
+    }
+    rs.servo_integral = r.integral;
+    rs.servo_last_error = r.last_error;
+    rs.servo_started = r.servo_started;
+    rs.path = r.path;
+    rs.last_xy = r.last_xy;
+    rs.noise_state = r.noise.state();
+    s.robots.push_back(std::move(rs));
+  }
+  for (const auto& b : I.blocks)
+    s.blocks.push_back({body_snapshot(b.body.get(), b.handed), dBodyIsEnabled(b.body.get()) != 0,
+                        b.idle_steps});
+  const int n = dSpaceGetNumGeoms(I.space.get());
+  for (int g = 0; g < n; ++g) {
+    dGeomID geom = dSpaceGetGeom(I.space.get(), g);
+    for (int idx = 0; idx < n; ++idx)
+      if (I.moving_geom(idx) == geom) s.collision_order.push_back(idx);
+  }
+  return s;
+}
+
+void World::restore(const WorldSnapshot& s) {
+  auto& I = *impl_;
+  require(s.robots.size() == I.robots.size(),
+          fmt::format("the state has {} robots, the world {}", s.robots.size(), I.robots.size()));
+  require(s.blocks.size() == I.blocks.size(),
+          fmt::format("the state has {} blocks, the world {}", s.blocks.size(), I.blocks.size()));
+  require(s.steps >= 0, fmt::format("step count {} must be >= 0", s.steps));
+  const std::size_t moving = I.robots.size() + I.blocks.size();
+  std::vector<int> seen(moving, 0);
+  bool permutation = s.collision_order.size() == moving;
+  for (int idx : s.collision_order)
+    permutation = permutation && idx >= 0 && static_cast<std::size_t>(idx) < moving &&
+                  ++seen[static_cast<std::size_t>(idx)] == 1;
+  require(permutation, fmt::format("collision order is not a permutation of the {} moving bodies",
+                                   moving));
+  for (std::size_t i = 0; i < s.robots.size(); ++i) {
+    const auto& rs = s.robots[i];
+    auto& r = I.robots[i];
+    const std::string who = fmt::format("robot {}", i + 1);
+    require(rs.network.size() == 9 && rs.network.allFinite(),
+            fmt::format("{}: the network state must be 9 finite values", who));
+    set_body(r.shell.get(), rs.shell, r.handed[0], who + " shell");
+    for (std::size_t j = 0; j < 3; ++j)
+      set_body(r.weights[j].get(), rs.weights[j], r.handed[j + 1],
+               fmt::format("{} weight {}", who, j + 1));
+    r.s = rs.network;
+    r.integral = rs.servo_integral;
+    r.last_error = rs.servo_last_error;
+    r.servo_started = rs.servo_started;
+    r.path = rs.path;
+    r.last_xy = rs.last_xy;
+    r.noise.set_state(rs.noise_state);
+    for (std::size_t j = 0; j < 3; ++j) {
+      const double x = dJointGetSliderPosition(r.sliders[j].get());
+      const double v = dJointGetSliderPositionRate(r.sliders[j].get());
+      require(std::abs(x - rs.slider_position[j]) <= 1e-9 &&
+                  std::abs(v - rs.slider_rate[j]) <= 1e-9,
+              fmt::format("{}: slider {} position and rate ({}, {}) disagree with the bodies "
+                          "({}, {})",
+                          who, j + 1, rs.slider_position[j], rs.slider_rate[j], x, v));
+    }
+  }
+  for (std::size_t b = 0; b < s.blocks.size(); ++b) {
+    auto& bl = I.blocks[b];
+    set_body(bl.body.get(), s.blocks[b].body, bl.handed, fmt::format("block {}", b + 1));
+    if (s.blocks[b].enabled) dBodyEnable(bl.body.get());
+    else dBodyDisable(bl.body.get());
+    bl.idle_steps = s.blocks[b].idle_steps;
+  }
+  // Each geom re-added goes to the front of ODE's list: adding them in
+  // reverse gives the saved order.
+  for (auto it = s.collision_order.rbegin(); it != s.collision_order.rend(); ++it) {
+    dGeomID g = I.moving_geom(*it);
+    dSpaceRemove(I.space.get(), g);
+    dSpaceAdd(I.space.get(), g);
+  }
+  I.k = s.steps;
+  I.solver_messages = s.solver_messages;
+}
+
 std::vector<std::array<double, 3>> World::block_positions() const {
   std::vector<std::array<double, 3>> out;
   for (const auto& b : impl_->blocks) out.push_back(vec3(dBodyGetPosition(b.body.get())));
@@ -494,6 +741,7 @@ Diagnostics World::diagnostics() const {
   const auto& I = *impl_;
   Diagnostics d;
   double mass = 0.0;
+  double robot_ke = 0.0;
   auto add_body = [&](dBodyID b, bool robot_part) {
     dMass m;
     dBodyGetMass(b, &m);
@@ -505,9 +753,11 @@ Diagnostics World::diagnostics() const {
     double rot = 0.0;
     for (int r = 0; r < 3; ++r)
       for (int c = 0; c < 3; ++c) rot += wb[r] * m.I[4 * r + c] * wb[c];
-    d.kinetic_energy += 0.5 * m.mass * dot(v, v) + 0.5 * rot;
+    const double ke = 0.5 * m.mass * dot(v, v) + 0.5 * rot;
+    d.kinetic_energy += ke;
     d.potential_energy += -m.mass * I.cfg.gravity * p[2];
     if (robot_part) {
+      robot_ke += ke;
       for (int c = 0; c < 3; ++c) {
         d.momentum[static_cast<std::size_t>(c)] += m.mass * v[static_cast<std::size_t>(c)];
         d.centre_of_mass[static_cast<std::size_t>(c)] += m.mass * p[static_cast<std::size_t>(c)];
@@ -516,6 +766,8 @@ Diagnostics World::diagnostics() const {
     }
   };
   for (const auto& r : I.robots) {
+    robot_ke = 0.0;
+    double robot_err = 0.0;
     for (dBodyID b : Impl::bodies(r)) add_body(b, true);
     const V3 c = vec3(dBodyGetPosition(r.shell.get()));
     const dReal* rs = dBodyGetRotation(r.shell.get());
@@ -529,12 +781,15 @@ Diagnostics World::diagnostics() const {
       const dReal* rw = dBodyGetRotation(w);
       double rot_err = 0.0;
       for (int e = 0; e < 12; ++e) rot_err = std::max(rot_err, std::abs(rw[e] - rs[e]));
-      d.slider_error = std::max(d.slider_error, std::sqrt(dot(perp, perp)) + rot_err);
+      robot_err = std::max(robot_err, std::sqrt(dot(perp, perp)) + rot_err);
       if (I.cfg.actuator == Actuator::Spring) {
         const double e = along - r.target(i);
         d.potential_energy += 0.5 * I.k_spring * e * e;
       }
     }
+    d.slider_error = std::max(d.slider_error, robot_err);
+    d.robot_kinetic_energy.push_back(robot_ke);
+    d.robot_slider_error.push_back(robot_err);
   }
   for (const auto& b : I.blocks) add_body(b.body.get(), false);
   for (auto& c : d.centre_of_mass) c /= mass;

@@ -8,6 +8,7 @@
 
 #include "stsp/core/error.hpp"
 #include "stsp/model/presets.hpp"
+#include "stsp/robot/state.hpp"
 #include "stsp/robot/summary.hpp"
 
 using namespace stsp;
@@ -351,4 +352,175 @@ TEST(RobotConfigCheck, BadValuesAreNamed) {
   c.layout.starts.resize(1);
   EXPECT_THROW(World{c}, InputError);  // no start for robot 2
   EXPECT_THROW(parse_actuator("motor"), InputError);
+}
+
+// State save and restore: a run of 2T equals a run of T, saved, loaded into a
+// fresh World and run for T more, to the last bit of every body, network,
+// servo and noise generator.
+namespace {
+
+WorldConfig chaotic_noisy() {
+  WorldConfig c;
+  c.robots.front().network = preset("chaos-U1b");
+  c.robots.front().noise_sigma = 0.05;
+  c.seed = 11;
+  return c;
+}
+
+// Three robots and blocks in an arena: collisions, the collision order and
+// blocks that come to rest and are pushed again.
+WorldConfig crowded_arena() {
+  WorldConfig c;
+  c.layout = arena_layout(3.0, 3.0, 6, 5, 3);
+  RobotConfig r;
+  r.network = preset("chaos-U1b");
+  c.robots = {r, r, r};
+  c.robots[1].network = preset("C1");
+  c.robots[2].heading = 2.0;
+  c.robots[2].velocity = {0.5, 0.2, 0.0};
+  return c;
+}
+
+WorldConfig servo_loop() {
+  WorldConfig c;
+  c.actuator = Actuator::Servo;
+  c.servo.ki = 2.0;
+  c.robots.front().network = preset("S2");
+  return c;
+}
+
+void expect_save_load_identity(const WorldConfig& c, double t) {
+  World straight(c);
+  advance(straight, 2 * t);
+  World first(c);
+  advance(first, t);
+  const std::string saved = state_json(first);
+  World second(c);
+  restore_state_json(second, saved, "memory");
+  EXPECT_EQ(state_json(second), saved);  // the restore itself is exact
+  advance(second, 2 * t);
+  EXPECT_EQ(second.steps(), straight.steps());
+  EXPECT_EQ(state_json(second), state_json(straight));
+}
+
+}  // namespace
+
+TEST(RobotState, SaveLoadContinuesBitForBitWithNoiseAndChaos) {
+  expect_save_load_identity(chaotic_noisy(), 5.0);
+}
+
+TEST(RobotState, SaveLoadContinuesBitForBitWithRobotsAndBlocks) {
+  const auto c = crowded_arena();
+  expect_save_load_identity(c, 6.0);
+  // The arena run did exercise what it is meant to: blocks at rest, out of
+  // the solver, and blocks that were moved.
+  World w(c);
+  const auto b0 = w.block_positions();
+  advance(w, 12.0);
+  const auto s = w.snapshot();
+  int resting = 0;
+  for (const auto& b : s.blocks) resting += b.enabled ? 0 : 1;
+  EXPECT_GT(resting, 0);
+  double moved = 0;
+  const auto b1 = w.block_positions();
+  for (std::size_t i = 0; i < b0.size(); ++i)
+    moved = std::max(moved, std::hypot(b1[i][0] - b0[i][0], b1[i][1] - b0[i][1]));
+  EXPECT_GT(moved, 0.01);
+}
+
+TEST(RobotState, SaveLoadContinuesBitForBitWithTheServo) {
+  expect_save_load_identity(servo_loop(), 4.0);
+}
+
+TEST(RobotState, ForeignOrBrokenStatesAreRefusedByName) {
+  const auto c = chaotic_noisy();
+  World w(c);
+  advance(w, 0.5);
+  const std::string good = state_json(w);
+  auto refused = [&](const WorldConfig& cfg, const std::string& text) -> std::string {
+    World target(cfg);
+    try {
+      restore_state_json(target, text, "s.json");
+    } catch (const InputError& e) {
+      return e.what();
+    }
+    return "accepted";
+  };
+  auto edited = [&](const std::string& from, const std::string& to) {
+    std::string t = good;
+    const auto at = t.find(from);
+    EXPECT_NE(at, std::string::npos) << from;
+    return at == std::string::npos ? t : t.replace(at, from.size(), to);
+  };
+  auto contains = [](const std::string& message, const std::string& part) {
+    return message.find(part) != std::string::npos;
+  };
+  EXPECT_EQ(refused(c, good), "accepted");
+  // Other network parameters: a continuation, accepted.
+  auto other_point = c;
+  other_point.robots.front().network.w0 = 250;
+  EXPECT_EQ(refused(other_point, good), "accepted");
+  auto two = c;
+  two.robots.push_back(two.robots.front());
+  EXPECT_TRUE(contains(refused(two, good), "another world: world.robots is 1 there, 2 here"));
+  auto air = c;
+  air.layout = open_layout(false);
+  EXPECT_TRUE(contains(refused(air, good), "world.ground"));
+  auto half = c;
+  half.dt = 0.0005;
+  EXPECT_TRUE(contains(refused(half, good), "world.dt_s"));
+  EXPECT_TRUE(contains(refused(c, edited("\"version\": 1", "\"version\": 2")), "s.json: version"));
+  EXPECT_TRUE(contains(refused(c, edited("\"path_m\"", "\"path\"")), "robots[0].path"));
+  EXPECT_TRUE(contains(refused(c, edited("\"servo_started\": false", "\"servo_started\": 0")),
+                       "robots[0].servo_started: is not true or false"));
+  EXPECT_TRUE(contains(refused(c, edited("\"noise_state\": \"", "\"noise_state\": \"x")),
+                       "noise generator state"));
+  auto moved = w.snapshot();
+  moved.robots[0].slider_position[1] += 0.01;
+  World target(c);
+  try {
+    target.restore(moved);
+    ADD_FAILURE() << "a slider off its body was accepted";
+  } catch (const InputError& e) {
+    EXPECT_TRUE(contains(e.what(), "slider 2 position and rate")) << e.what();
+  }
+  EXPECT_TRUE(contains(refused(c, good.substr(0, good.size() / 2)), "not JSON"));
+  EXPECT_TRUE(contains(refused(c, "{\"format\": \"something else\"}"), "s.json: format"));
+}
+
+TEST(RobotEnvironment, ArenaAndOpenGroundOfferAStartPerRobot) {
+  const auto a = arena_layout(6, 6, 4, 2, 5);
+  ASSERT_EQ(a.starts.size(), 5u);
+  for (std::size_t i = 0; i < a.starts.size(); ++i) {
+    for (std::size_t j = 0; j < i; ++j)
+      EXPECT_GE(std::hypot(a.starts[i][0] - a.starts[j][0], a.starts[i][1] - a.starts[j][1]),
+                1.0 - 1e-12);
+    for (const auto& b : a.blocks)
+      EXPECT_GT(std::hypot(a.starts[i][0] - b[0], a.starts[i][1] - b[1]), 0.8);
+  }
+  EXPECT_EQ(arena_layout(6, 6, 0, 2, 1).starts.front(), (std::array<double, 2>{0.0, 0.0}));
+  EXPECT_THROW(arena_layout(2, 2, 0, 1, 5), InputError);
+  EXPECT_EQ(open_layout(true, 12).starts.size(), 12u);
+  WorldConfig c;
+  c.layout = arena_layout(6, 6, 0, 1, 4);
+  c.robots.assign(4, c.robots.front());
+  World w(c);
+  EXPECT_EQ(w.robot_count(), 4);
+}
+
+// The ground is isotropic: a robot started a quarter turn about the vertical
+// moves along the same path turned by a quarter turn.
+TEST(RobotWorld, HeadingTurnsThePath) {
+  WorldConfig c;
+  c.robots.front().network = preset("C1");
+  World straight(c);
+  c.robots.front().heading = 0.5 * M_PI;
+  World turned(c);
+  advance(straight, 5.0);
+  advance(turned, 5.0);
+  const auto a = straight.robot(0), b = turned.robot(0);
+  EXPECT_GT(std::hypot(a.position[0], a.position[1]), 0.3);
+  EXPECT_NEAR(b.position[0], -a.position[1], 1e-6);
+  EXPECT_NEAR(b.position[1], a.position[0], 1e-6);
+  for (std::size_t i = 0; i < 3; ++i) EXPECT_NEAR(b.xa[i], a.xa[i], 1e-6);
 }

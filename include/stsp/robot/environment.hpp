@@ -40,12 +40,15 @@ Layout load_maze(const std::filesystem::path& path, double cell = 1.0);
 // $STSP_DATA_DIR/maze.txt if set, else the source tree's data/maze.txt.
 std::filesystem::path default_maze_path();
 
-// A rectangle of walls centred on the origin with `blocks` movable blocks at
-// positions drawn from `seed`, kept clear of the walls and of the start at the
-// origin. Throws InputError for a size that leaves no room for the robot.
-Layout arena_layout(double width, double height, int blocks, std::uint64_t seed);
+// A rectangle of walls centred on the origin with `robots` starts on a grid
+// 1 m apart around the origin (one robot: at the origin) and `blocks`
+// movable blocks at positions drawn from `seed`, kept clear of the walls and
+// of every start. Throws InputError for a size that leaves no room.
+Layout arena_layout(double width, double height, int blocks, std::uint64_t seed,
+                    int robots = 1);
 
-// Open ground, or nothing at all (air).
-Layout open_layout(bool ground);
+// Open ground, or nothing at all (air), with `robots` starts (at least 8)
+// 1.5 m apart along x.
+Layout open_layout(bool ground, int robots = 8);
 
 }  // namespace stsp::robot

@@ -5,6 +5,7 @@
 // period, and the comparison of waveforms with the isolated network.
 #include <array>
 #include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -21,6 +22,9 @@ struct Track {
   std::vector<double> t, path;  // path: path length travelled since t = 0
   std::vector<std::array<double, 2>> xy;
   std::vector<std::array<double, 3>> xa, xt;
+  std::vector<std::array<double, 9>> network;  // x_1..3, u_1..3, phi_1..3
+  // Largest values at the samples: checks that stay bounded.
+  double max_slider_error = 0, max_kinetic_energy = 0;  // [m], [J] of this robot
 };
 
 // Number of steps of length dt in `interval`; throws InputError naming `what`
@@ -29,13 +33,34 @@ long steps_in(double interval, double dt, const std::string& what);
 
 struct RunRecord {
   std::vector<Track> tracks;  // one per robot
-  // Largest values seen at the track samples: checks that stay bounded.
+  // Largest values seen at the track samples, the whole world's.
   double max_slider_error = 0, max_kinetic_energy = 0;
+};
+
+// The paper's way to reach a mode at a parameter point: start elsewhere and
+// move (w0, z0) of every robot's network linearly from `from` at world time
+// `start` to the values of the world's configuration at `start + duration`,
+// where they stay.
+struct ParameterRamp {
+  double w0_from = 0, z0_from = 0;
+  double start = 0, duration = 0;  // [s]
+  void validate() const;           // throws InputError naming the bad value
+  // (w0, z0) at time t for the target `to`.
+  std::array<double, 2> at(double t, double w0_to, double z0_to) const;
+};
+
+struct RunOptions {
+  double track_interval = 0.01;  // [s], a multiple of the step
+  double sample_interval = 0;    // [s], 0: no on_sample calls
+  std::function<void(const World&)> on_sample;
+  std::optional<ParameterRamp> ramp;
 };
 
 // Steps `world` until t_end, recording one Track per robot every
 // `track_interval` and calling `on_sample` every `sample_interval` (0: never),
-// both at the current time first. NumericalError from a step propagates.
+// both at the current time first; a ramp sets the network parameters before
+// every step. NumericalError from a step propagates.
+RunRecord run(World& world, double t_end, const RunOptions& options);
 RunRecord run(World& world, double t_end, double track_interval, double sample_interval = 0,
               const std::function<void(const World&)>& on_sample = {});
 

@@ -93,8 +93,11 @@ struct RobotConfig {
   std::array<double, 3> fixed_targets{0.0, 0.0, 0.0};
   Vec initial_network;  // empty: the network's default start
   std::optional<std::array<double, 2>> start;  // empty: the layout's next start
-  std::array<double, 3> velocity{0.0, 0.0, 0.0};          // initial, of shell and weights
-  std::array<double, 3> angular_velocity{0.0, 0.0, 0.0};  // initial, of shell and weights
+  // Initial rotation of the whole robot about the vertical [rad]: the rods
+  // (body axes 1, 2) point at heading and heading + π/2 in the plane.
+  double heading = 0.0;
+  std::array<double, 3> velocity{0.0, 0.0, 0.0};          // initial, of shell and weights [m/s]
+  std::array<double, 3> angular_velocity{0.0, 0.0, 0.0};  // initial, of shell and weights [rad/s]
   double noise_sigma = 0.0;  // relative sensor noise σ
 };
 
@@ -111,6 +114,11 @@ struct WorldConfig {
   // std::normal_distribution's algorithm is implementation-defined, so noisy
   // runs are bit-identical on one platform and standard library only.
   std::uint64_t seed = 1;
+  // Blocks at rest leave the solver until something touches them: a block
+  // whose squared speed and squared angular speed stay at or below these
+  // [m²/s², 1/s²] for block_idle_steps steps is disabled (ODE's defaults).
+  double block_idle_speed2 = 0.01, block_idle_spin2 = 0.01;
+  int block_idle_steps = 10;
   std::vector<RobotConfig> robots{RobotConfig{}};
   double world_limit = 1e4;  // [m]: a body farther from the origin has left the world
   // ODE's iterative solver (dWorldQuickStep, SOR with this many iterations)
@@ -134,6 +142,50 @@ struct Diagnostics {
   std::array<double, 3> momentum{};         // total linear momentum of the robots [kg m/s]
   std::array<double, 3> centre_of_mass{};   // of the robots (shells and weights)
   double slider_error = 0;  // largest weight offset off its rod plus rotation mismatch
+  // The same per robot: kinetic energy of its shell and weights [J], its
+  // largest slider error.
+  std::vector<double> robot_kinetic_energy, robot_slider_error;
+};
+
+// The complete dynamical state of a World: with the configuration it was
+// made from, everything that determines the steps to come. A World restored
+// from a snapshot continues bit for bit as the one it was taken from.
+struct BodySnapshot {
+  std::array<double, 3> position{}, velocity{}, angular_velocity{};
+  // w, x, y, z as last handed to ODE, which normalises a quaternion when it
+  // is set; the World renormalises every moving body after each step, so
+  // that setting this value again reproduces ODE's orientation exactly.
+  std::array<double, 4> quaternion{1.0, 0.0, 0.0, 0.0};
+};
+
+struct RobotSnapshot {
+  Vec network;  // x_1..3, u_1..3, phi_1..3
+  BodySnapshot shell;
+  std::array<BodySnapshot, 3> weights;
+  // Derived from the bodies; a restore checks that they agree.
+  std::array<double, 3> slider_position{}, slider_rate{};
+  // The servo's memory: its integral, its last error and whether it has one.
+  std::array<double, 3> servo_integral{}, servo_last_error{};
+  bool servo_started = false;
+  double path = 0;                     // path length so far [m]
+  std::array<double, 2> last_xy{};     // shell centre at the last step
+  std::string noise_state;             // the noise generator's state, as text
+};
+
+struct BlockSnapshot {
+  BodySnapshot body;
+  bool enabled = true;  // false: at rest and out of the solver
+  int idle_steps = 0;   // consecutive steps at rest so far
+};
+
+struct WorldSnapshot {
+  long steps = 0;
+  long solver_messages = 0;
+  std::vector<RobotSnapshot> robots;
+  std::vector<BlockSnapshot> blocks;
+  // Order of the moving geoms (robots 0..N-1, then blocks) in ODE's collision
+  // space: it sets the order of the contacts and so the solver's round-off.
+  std::vector<int> collision_order;
 };
 
 class World {
@@ -162,6 +214,20 @@ class World {
   std::vector<std::array<double, 3>> block_positions() const;
   Diagnostics diagnostics() const;
   const WorldConfig& config() const;
+
+  // Replaces robot i's network parameters while the world runs (a ramp, a
+  // continuation in (w0, z0)). The body ties n, p and r: they must not change.
+  void set_network_parameters(int i, const StspParameters& p);
+
+  WorldSnapshot snapshot() const;
+  // Sets every body, network, servo and noise generator from `s`, taken from
+  // a World of the same configuration (see state.hpp for the check); throws
+  // InputError naming what does not fit (counts, sizes, non-finite values,
+  // sliders that disagree with the bodies); a World that threw is to be
+  // discarded.
+  void restore(const WorldSnapshot& s);
+  // Name of the noise generator whose state RobotSnapshot::noise_state holds.
+  static std::string noise_generator();
 
  private:
   struct Impl;
