@@ -7,7 +7,9 @@
 
 #include "cli_common.hpp"
 #include "stsp/core/error.hpp"
+#include "stsp/io/parse.hpp"
 #include "stsp/orbit/attractor.hpp"
+#include "stsp/robot/state.hpp"
 #include "stsp/robot/summary.hpp"
 #include "stsp/signal/waveform.hpp"
 
@@ -32,6 +34,10 @@ struct RobotOptions {
   double world_limit = 1e4;
   std::uint64_t seed = 1;
   bool compare = false;
+  // Starts: each given once for every robot or once per robot.
+  std::vector<std::string> x0, position, velocity, spin;
+  std::string heading;
+  std::string save_state, load_state;
 };
 
 Cell num(double v) { return std::isfinite(v) ? Cell(v) : Cell(); }
@@ -54,7 +60,58 @@ std::string transport(const RunSummary& s) {
   return "bounded";
 }
 
+// The entry of a per-robot option for robot i: the same for all robots when
+// given once, robot i's when given once per robot.
+template <typename T>
+const T* for_robot(const std::vector<T>& given, std::size_t i, std::size_t robots,
+                   const std::string& flag) {
+  if (given.empty()) return nullptr;
+  if (given.size() != 1 && given.size() != robots)
+    throw InputError(fmt::format("{} is given {} times for {} robots: give it once, or once per "
+                                 "robot",
+                                 flag, given.size(), robots));
+  return &given[given.size() == 1 ? 0 : i];
+}
+
+template <std::size_t N>
+std::array<double, N> parse_vector(const std::string& text, const std::string& what,
+                                   const std::string& names) {
+  const auto v = parse_double_list(text, what);
+  if (v.size() != N)
+    throw InputError(fmt::format("{} '{}' has {} values, not {} ({})", what, text, v.size(), N,
+                                 names));
+  std::array<double, N> a{};
+  std::copy(v.begin(), v.end(), a.begin());
+  return a;
+}
+
+void apply_starts(const RobotOptions& o, std::vector<RobotConfig>& robots) {
+  const std::size_t n = robots.size();
+  const std::vector<std::string> headings =
+      o.heading.empty() ? std::vector<std::string>{} : split(o.heading, ',');
+  for (std::size_t i = 0; i < n; ++i) {
+    auto& r = robots[i];
+    if (const auto* x = for_robot(o.x0, i, n, "--x0")) {
+      const auto v = parse_double_list(*x, "--x0");
+      if (v.size() != 9)
+        throw InputError(fmt::format("--x0 '{}' has {} values, not 9 (x1,x2,x3,u1,u2,u3,phi1,"
+                                     "phi2,phi3)",
+                                     *x, v.size()));
+      r.initial_network = Eigen::Map<const Vec>(v.data(), 9);
+    }
+    if (const auto* x = for_robot(o.position, i, n, "--position"))
+      r.start = parse_vector<2>(*x, "--position", "x,y in m");
+    if (const auto* x = for_robot(o.velocity, i, n, "--velocity"))
+      r.velocity = parse_vector<3>(*x, "--velocity", "vx,vy,vz in m/s");
+    if (const auto* x = for_robot(o.spin, i, n, "--spin"))
+      r.angular_velocity = parse_vector<3>(*x, "--spin", "wx,wy,wz in rad/s");
+    if (const auto* h = for_robot(headings, i, n, "--heading"))
+      r.heading = parse_double(*h, "--heading");
+  }
+}
+
 WorldConfig world_config(const RobotOptions& o, const StspParameters& p, EnvironmentKind env) {
+  if (o.robots < 1) throw InputError(fmt::format("--robots {} must be >= 1", o.robots));
   WorldConfig c;
   c.dt = o.dt;
   c.actuator = parse_actuator(o.actuator);
@@ -65,13 +122,13 @@ WorldConfig world_config(const RobotOptions& o, const StspParameters& p, Environ
   c.quick_iterations = o.quick;
   c.world_limit = o.world_limit;
   switch (env) {
-    case EnvironmentKind::Open: c.layout = open_layout(true); break;
+    case EnvironmentKind::Open: c.layout = open_layout(true, o.robots); break;
     case EnvironmentKind::Air:
-      c.layout = open_layout(false);
+      c.layout = open_layout(false, o.robots);
       c.gravity = 0.0;
       break;
     case EnvironmentKind::Arena:
-      c.layout = arena_layout(o.arena_width, o.arena_height, o.blocks, o.seed);
+      c.layout = arena_layout(o.arena_width, o.arena_height, o.blocks, o.seed, o.robots);
       break;
     case EnvironmentKind::Maze:
       c.layout = load_maze(o.map.empty() ? default_maze_path() : std::filesystem::path(o.map),
@@ -79,11 +136,11 @@ WorldConfig world_config(const RobotOptions& o, const StspParameters& p, Environ
       break;
   }
   if (o.gravity) c.gravity = *o.gravity;
-  if (o.robots < 1) throw InputError(fmt::format("--robots {} must be >= 1", o.robots));
   RobotConfig r;
   r.network = p;
   r.noise_sigma = o.noise;
   c.robots.assign(static_cast<std::size_t>(o.robots), r);
+  apply_starts(o, c.robots);
   c.validate();
   return c;
 }
@@ -128,9 +185,19 @@ void run_summary(const RobotOptions& o, std::vector<ModelCase>& cases) {
   const Format f = o.output.resolve_format();
   if (!o.series.empty() && cases.size() != 1)
     throw InputError("--series writes the time series of one run: select a single preset");
+  const bool stateful = !o.save_state.empty() || !o.load_state.empty();
+  if (stateful && cases.size() != 1)
+    throw InputError("--save-state and --load-state hold the world of one run: select a single "
+                     "preset");
+  if (stateful && o.quick > 0)
+    throw InputError("--quick-step draws on ODE's process-wide random generator, which a state "
+                     "file cannot hold: use the direct solver (--quick-step 0) with "
+                     "--save-state or --load-state");
   const auto is_stdout = [](const std::string& p) { return p.empty() || p == "-"; };
   if (o.series == "-" && is_stdout(o.output.output))
     throw InputError("--series - and the summary would both go to stdout: give --output FILE");
+  if (o.save_state == "-" || (!o.save_state.empty() && o.save_state == o.output.output))
+    throw InputError("--save-state needs a file of its own");
   // Every configuration is checked before anything runs or is written.
   std::vector<WorldConfig> configs;
   for (const auto& c : cases) configs.push_back(world_config(o, c.params, env));
@@ -143,6 +210,12 @@ void run_summary(const RobotOptions& o, std::vector<ModelCase>& cases) {
         "MSD lags --msd-tau-min {} s and --msd-tau-max {} s must satisfy 0 < min < max <= "
         "half the analysed window ({} s)",
         tau_min, tau_max, 0.5 * window));
+  // A loaded state is read before any output exists.
+  std::optional<World> loaded;
+  if (!o.load_state.empty()) {
+    loaded.emplace(configs.front());
+    load_state(*loaded, o.load_state);
+  }
 
   std::unique_ptr<OutputFile> series_file;
   std::unique_ptr<TableWriter> series;
@@ -160,25 +233,29 @@ void run_summary(const RobotOptions& o, std::vector<ModelCase>& cases) {
                  "weight_period_s", "weight_period_crossing_s", "period_jitter",
                  "max_slider_error", "max_kinetic_energy_J", "ode_messages"},
                 o.output.precision);
+  std::unique_ptr<OutputFile> state_file;
   for (std::size_t ci = 0; ci < cases.size(); ++ci) {
     const auto& c = cases[ci];
     const std::string mode = c.preset ? c.preset->ground_mode : "";
     std::vector<Cell> head{c.label, Cell(), c.params.umax, c.params.w0, c.params.z0, mode,
                            paper_transport(mode), o.environment, o.actuator};
-    World world(configs[ci]);
+    World world = loaded ? std::move(*loaded) : World(configs[ci]);
+    // Times count from the start of this run, which a loaded state moves.
+    const double t0 = world.time();
     RunRecord rec;
     try {
-      rec = run(world, o.t_end, o.sample, series ? o.sample : 0.0,
+      rec = run(world, t0 + o.t_end, o.sample, series ? o.sample : 0.0,
                 [&](const World& wd) { series_rows(*series, wd); });
     } catch (const NumericalError& e) {
-      if (series) throw;  // a single run: fail as a whole, nothing written
+      if (series || stateful) throw;  // a single run: fail as a whole, nothing written
       head.emplace_back(fmt::format("failed: {}", e.what()));
       head.resize(w.columns().size());
       w.row(head);
       continue;
     }
     for (std::size_t r = 0; r < rec.tracks.size(); ++r) {
-      const auto s = summarise(rec.tracks[r], transient, tau_min, tau_max);
+      const auto& tr = rec.tracks[r];
+      const auto s = summarise(tr, t0 + transient, tau_min, tau_max);
       std::vector<Cell> row = head;
       row[1] = static_cast<std::int64_t>(r + 1);
       for (Cell v : {Cell("ok"), Cell(s.window), Cell(s.distance), Cell(s.mean_speed),
@@ -186,11 +263,15 @@ void run_summary(const RobotOptions& o, std::vector<ModelCase>& cases) {
                      Cell(s.ymax), Cell(s.msd.tau_min), Cell(s.msd.tau_max),
                      num(s.msd.exponent), num(s.msd.fit_rms), Cell(transport(s)),
                      num(s.spectral_period), num(s.weight_period.period),
-                     num(s.weight_period.jitter), Cell(rec.max_slider_error),
-                     Cell(rec.max_kinetic_energy),
+                     num(s.weight_period.jitter), Cell(tr.max_slider_error),
+                     Cell(tr.max_kinetic_energy),
                      Cell(static_cast<std::int64_t>(world.solver_messages()))})
         row.push_back(v);
       w.row(row);
+    }
+    if (!o.save_state.empty()) {
+      state_file = std::make_unique<OutputFile>(o.save_state);
+      state_file->stream() << state_json(world);
     }
   }
   w.finish();
@@ -198,6 +279,7 @@ void run_summary(const RobotOptions& o, std::vector<ModelCase>& cases) {
     series->finish();
     series_file->commit();
   }
+  if (state_file) state_file->commit();
   out.commit();
 }
 
@@ -206,6 +288,8 @@ void run_compare(const RobotOptions& o, std::vector<ModelCase>& cases) {
   check_times(o, transient);
   const Format f = o.output.resolve_format();
   if (!o.series.empty()) throw InputError("--series does not apply to --compare");
+  if (!o.save_state.empty() || !o.load_state.empty())
+    throw InputError("--save-state and --load-state do not apply to --compare");
   (void)steps_in(o.sample, o.dt, "--sample");
   OutputFile out(o.output.output);
   TableWriter w(out.stream(), f,
@@ -296,7 +380,9 @@ void register_robot(CLI::App& root) {
   sub->add_option("--arena-height", o->arena_height, "arena size along y [m]")
       ->capture_default_str();
   sub->add_option("--blocks", o->blocks, "movable blocks in the arena")->capture_default_str();
-  sub->add_option("--robots", o->robots, "robots in the world (they collide with each other)")
+  sub->add_option("--robots", o->robots,
+                  "robots in the world (they collide with each other; open ground: 1.5 m apart "
+                  "along x, arena: a grid 1 m apart)")
       ->capture_default_str();
   sub->add_option("--gravity", o->gravity, "z component of gravity [m/s^2] (default -9.81; air: 0)");
   sub->add_option("--actuator", o->actuator,
@@ -319,6 +405,24 @@ void register_robot(CLI::App& root) {
   sub->add_option("--world-limit", o->world_limit,
                   "a body farther than this from the origin has left the world [m]")
       ->capture_default_str();
+  sub->add_option("--x0", o->x0,
+                  "network start x1,x2,x3,u1,u2,u3,phi1,phi2,phi3 (once for all robots or "
+                  "once per robot; default: x = 0, u = 1, phi = 0.2, 0.55, 0.9)");
+  sub->add_option("--heading", o->heading,
+                  "initial rotation of the robot about the vertical [rad] (one value for all "
+                  "robots, or a comma-separated value per robot)");
+  sub->add_option("--position", o->position,
+                  "start x,y [m] (once for all robots or once per robot; default: the "
+                  "environment's starts)");
+  sub->add_option("--velocity", o->velocity,
+                  "initial velocity vx,vy,vz of shell and weights [m/s] (once, or per robot)");
+  sub->add_option("--spin", o->spin,
+                  "initial angular velocity wx,wy,wz of shell and weights [rad/s] (once, or per "
+                  "robot)");
+  sub->add_option("--save-state", o->save_state,
+                  "write the complete state at the end to this JSON file (one preset)");
+  sub->add_option("--load-state", o->load_state,
+                  "start from a state written by --save-state; --t-end counts from its time");
   sub->add_flag("--compare", o->compare,
                 "isolated network vs robot in air vs robot on the ground: periods, waveforms");
   sub->callback([o] {

@@ -260,3 +260,101 @@ TEST(CliRobot, CompareIsolatedAirGround) {
   EXPECT_NEAR(c["shooting_period_s"][0], c["period_s"][0], 1e-4 * c["period_s"][0]);
   EXPECT_LT(c["trivial_multiplier_distance"][0], 1e-6);
 }
+
+namespace {
+
+std::string read_file(const fs::path& p) {
+  std::ifstream in(p);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+struct TempDir {
+  fs::path path;
+  explicit TempDir(const std::string& name)
+      : path(fs::temp_directory_path() / (name + "_" + std::to_string(::getpid()))) {
+    fs::create_directories(path);
+  }
+  ~TempDir() { fs::remove_all(path); }
+  std::string operator/(const std::string& f) const { return (path / f).string(); }
+};
+
+}  // namespace
+
+// A run of 2T and a run of T, saved, loaded and run for T more end in the
+// same state file, byte for byte (chaos and sensor noise: any lost bit shows).
+TEST(CliRobot, SavedAndLoadedRunEqualsOneRun) {
+  const TempDir d("stsp_cli_state");
+  const std::string common = "robot --preset chaos-U1b --noise 0.02 --format csv -o " + (d / "s.csv");
+  ASSERT_EQ(run(common + " --t-end 6 --save-state " + (d / "straight.json")).status, 0);
+  ASSERT_EQ(run(common + " --t-end 3 --save-state " + (d / "half.json")).status, 0);
+  const auto r = run(common + " --load-state " + (d / "half.json") + " --t-end 3 --save-state " +
+                     (d / "resumed.json"));
+  ASSERT_EQ(r.status, 0) << r.err;
+  const std::string a = read_file(d / "straight.json"), b = read_file(d / "resumed.json");
+  EXPECT_GT(a.size(), 1000u);
+  EXPECT_EQ(a, b);
+  // The loaded run's window starts at the loaded time.
+  EXPECT_NE(read_file(d / "s.csv").find(",ok,2.7,"), std::string::npos) << read_file(d / "s.csv");
+}
+
+TEST(CliRobot, StateFilesOfAnotherWorldOrVersionAreRefused) {
+  const TempDir d("stsp_cli_state_bad");
+  ASSERT_EQ(run("robot --preset C1 --t-end 1 -o " + (d / "a.csv") + " --save-state " +
+                (d / "s.json"))
+                .status,
+            0);
+  std::string text = read_file(d / "s.json");
+  auto write = [&](const std::string& name, std::string from, std::string to) {
+    std::string t = text;
+    const auto at = t.find(from);
+    EXPECT_NE(at, std::string::npos) << from;
+    if (at != std::string::npos) t.replace(at, from.size(), to);
+    std::ofstream(d / name) << t;
+    return d / name;
+  };
+  const std::pair<std::string, std::string> cases[] = {
+      {"robot --preset C1 --robots 2 --load-state " + (d / "s.json"),
+       "another world: world.robots is 1 there, 2 here"},
+      {"robot --preset C1 --environment air --load-state " + (d / "s.json"), "world.ground"},
+      {"robot --preset C1 --dt 0.0005 --load-state " + (d / "s.json"), "world.dt_s"},
+      {"robot --preset C1 --load-state " + write("v.json", "\"version\": 1", "\"version\": 7"),
+       "version: is 7"},
+      {"robot --preset C1 --load-state " + write("f.json", "\"path_m\"", "\"path_mm\""),
+       "robots[0].path_m: is missing"},
+      {"robot --preset C1 --load-state " + write("t.json", "\"steps\": 1000", "\"steps\": \"1000\""),
+       "steps: is not an integer"},
+      {"robot --preset C1 --load-state " + (d / "none.json"), "cannot read state file"},
+      {"robot --preset C1,S2 --load-state " + (d / "s.json"), "single preset"},
+      {"robot --preset C1 --quick-step 20 --save-state " + (d / "q.json"), "--quick-step"},
+      {"robot --preset C1 --x0 0,0,0,1,1,1,0.5,0.5", "has 8 values, not 9"},
+      {"robot --preset C1 --x0 0,0,0,1,1,0.5,0.5,0.5,0.5", "initial u3 = 0.5 lies outside"},
+      {"robot --preset C1 --robots 3 --heading 0,1", "given 2 times for 3 robots"},
+      {"robot --preset C1 --velocity 1,2", "has 2 values, not 3"},
+      {"robot --preset C1 --robots 40 --environment arena", "do not fit into a 6 x 6 m arena"},
+  };
+  for (const auto& [args, needle] : cases) {
+    const auto r = run(args + " -o " + (d / "out.csv"));
+    EXPECT_EQ(r.status, 2) << args << "\n" << r.err;
+    EXPECT_NE(r.err.find(needle), std::string::npos) << args << ": " << r.err;
+    EXPECT_EQ(lines(r.err), 1) << r.err;
+    EXPECT_FALSE(fs::exists(d / "out.csv")) << args;
+    EXPECT_FALSE(fs::exists(d / "q.json")) << args;
+  }
+}
+
+TEST(CliRobot, StartsPerRobotAndSeveralRobotsInTheArena) {
+  const auto r = run("robot --preset C1 --robots 3 --environment arena --t-end 4 --format csv");
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_EQ(lines(r.out), 4);
+  // Per-robot starts: a robot turned by a quarter turn and one pushed.
+  const auto s = run("robot --preset C1 --robots 2 --t-end 4 --format csv --heading 0,1.5707963 "
+                     "--velocity 0,0,0 --velocity 0.5,0,0");
+  ASSERT_EQ(s.status, 0) << s.err;
+  auto c = columns(s.out);
+  ASSERT_EQ(c["distance_m"].size(), 2u);
+  EXPECT_NE(c["distance_m"][0], c["distance_m"][1]);
+  // Each row's kinetic energy is its own robot's.
+  EXPECT_NE(c["max_kinetic_energy_J"][0], c["max_kinetic_energy_J"][1]);
+}
