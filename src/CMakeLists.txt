@@ -35,9 +35,11 @@ add_library(stsp
   robot/world.cpp
   robot/state.cpp
   robot/summary.cpp
+  robot/mode.cpp
   signal/msd.cpp
   signal/period.cpp
   signal/waveform.cpp
+  signal/returns.cpp
 )
 add_library(stsp::stsp ALIAS stsp)
 # Boost 1.74's uBLAS (the state type of odeint's Rosenbrock stepper) calls

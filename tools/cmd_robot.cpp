@@ -3,12 +3,14 @@
 // exponent, weight period), optionally the time series of one run, or
 // (--compare) the isolated network next to the robot in air and on the ground.
 #include <cmath>
+#include <cstdio>
 #include <fmt/format.h>
 
 #include "cli_common.hpp"
 #include "stsp/core/error.hpp"
 #include "stsp/io/parse.hpp"
 #include "stsp/orbit/attractor.hpp"
+#include "stsp/robot/mode.hpp"
 #include "stsp/robot/state.hpp"
 #include "stsp/robot/summary.hpp"
 #include "stsp/signal/waveform.hpp"
@@ -38,6 +40,7 @@ struct RobotOptions {
   std::vector<std::string> x0, position, velocity, spin;
   std::string heading;
   std::string save_state, load_state;
+  bool explain = false;
 };
 
 Cell num(double v) { return std::isfinite(v) ? Cell(v) : Cell(); }
@@ -178,6 +181,21 @@ void series_rows(TableWriter& w, const World& world) {
   }
 }
 
+// The mode and its evidence, in the order of the summary's columns.
+void mode_cells(std::vector<Cell>& row, const ModeResult& m) {
+  const auto& r = m.returns;
+  for (Cell v : {Cell(mode_name(m.mode)), Cell(symmetry_name(m.symmetry)), num(m.period),
+                 Cell(std::int64_t{m.section_neuron}), Cell(std::int64_t{r.returns}),
+                 r.period_returns > 0 ? Cell(std::int64_t{r.period_returns}) : Cell(),
+                 num(r.spread), num(r.stretch), num(m.turn_per_period),
+                 num(m.displacement_per_period), num(m.total_turn), num(m.radius), num(m.inner),
+                 num(m.outer)})
+    row.push_back(v);
+  for (const auto& w : m.weights)
+    for (double v : {w.mean, w.amplitude, w.period, w.uptime}) row.push_back(num(v));
+  for (double v : m.shift) row.push_back(num(v));
+}
+
 void run_summary(const RobotOptions& o, std::vector<ModelCase>& cases) {
   double transient;
   check_times(o, transient);
@@ -231,8 +249,16 @@ void run_summary(const RobotOptions& o, std::vector<ModelCase>& cases) {
                  "displacement_m", "xmin", "xmax", "ymin", "ymax", "msd_tau_min_s",
                  "msd_tau_max_s", "msd_exponent", "msd_fit_rms", "transport",
                  "weight_period_s", "weight_period_crossing_s", "period_jitter",
-                 "max_slider_error", "max_kinetic_energy_J", "ode_messages"},
+                 "max_slider_error", "max_kinetic_energy_J", "ode_messages", "mode",
+                 "symmetry", "mode_period_s", "section_neuron", "returns", "return_period",
+                 "return_spread", "return_stretch", "turn_per_period_rad",
+                 "displacement_per_period_m", "total_turn_rad", "path_radius_m", "path_inner",
+                 "path_outer", "w1_mean_m", "w1_amplitude_m", "w1_period_s", "w1_uptime",
+                 "w2_mean_m", "w2_amplitude_m", "w2_period_s", "w2_uptime", "w3_mean_m",
+                 "w3_amplitude_m", "w3_period_s", "w3_uptime", "shift_12", "shift_23",
+                 "shift_13"},
                 o.output.precision);
+  std::fprintf(stderr, "%s\n", mode_rule().c_str());
   std::unique_ptr<OutputFile> state_file;
   for (std::size_t ci = 0; ci < cases.size(); ++ci) {
     const auto& c = cases[ci];
@@ -267,6 +293,16 @@ void run_summary(const RobotOptions& o, std::vector<ModelCase>& cases) {
                      Cell(tr.max_kinetic_energy),
                      Cell(static_cast<std::int64_t>(world.solver_messages()))})
         row.push_back(v);
+      const auto& rc = configs[ci].robots[r];
+      ModeContext ctx;
+      ctx.radius = configs[ci].body.radius;
+      ctx.target_range = 2.0 * rc.network.p * rc.network.r;
+      ctx.noise_sigma = rc.noise_sigma;
+      const ModeResult m = classify_mode(tr, t0 + transient, ctx);
+      if (o.explain)
+        std::fprintf(stderr, "%s robot %zu: %s: %s\n", c.label.c_str(), r + 1,
+                     mode_name(m.mode).c_str(), m.reason.c_str());
+      mode_cells(row, m);
       w.row(row);
     }
     if (!o.save_state.empty()) {
@@ -423,6 +459,7 @@ void register_robot(CLI::App& root) {
                   "write the complete state at the end to this JSON file (one preset)");
   sub->add_option("--load-state", o->load_state,
                   "start from a state written by --save-state; --t-end counts from its time");
+  sub->add_flag("--explain", o->explain, "print each row's mode with the numbers behind it");
   sub->add_flag("--compare", o->compare,
                 "isolated network vs robot in air vs robot on the ground: periods, waveforms");
   sub->callback([o] {

@@ -9,6 +9,7 @@
 #include "stsp/core/error.hpp"
 #include "stsp/signal/msd.hpp"
 #include "stsp/signal/period.hpp"
+#include "stsp/signal/returns.hpp"
 #include "stsp/signal/waveform.hpp"
 
 using namespace stsp;
@@ -56,4 +57,32 @@ TEST(Waveform, PeriodsAndWaveformsOfSines) {
   // A constant is no oscillation.
   std::vector<std::vector<double>> flat{std::vector<double>(1000, 0.1)};
   EXPECT_TRUE(std::isnan(spectral_period(flat, h, 0.1, 10)));
+}
+
+// The section's cubic interpolation puts every return of a cycle sampled at
+// h = T/450 on the same point to ~(2 pi h / T)^4; a motion that needs two
+// crossings per period repeats after two returns only.
+TEST(Returns, ACycleReturnsToOnePointAndAPeriodTwoMotionToTwo) {
+  const double period = 4.5, h = 0.01;
+  std::vector<double> t;
+  std::vector<std::vector<double>> one, two;
+  for (int k = 0; k < 30000; ++k) {
+    t.push_back(k * h);
+    const double w = 2 * M_PI * t.back() / period;
+    one.push_back({std::sin(w), std::cos(w), std::sin(2 * w)});
+    // x crosses its mid-range twice per period: a big and a small swing.
+    two.push_back({std::sin(w) + 0.8 * std::sin(w / 2), std::cos(w / 2), 0.3});
+  }
+  const auto r1 = section_returns(t, one, 0);
+  const auto s1 = return_statistics(r1, 1e-3);
+  EXPECT_EQ(s1.period_returns, 1);
+  EXPECT_LT(s1.spread, 1e-6);
+  EXPECT_NEAR(s1.period, period, 1e-7);
+  const auto r2 = section_returns(t, two, 0);
+  const auto s2 = return_statistics(r2, 1e-3);
+  EXPECT_EQ(s2.period_returns, 2);
+  EXPECT_GT(s2.spread_k[0], 0.1);
+  EXPECT_NEAR(s2.period, 2 * period, 1e-6);
+  // Linear interpolation alone would leave (2 pi h / T)^2 / 8 ~ 2e-5.
+  EXPECT_LT(s2.spread_k[1], 1e-6);
 }
