@@ -36,6 +36,7 @@ add_library(stsp
   robot/state.cpp
   robot/summary.cpp
   robot/mode.cpp
+  robot/lyapunov.cpp
   signal/msd.cpp
   signal/period.cpp
   signal/waveform.cpp

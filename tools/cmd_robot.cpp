@@ -10,6 +10,7 @@
 #include "stsp/core/error.hpp"
 #include "stsp/io/parse.hpp"
 #include "stsp/orbit/attractor.hpp"
+#include "stsp/robot/lyapunov.hpp"
 #include "stsp/robot/mode.hpp"
 #include "stsp/robot/state.hpp"
 #include "stsp/robot/summary.hpp"
@@ -41,6 +42,8 @@ struct RobotOptions {
   std::string heading;
   std::string save_state, load_state;
   bool explain = false;
+  bool lyapunov = false;
+  double lyapunov_interval = 1.0, lyapunov_d0 = 1e-7;
 };
 
 Cell num(double v) { return std::isfinite(v) ? Cell(v) : Cell(); }
@@ -216,6 +219,16 @@ void run_summary(const RobotOptions& o, std::vector<ModelCase>& cases) {
     throw InputError("--series - and the summary would both go to stdout: give --output FILE");
   if (o.save_state == "-" || (!o.save_state.empty() && o.save_state == o.output.output))
     throw InputError("--save-state needs a file of its own");
+  if (o.lyapunov && o.quick > 0)
+    throw InputError("--lyapunov needs the direct solver: --quick-step reorders constraints "
+                     "with ODE's process-wide random generator, which the two copies would share");
+  if (o.lyapunov) {
+    ClosedLoopLyapunovOptions lo;
+    lo.interval = o.lyapunov_interval;
+    lo.d0 = o.lyapunov_d0;
+    lo.validate();
+    (void)steps_in(o.lyapunov_interval, o.dt, "--lyapunov-interval");
+  }
   // Every configuration is checked before anything runs or is written.
   std::vector<WorldConfig> configs;
   for (const auto& c : cases) configs.push_back(world_config(o, c.params, env));
@@ -256,7 +269,7 @@ void run_summary(const RobotOptions& o, std::vector<ModelCase>& cases) {
                  "path_outer", "w1_mean_m", "w1_amplitude_m", "w1_period_s", "w1_uptime",
                  "w2_mean_m", "w2_amplitude_m", "w2_period_s", "w2_uptime", "w3_mean_m",
                  "w3_amplitude_m", "w3_period_s", "w3_uptime", "shift_12", "shift_23",
-                 "shift_13"},
+                 "shift_13", "lyap_max", "lyap_max_se", "lyap_reduction"},
                 o.output.precision);
   std::fprintf(stderr, "%s\n", mode_rule().c_str());
   std::unique_ptr<OutputFile> state_file;
@@ -269,9 +282,23 @@ void run_summary(const RobotOptions& o, std::vector<ModelCase>& cases) {
     // Times count from the start of this run, which a loaded state moves.
     const double t0 = world.time();
     RunRecord rec;
+    std::optional<ClosedLoopLyapunovResult> lyap;
     try {
-      rec = run(world, t0 + o.t_end, o.sample, series ? o.sample : 0.0,
-                [&](const World& wd) { series_rows(*series, wd); });
+      RunOptions ro;
+      ro.track_interval = o.sample;
+      ro.sample_interval = series ? o.sample : 0.0;
+      ro.on_sample = [&](const World& wd) { series_rows(*series, wd); };
+      std::unique_ptr<ClosedLoopLyapunov> tracker;
+      if (o.lyapunov) {
+        ClosedLoopLyapunovOptions lo;
+        lo.interval = o.lyapunov_interval;
+        lo.d0 = o.lyapunov_d0;
+        lo.start = t0 + transient;
+        tracker = std::make_unique<ClosedLoopLyapunov>(world, lo);
+        ro.after_step = [&](const World& wd) { tracker->after_step(wd); };
+      }
+      rec = run(world, t0 + o.t_end, ro);
+      if (tracker) lyap = tracker->result();
     } catch (const NumericalError& e) {
       if (series || stateful) throw;  // a single run: fail as a whole, nothing written
       head.emplace_back(fmt::format("failed: {}", e.what()));
@@ -298,11 +325,22 @@ void run_summary(const RobotOptions& o, std::vector<ModelCase>& cases) {
       ctx.radius = configs[ci].body.radius;
       ctx.target_range = 2.0 * rc.network.p * rc.network.r;
       ctx.noise_sigma = rc.noise_sigma;
+      ctx.ground = configs[ci].layout.ground;
+      if (lyap && std::isfinite(lyap->standard_error)) {
+        ctx.lyapunov = lyap->exponent;
+        ctx.lyapunov_se = lyap->standard_error;
+      }
       const ModeResult m = classify_mode(tr, t0 + transient, ctx);
       if (o.explain)
         std::fprintf(stderr, "%s robot %zu: %s: %s\n", c.label.c_str(), r + 1,
                      mode_name(m.mode).c_str(), m.reason.c_str());
       mode_cells(row, m);
+      if (lyap) {
+        row.push_back(num(lyap->exponent));
+        row.push_back(num(lyap->standard_error));
+        row.emplace_back(reduction_name(lyap->reduction));
+      }
+      row.resize(w.columns().size());
       w.row(row);
     }
     if (!o.save_state.empty()) {
@@ -459,6 +497,15 @@ void register_robot(CLI::App& root) {
                   "write the complete state at the end to this JSON file (one preset)");
   sub->add_option("--load-state", o->load_state,
                   "start from a state written by --save-state; --t-end counts from its time");
+  sub->add_flag("--lyapunov", o->lyapunov,
+                "the closed loop's largest Lyapunov exponent over the analysed window (Benettin, "
+                "two copies of the world; columns lyap_max, lyap_max_se [1/s])");
+  sub->add_option("--lyapunov-interval", o->lyapunov_interval,
+                  "renormalisation interval of --lyapunov [s] (a multiple of --dt)")
+      ->capture_default_str();
+  sub->add_option("--lyapunov-d0", o->lyapunov_d0,
+                  "separation of the two copies, in the dimensionless norm of docs/robot-modes.md")
+      ->capture_default_str();
   sub->add_flag("--explain", o->explain, "print each row's mode with the numbers behind it");
   sub->add_flag("--compare", o->compare,
                 "isolated network vs robot in air vs robot on the ground: periods, waveforms");

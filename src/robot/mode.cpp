@@ -177,14 +177,16 @@ ModeResult classify_mode(const Track& tr, double transient, const ModeContext& c
         fmt::format("not periodic: returns spread {:.2g} (> {:.2g}) for every k <= {}, stretch "
                     "{:.3g} per return",
                     rs.spread, tolerance, th.max_k, rs.stretch);
+    const bool stretched = rs.stretch > th.stretch;
     if (ctx.lyapunov && ctx.lyapunov_se) {
       const double l = *ctx.lyapunov, se = *ctx.lyapunov_se;
-      m.mode = l > 3 * se ? Mode::Chaos : std::abs(l) <= 3 * se ? Mode::Torus : Mode::Other;
+      m.mode = l > 3 * se || (stretched && l > 0) ? Mode::Chaos
+               : l >= -3 * se                     ? Mode::Torus
+                                                  : Mode::Other;
       m.reason = fmt::format("{}; Lyapunov {:.3g} ± {:.2g} /s", base, l, se);
     } else {
-      m.mode = rs.stretch > th.stretch ? Mode::Chaos : Mode::Torus;
-      m.reason = fmt::format("{} ({} {:.3g})", base, rs.stretch > th.stretch ? ">" : "<=",
-                             th.stretch);
+      m.mode = stretched ? Mode::Chaos : Mode::Torus;
+      m.reason = fmt::format("{} ({} {:.3g})", base, stretched ? ">" : "<=", th.stretch);
     }
     return m;
   }
@@ -235,6 +237,12 @@ ModeResult classify_mode(const Track& tr, double transient, const ModeContext& c
   m.displacement_per_period = disp / static_cast<double>(d.size());
   m.turn_per_period = turns > 0 ? turn / turns : 0.0;
   m.total_turn = std::abs(m.turn_per_period) * window / m.period;
+  if (!ctx.ground) {
+    m.mode = Mode::Other;
+    m.reason = fmt::format("periodic: {} return{} per period of {:.6g} s; no ground to move on",
+                           kr, kr == 1 ? "" : "s", m.period);
+    return m;
+  }
   const std::string periodic =
       fmt::format("periodic: {} return{} per period of {:.6g} s, spread {:.2g} (< {:.2g})", kr,
                   kr == 1 ? "" : "s", m.period, rs.spread_k[static_cast<std::size_t>(kr - 1)],
@@ -293,8 +301,10 @@ std::string mode_rule(const ModeThresholds& th) {
       "the rigid motion per period,\n"
       "    torus  otherwise (loops that precess about that centre);\n"
       "  not periodic: chaos if the return map stretches nearest returns by more than e^{sr:.3g} "
-      "(or, with --lyapunov, lambda > 3 SE), torus if it only rotates them (|lambda| <= 3 SE);\n"
-      "  other: too few returns, oscillation in place, or lambda < -3 SE without a period.\n"
+      "(with --lyapunov: and lambda > 0, or lambda > 3 SE alone), torus if it only rotates them "
+      "(and lambda >= -3 SE);\n"
+      "  other: too few returns, oscillation in place or without ground, or lambda < -3 SE "
+      "without a period.\n"
       "  symmetry: Z3 = three weights alike (mean, amplitude within {ap:g} x 2pR, up-time "
       "within {ap:g}; {al:g} when not periodic) and shifted by thirds (+-{th:g}); 2+1 = exactly "
       "two alike; none otherwise.",

@@ -102,6 +102,7 @@ RunRecord run(World& world, double t_end, const RunOptions& o) {
     if (k >= end) break;
     if (o.ramp) set_parameters();
     world.step();
+    if (o.after_step) o.after_step(world);
   }
   return rec;
 }

@@ -603,6 +603,10 @@ void World::set_network_parameters(int i, const StspParameters& p) {
   r.net.mutable_params() = p;
 }
 
+const StspParameters& World::network_parameters(int i) const {
+  return impl_->robots.at(static_cast<std::size_t>(i)).net.params();
+}
+
 std::string World::noise_generator() { return NormalSource::name(); }
 
 namespace {

@@ -358,3 +358,30 @@ TEST(CliRobot, StartsPerRobotAndSeveralRobotsInTheArena) {
   // Each row's kinetic energy is its own robot's.
   EXPECT_NE(c["max_kinetic_energy_J"][0], c["max_kinetic_energy_J"][1]);
 }
+
+// The summary names the mode; --lyapunov adds the closed loop's exponent.
+TEST(CliRobot, ModeAndLyapunovColumns) {
+  const auto r = run("robot --preset C1 --static-synapses --t-end 50 --transient 25 --lyapunov "
+                     "--format csv");
+  ASSERT_EQ(r.status, 0) << r.err;
+  const auto t = text_columns(r.out);
+  EXPECT_EQ(t.at("mode")[0], "rest");
+  EXPECT_EQ(t.at("lyap_reduction")[0], "plane+yaw");
+  auto c = columns(r.out);
+  EXPECT_LT(c["lyap_max"][0] + 3 * c["lyap_max_se"][0], 0.0);
+  // The rule goes to stderr, the table is untouched by it.
+  EXPECT_NE(r.err.find("mode rule"), std::string::npos);
+  const TempDir d("stsp_cli_lyap_bad");
+  const std::pair<std::string, std::string> cases[] = {
+      {"robot --preset C1 --lyapunov --lyapunov-interval 0.0015", "whole multiple"},
+      {"robot --preset C1 --lyapunov --lyapunov-d0 0", "d0 = 0"},
+      {"robot --preset C1 --lyapunov --quick-step 20", "direct solver"},
+  };
+  for (const auto& [args, needle] : cases) {
+    const auto b = run(args + " -o " + (d / "out.csv"));
+    EXPECT_EQ(b.status, 2) << args;
+    EXPECT_NE(b.err.find(needle), std::string::npos) << args << ": " << b.err;
+    EXPECT_EQ(lines(b.err), 1) << b.err;
+    EXPECT_FALSE(fs::exists(d / "out.csv"));
+  }
+}

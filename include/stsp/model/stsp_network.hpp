@@ -20,6 +20,7 @@ struct StspParameters {
   double p = 0.5;        // target-range factor
   double r = 0.25;       // rod half length R [m]
   bool static_synapses = false;  // u φ ≡ 1 (no STSP)
+  bool operator==(const StspParameters&) const = default;
 
   // Throws InputError naming the first bad value.
   void validate() const;

@@ -21,11 +21,11 @@
 //            includes position and heading; the paper's sun and star shapes);
 //   otherwise the returns form a curve or a cloud:
 //     chaos  the return map stretches nearest returns apart (mean log ratio
-//            above `stretch`), or with a closed-loop Lyapunov exponent, λ is
-//            positive beyond three standard errors;
+//            above `stretch`; with a closed-loop Lyapunov exponent, λ > 0
+//            too), or λ is positive beyond three standard errors;
 //     torus  an invariant curve, which the return map only rotates;
-//   other  too few returns, a robot that oscillates in place, or a
-//          Lyapunov exponent that contradicts the return map.
+//   other  too few returns, a robot that oscillates in place or has no
+//          ground, or λ < -3 SE without a period (a transient).
 // The weights' symmetry: Z3 when all three have the same mean, amplitude
 // and up-time and are shifted by thirds of the period; 2+1 when exactly two
 // agree; none otherwise.
@@ -69,6 +69,7 @@ struct ModeContext {
   double radius = 0.25;        // robot radius R [m]
   double target_range = 0.25;  // 2pR [m]
   double noise_sigma = 0;      // relative sensor noise of the run
+  bool ground = true;          // false: suspended, no locomotion to name
   std::optional<double> lyapunov, lyapunov_se;  // closed-loop exponent [1/s], when measured
 };
 

@@ -54,6 +54,7 @@ struct RunOptions {
   double sample_interval = 0;    // [s], 0: no on_sample calls
   std::function<void(const World&)> on_sample;
   std::optional<ParameterRamp> ramp;
+  std::function<void(const World&)> after_step;  // after every step (a Lyapunov copy)
 };
 
 // Steps `world` until t_end, recording one Track per robot every

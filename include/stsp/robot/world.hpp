@@ -218,6 +218,7 @@ class World {
   // Replaces robot i's network parameters while the world runs (a ramp, a
   // continuation in (w0, z0)). The body ties n, p and r: they must not change.
   void set_network_parameters(int i, const StspParameters& p);
+  const StspParameters& network_parameters(int i) const;
 
   WorldSnapshot snapshot() const;
   // Sets every body, network, servo and noise generator from `s`, taken from
