@@ -37,6 +37,7 @@ add_library(stsp
   robot/summary.cpp
   robot/mode.cpp
   robot/lyapunov.cpp
+  robot/starts.cpp
   signal/msd.cpp
   signal/period.cpp
   signal/waveform.cpp

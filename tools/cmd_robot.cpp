@@ -12,6 +12,7 @@
 #include "stsp/orbit/attractor.hpp"
 #include "stsp/robot/lyapunov.hpp"
 #include "stsp/robot/mode.hpp"
+#include "stsp/robot/starts.hpp"
 #include "stsp/robot/state.hpp"
 #include "stsp/robot/summary.hpp"
 #include "stsp/signal/waveform.hpp"
@@ -44,7 +45,32 @@ struct RobotOptions {
   bool explain = false;
   bool lyapunov = false;
   double lyapunov_interval = 1.0, lyapunov_d0 = 1e-7;
+  int starts = 0, threads = 1;
+  std::string ramp_from;
+  std::optional<double> ramp_time;
 };
+
+// The ramp of --ramp-from and --ramp-time, starting with the run.
+std::optional<ParameterRamp> ramp_of(const RobotOptions& o) {
+  if (o.ramp_from.empty() != !o.ramp_time)
+    throw InputError("--ramp-from and --ramp-time go together");
+  if (o.ramp_from.empty()) return std::nullopt;
+  const auto v = parse_double_list(o.ramp_from, "--ramp-from");
+  if (v.size() != 2)
+    throw InputError(fmt::format("--ramp-from '{}' has {} values, not 2 (w0,z0)", o.ramp_from,
+                                 v.size()));
+  ParameterRamp r;
+  r.w0_from = v[0];
+  r.z0_from = v[1];
+  r.duration = *o.ramp_time;
+  if (!(std::isfinite(r.duration) && r.duration > 0))
+    throw InputError(fmt::format("--ramp-time {} s must be > 0", r.duration));
+  r.validate();
+  if (!(r.duration < o.t_end))
+    throw InputError(fmt::format("--ramp-time {} s must be shorter than --t-end {} s", r.duration,
+                                 o.t_end));
+  return r;
+}
 
 Cell num(double v) { return std::isfinite(v) ? Cell(v) : Cell(); }
 
@@ -151,13 +177,21 @@ WorldConfig world_config(const RobotOptions& o, const StspParameters& p, Environ
   return c;
 }
 
+// The transient defaults to a tenth of the run, after the ramp if there is
+// one; the analysed window never includes the ramp.
 void check_times(const RobotOptions& o, double& transient) {
   if (!(std::isfinite(o.t_end) && o.t_end > 0))
     throw InputError(fmt::format("--t-end {} must be > 0 s", o.t_end));
-  transient = o.transient < 0 ? 0.1 * o.t_end : o.transient;
+  const auto ramp = ramp_of(o);
+  const double ramp_end = ramp ? ramp->duration : 0.0;
+  transient = o.transient < 0 ? ramp_end + 0.1 * (o.t_end - ramp_end) : o.transient;
   if (!(transient < o.t_end))
     throw InputError(
         fmt::format("--transient {} s must be shorter than --t-end {} s", transient, o.t_end));
+  if (transient < ramp_end)
+    throw InputError(fmt::format("--transient {} s ends inside the ramp of {} s: the analysed "
+                                 "window would include it",
+                                 transient, ramp_end));
 }
 
 std::vector<std::string> series_columns() {
@@ -287,6 +321,8 @@ void run_summary(const RobotOptions& o, std::vector<ModelCase>& cases) {
       RunOptions ro;
       ro.track_interval = o.sample;
       ro.sample_interval = series ? o.sample : 0.0;
+      ro.ramp = ramp_of(o);
+      if (ro.ramp) ro.ramp->start = t0;
       ro.on_sample = [&](const World& wd) { series_rows(*series, wd); };
       std::unique_ptr<ClosedLoopLyapunov> tracker;
       if (o.lyapunov) {
@@ -354,6 +390,91 @@ void run_summary(const RobotOptions& o, std::vector<ModelCase>& cases) {
     series_file->commit();
   }
   if (state_file) state_file->commit();
+  out.commit();
+}
+
+// --starts K: one row per distinct embodied mode reached from K seeded starts.
+void run_starts(const RobotOptions& o, std::vector<ModelCase>& cases) {
+  double transient;
+  check_times(o, transient);
+  const EnvironmentKind env = parse_environment(o.environment);
+  const Format f = o.output.resolve_format();
+  if (!o.series.empty() || !o.save_state.empty() || !o.load_state.empty())
+    throw InputError("--starts runs many worlds: --series, --save-state and --load-state take one");
+  if (o.robots != 1) throw InputError("--starts varies the start of one robot: use --robots 1");
+  if (!o.x0.empty() || !o.heading.empty())
+    throw InputError("--starts draws the network start and heading: no --x0 or --heading");
+  if (o.lyapunov && o.quick > 0)
+    throw InputError("--lyapunov needs the direct solver (--quick-step 0)");
+  SurveyOptions so;
+  so.t_end = o.t_end;
+  so.transient = transient;
+  so.sample = o.sample;
+  (void)steps_in(o.sample, o.dt, "--sample");
+  const double window = o.t_end - transient;
+  so.tau_min = o.tau_min < 0 ? std::min(10.0, window / 40.0) : o.tau_min;
+  so.tau_max = o.tau_max < 0 ? 0.25 * window : o.tau_max;
+  so.ramp = ramp_of(o);
+  so.lyapunov = o.lyapunov;
+  so.lyapunov_options.interval = o.lyapunov_interval;
+  so.lyapunov_options.d0 = o.lyapunov_d0;
+  if (o.lyapunov) {
+    so.lyapunov_options.validate();
+    (void)steps_in(o.lyapunov_interval, o.dt, "--lyapunov-interval");
+  }
+  so.threads = o.threads;
+  if (o.threads < 1) throw InputError(fmt::format("--threads {} must be >= 1", o.threads));
+  std::vector<WorldConfig> configs;
+  std::vector<std::vector<RobotStart>> starts;
+  for (const auto& c : cases) {
+    configs.push_back(world_config(o, c.params, env));
+    starts.push_back(random_robot_starts(c.params, o.starts, o.seed));
+  }
+  OutputFile out(o.output.output);
+  TableWriter w(out.stream(), f,
+                {"set", "umax", "w0", "z0", "paper_mode", "embodied_mode", "mode", "symmetry",
+                 "mode_period_s", "reached", "start", "start_x0", "start_heading_rad",
+                 "mean_speed_m_s", "msd_exponent", "turn_per_period_rad",
+                 "displacement_per_period_m", "return_spread", "return_stretch", "lyap_max",
+                 "lyap_max_se", "failed_starts"},
+                o.output.precision);
+  std::fprintf(stderr, "%s\n", mode_rule().c_str());
+  for (std::size_t ci = 0; ci < cases.size(); ++ci) {
+    const auto& c = cases[ci];
+    const auto runs = survey_starts(configs[ci], starts[ci], so);
+    const auto groups = distinct_modes(runs);
+    const long failed = std::count_if(runs.begin(), runs.end(),
+                                      [](const SurveyRun& r) { return !r.failure.empty(); });
+    for (std::size_t g = 0; g < groups.size(); ++g) {
+      const auto& r = runs[groups[g].example];
+      const auto& m = r.mode;
+      std::vector<Cell> row{c.label, c.params.umax, c.params.w0, c.params.z0,
+                            c.preset ? Cell(c.preset->ground_mode) : Cell(),
+                            static_cast<std::int64_t>(g + 1), mode_name(m.mode),
+                            symmetry_name(m.symmetry), num(m.period),
+                            fmt::format("{}/{}", groups[g].count, o.starts),
+                            static_cast<std::int64_t>(groups[g].example + 1),
+                            start_text(r.start.network), r.start.heading,
+                            num(r.summary.mean_speed), num(r.summary.msd.exponent),
+                            num(m.turn_per_period), num(m.displacement_per_period),
+                            num(m.returns.spread), num(m.returns.stretch)};
+      row.push_back(r.lyapunov ? num(r.lyapunov->exponent) : Cell());
+      row.push_back(r.lyapunov ? num(r.lyapunov->standard_error) : Cell());
+      row.emplace_back(static_cast<std::int64_t>(failed));
+      w.row(row);
+      if (o.explain)
+        std::fprintf(stderr, "%s mode %zu (start %zu): %s\n", c.label.c_str(), g + 1,
+                     groups[g].example + 1, m.reason.c_str());
+    }
+    if (groups.empty()) {
+      std::vector<Cell> row{c.label, c.params.umax, c.params.w0, c.params.z0,
+                            c.preset ? Cell(c.preset->ground_mode) : Cell()};
+      row.resize(w.columns().size() - 1);
+      row.emplace_back(static_cast<std::int64_t>(failed));
+      w.row(row);
+    }
+  }
+  w.finish();
   out.commit();
 }
 
@@ -468,7 +589,8 @@ void register_robot(CLI::App& root) {
       ->capture_default_str();
   sub->add_option("--noise", o->noise, "relative sensor noise sigma: x^a (1 + N(0, sigma))")
       ->capture_default_str();
-  sub->add_option("--seed", o->seed, "seed of the noise and of the block positions")
+  sub->add_option("--seed", o->seed,
+                  "seed of the noise, of the block positions and of the --starts")
       ->capture_default_str();
   sub->add_option("--controller-step", o->controller_step,
                   "network step over one physics step: rk4 or euler")
@@ -506,6 +628,15 @@ void register_robot(CLI::App& root) {
   sub->add_option("--lyapunov-d0", o->lyapunov_d0,
                   "separation of the two copies, in the dimensionless norm of docs/robot-modes.md")
       ->capture_default_str();
+  sub->add_option("--starts", o->starts,
+                  "K > 0: K seeded random starts (network state and heading), one row per "
+                  "distinct embodied mode with how many starts reached it and one that does");
+  sub->add_option("--threads", o->threads, "threads for --starts (results do not depend on it)")
+      ->capture_default_str();
+  sub->add_option("--ramp-from", o->ramp_from,
+                  "W0,Z0: start at (w0, z0) = (W0, Z0) and move linearly to the set's values "
+                  "over --ramp-time, then measure (the default transient starts after it)");
+  sub->add_option("--ramp-time", o->ramp_time, "duration of the --ramp-from ramp [s]");
   sub->add_flag("--explain", o->explain, "print each row's mode with the numbers behind it");
   sub->add_flag("--compare", o->compare,
                 "isolated network vs robot in air vs robot on the ground: periods, waveforms");
@@ -514,7 +645,9 @@ void register_robot(CLI::App& root) {
     if (o->model.model != "stsp")
       throw InputError(fmt::format("the robot is driven by the stsp model, not '{}'",
                                    o->model.model));
+    if (o->starts < 0) throw InputError(fmt::format("--starts {} must be >= 1", o->starts));
     if (o->compare) run_compare(*o, cases);
+    else if (o->starts > 0) run_starts(*o, cases);
     else run_summary(*o, cases);
   });
 }

@@ -27,6 +27,9 @@ struct JointGroupDeleter { void operator()(dxJointGroup* g) const { dJointGroupD
 struct BodyDeleter { void operator()(dxBody* b) const { dBodyDestroy(b); } };
 struct GeomDeleter { void operator()(dxGeom* g) const { dGeomDestroy(g); } };
 struct JointDeleter { void operator()(dxJoint* j) const { dJointDestroy(j); } };
+struct ThreadingDeleter {
+  void operator()(dxThreadingImplementation* t) const { dThreadingFreeImplementation(t); }
+};
 
 using World = std::unique_ptr<dxWorld, WorldDeleter>;
 // A space is created with cleanup off, so that destroying it does not destroy
@@ -37,5 +40,9 @@ using JointGroup = std::unique_ptr<dxJointGroup, JointGroupDeleter>;
 using Body = std::unique_ptr<dxBody, BodyDeleter>;
 using Geom = std::unique_ptr<dxGeom, GeomDeleter>;
 using Joint = std::unique_ptr<dxJoint, JointDeleter>;
+// ODE steps every world with one process-wide threading object unless a
+// world has its own; worlds stepped in parallel threads each need one. It
+// must outlive its world (declare it before the world).
+using Threading = std::unique_ptr<dxThreadingImplementation, ThreadingDeleter>;
 
 }  // namespace stsp::robot::ode

@@ -263,7 +263,9 @@ struct World::Impl {
   ContactParameters contact;
   double k_spring, gamma_spring, servo_kd, stop;
   // Declaration order is destruction order reversed: robots, blocks and
-  // static geoms go before the contact group, the spaces and the world.
+  // static geoms go before the contact group, the spaces, the world and the
+  // world's own threading object (so that worlds can step in parallel).
+  ode::Threading threading;
   ode::World world;
   // Moving geoms (shells, blocks) and static ones (ground, walls) live in two
   // spaces, so a step tests moving against moving and moving against static
@@ -285,7 +287,11 @@ struct World::Impl {
     gamma_spring = 2.0 * std::sqrt(k_spring * b.weight_mass);
     servo_kd = cfg.servo.kd < 0 ? std::sqrt(4.0 / b.motor_power) : cfg.servo.kd;
 
+    threading.reset(dThreadingAllocateSelfThreadedImplementation());
+    require(threading != nullptr, "ODE could not allocate a threading object");
     world.reset(dWorldCreate());
+    dWorldSetStepThreadingImplementation(
+        world.get(), dThreadingImplementationGetFunctions(threading.get()), threading.get());
     dWorldSetGravity(world.get(), 0, 0, cfg.gravity);
     if (cfg.quick_iterations > 0) dWorldSetQuickStepNumIterations(world.get(), cfg.quick_iterations);
     space.reset(dSimpleSpaceCreate(nullptr));

@@ -385,3 +385,38 @@ TEST(CliRobot, ModeAndLyapunovColumns) {
     EXPECT_FALSE(fs::exists(d / "out.csv"));
   }
 }
+
+// --ramp-from reaches S1's snake, --starts lists distinct modes with a start
+// that reproduces each; bad ramps and combinations are one line, status 2.
+TEST(CliRobot, RampsAndStarts) {
+  const auto r = run("robot --preset S1 --ramp-from 240,380 --ramp-time 100 --t-end 250 "
+                     "--format csv");
+  ASSERT_EQ(r.status, 0) << r.err;
+  const auto t = text_columns(r.out);
+  EXPECT_EQ(t.at("mode")[0], "snake");
+  EXPECT_EQ(t.at("symmetry")[0], "2+1");
+  EXPECT_EQ(t.at("window_s")[0], "135");  // after the ramp, a tenth of the rest
+  const auto s = run("robot --preset C1 --starts 3 --seed 2 --t-end 40 --format csv");
+  ASSERT_EQ(s.status, 0) << s.err;
+  const auto st = text_columns(s.out);
+  ASSERT_FALSE(st.at("reached").empty());
+  EXPECT_EQ(st.at("start_x0")[0].front(), '"');  // one cell, commas quoted
+  const TempDir d("stsp_cli_ramp_bad");
+  const std::pair<std::string, std::string> cases[] = {
+      {"robot --preset S1 --ramp-from 240,380 --ramp-time -5", "--ramp-time -5 s must be > 0"},
+      {"robot --preset S1 --ramp-from 240,380", "go together"},
+      {"robot --preset S1 --ramp-from 240 --ramp-time 5", "has 1 values, not 2"},
+      {"robot --preset S1 --ramp-from 240,380 --ramp-time 700", "shorter than --t-end"},
+      {"robot --preset S1 --ramp-from 240,380 --ramp-time 100 --transient 50", "inside the ramp"},
+      {"robot --preset S1 --starts 2 --series " + (d / "s.csv"), "--starts runs many worlds"},
+      {"robot --preset S1 --starts 2 --threads 0", "--threads 0"},
+      {"robot --preset S1 --starts -1", "--starts -1"},
+  };
+  for (const auto& [args, needle] : cases) {
+    const auto b = run(args + " -o " + (d / "out.csv"));
+    EXPECT_EQ(b.status, 2) << args;
+    EXPECT_NE(b.err.find(needle), std::string::npos) << args << ": " << b.err;
+    EXPECT_EQ(lines(b.err), 1) << b.err;
+    EXPECT_FALSE(fs::exists(d / "out.csv"));
+  }
+}
