@@ -3,6 +3,7 @@
 # continuation -> scan -> robot, with core, io and signal beside them.
 add_library(stsp
   core/stability.cpp
+  core/version.cpp
   model/model.cpp
   model/stsp_network.cpp
   model/reference_models.cpp
@@ -37,6 +38,14 @@ add_library(stsp
   signal/msd.cpp
   signal/period.cpp
   signal/waveform.cpp
+  report/vocabulary.cpp
+  report/record.cpp
+  report/orbit.cpp
+  report/tables.cpp
+  report/scan.cpp
+  report/analyse.cpp
+  report/continuation.cpp
+  pipeline/analyse.cpp
 )
 add_library(stsp::stsp ALIAS stsp)
 # Boost 1.74's uBLAS (the state type of odeint's Rosenbrock stepper) calls
@@ -45,6 +54,8 @@ set_source_files_properties(integrate/odeint_integrator.cpp PROPERTIES COMPILE_O
 target_compile_features(stsp PUBLIC cxx_std_20)
 target_include_directories(stsp PUBLIC ${PROJECT_SOURCE_DIR}/include)
 target_compile_definitions(stsp PRIVATE STSP_SOURCE_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
+set_source_files_properties(core/version.cpp PROPERTIES COMPILE_DEFINITIONS
+  "STSP_VERSION=\"${PROJECT_VERSION}\";STSP_ODE_VERSION=\"${ODE_VERSION}\"")
 target_link_libraries(stsp
   PUBLIC Eigen3::Eigen fmt::fmt Threads::Threads stsp_sanitize
   PRIVATE

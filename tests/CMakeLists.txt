@@ -25,6 +25,7 @@ stsp_test(test_cli tools/test_cli.cpp)
 stsp_test(test_robot robot/test_robot.cpp)
 stsp_test(test_signal signal/test_signal.cpp)
 add_dependencies(test_cli stsp_tool)
+target_link_libraries(test_cli PRIVATE nlohmann_json::nlohmann_json)
 add_dependencies(test_lyapunov stsp_tool)
 
 # The notebooks are executed headless as a test that every figure can still be

@@ -1,10 +1,13 @@
 #include "cli_common.hpp"
 
 #include <fmt/format.h>
+#include <unistd.h>
+
+#include <iostream>
 
 #include "stsp/core/error.hpp"
-#include "stsp/model/factory.hpp"
 #include "stsp/io/parse.hpp"
+#include "stsp/model/factory.hpp"
 
 namespace stsp::cli {
 
@@ -20,41 +23,40 @@ void ModelOptions::add_to(CLI::App& app, bool allow_many) {
                  "preset table (default: $STSP_DATA_DIR/presets.csv or the source data/)");
   app.add_option("--neurons", neurons, "number of STSP neurons N (>= 2)")->capture_default_str();
   app.add_flag("--static-synapses", static_synapses, "static synapses: u phi = 1 (no STSP)");
-  app.add_option("--w0", w0, "excitatory weight w0 (default 190, or the preset's)");
-  app.add_option("--z0", z0, "inhibitory weight z0 (default 600, or the preset's)");
+  app.add_option("--w0", w0, "excitatory weight w0 (default 190, or the preset's); = --set w0=");
+  app.add_option("--z0", z0, "inhibitory weight z0 (default 600, or the preset's); = --set z0=");
   app.add_option("--umax", umax, "maximal Ca level U_max >= 1 (default 1, or the preset's)");
-  app.add_option("--gamma", gamma, "membrane relaxation rate Gamma [1/s] (default 20)");
-  app.add_option("--a", a, "sigmoid slope a (default 0.4)");
-  app.add_option("--tu", tu, "Ca relaxation time T_u [s] (default 0.3)");
-  app.add_option("--tphi", tphi, "vesicle relaxation time T_phi [s] (default 0.6)");
-  app.add_option("--p", p, "target range factor p in (0, 1] (default 0.5)");
-  app.add_option("--r", r, "rod half length R [m] (default 0.25)");
-  app.add_option(param_flag, params,
-                 "name=value for any parameter of the model (e.g. mu=2 for van-der-pol); "
-                 "repeatable");
+  app.add_option("--set", set,
+                 "name=value for any model parameter, repeatable: w0, z0, umax, gamma [1/s], a, "
+                 "tu [s], tphi [s], p, r [m] for stsp; mu for van-der-pol; lambda, omega; "
+                 "sigma, rho, beta");
 }
+
+namespace {
+
+std::pair<std::string, double> name_value(const std::string& kv) {
+  const auto eq = kv.find('=');
+  if (eq == std::string::npos || eq == 0)
+    throw InputError(fmt::format("--set '{}' must have the form name=value", kv));
+  const std::string name = kv.substr(0, eq);
+  return {name, parse_double(kv.substr(eq + 1), "--set " + name)};
+}
+
+}  // namespace
 
 std::vector<ModelCase> ModelOptions::resolve(bool allow_many) const {
   std::vector<ModelCase> cases;
-  auto apply_overrides = [&](StspParameters q) {
+  // Shorthands first, then --set in the order given (a later value wins).
+  std::vector<std::pair<std::string, double>> sets;
+  for (const auto& [name, v] : {std::pair{"w0", &w0}, std::pair{"z0", &z0}, std::pair{"umax", &umax}})
+    if (v->has_value()) sets.emplace_back(name, **v);
+  for (const auto& kv : set) sets.push_back(name_value(kv));
+  auto stsp_params = [&](StspParameters q) {
     q.n = neurons;
     q.static_synapses = static_synapses;
-    const std::pair<const char*, const std::optional<double>*> ov[] = {
-        {"w0", &w0}, {"z0", &z0}, {"umax", &umax}, {"gamma", &gamma}, {"a", &a},
-        {"tu", &tu}, {"tphi", &tphi}, {"p", &p},   {"r", &r}};
-    for (const auto& [name, v] : ov)
-      if (v->has_value()) q.set(name, **v);
+    for (const auto& [name, v] : sets) q.set(name, v);
     q.validate();
     return q;
-  };
-  auto apply_params = [&](Model& m) {
-    for (const auto& kv : params) {
-      const auto eq = kv.find('=');
-      if (eq == std::string::npos || eq == 0)
-        throw InputError(fmt::format("{} '{}' must have the form name=value", param_flag, kv));
-      const std::string name = kv.substr(0, eq);
-      m.set_parameter(name, parse_double(kv.substr(eq + 1), param_flag + " " + name));
-    }
   };
   if (!preset.empty()) {
     if (model != "stsp")
@@ -68,21 +70,26 @@ std::vector<ModelCase> ModelOptions::resolve(bool allow_many) const {
       ModelCase c;
       c.label = pr.name;
       c.preset = pr;
-      c.params = apply_overrides(pr.apply());
+      c.params = stsp_params(pr.apply());
       c.model = make_model("stsp", c.params);
-      apply_params(*c.model);
       cases.push_back(std::move(c));
     }
     return cases;
   }
   ModelCase c;
   c.label = model == "stsp" ? "custom" : model;
-  if (model == "stsp") c.params = apply_overrides(StspParameters{});
-  else if (w0 || z0 || umax || gamma || a || tu || tphi || p || r || static_synapses)
-    throw InputError(
-        fmt::format("STSP parameters do not apply to model '{}'; use {}", model, param_flag));
-  c.model = make_model(model, c.params);
-  apply_params(*c.model);
+  if (model == "stsp") {
+    c.params = stsp_params(StspParameters{});
+    c.model = make_model(model, c.params);
+  } else {
+    if (w0 || z0 || umax || static_synapses || neurons != 3)
+      throw InputError(fmt::format(
+          "--w0, --z0, --umax, --neurons and --static-synapses apply to the stsp model, not to "
+          "'{}'; use --set",
+          model));
+    c.model = make_model(model, c.params);
+    for (const auto& [name, v] : sets) c.model->set_parameter(name, v);
+  }
   cases.push_back(std::move(c));
   return cases;
 }
@@ -115,7 +122,8 @@ void OutputOptions::add_to(CLI::App& app, const std::string& default_format) {
   format = default_format;
   app.add_option("--format", format, "output format: table, csv, json")->capture_default_str();
   app.add_option("--output,-o", output, "output file (default: standard output)");
-  app.add_option("--precision", precision, "significant digits of numbers")->capture_default_str();
+  app.add_option("--precision", precision, "significant digits of numbers (1..17)")
+      ->capture_default_str();
 }
 
 Format OutputOptions::resolve_format() const {
@@ -124,12 +132,72 @@ Format OutputOptions::resolve_format() const {
   return parse_format(format);
 }
 
+void write_records(const OutputOptions& o, OutputFile& out, const std::vector<report::Record>& rows,
+                   const report::Metadata& meta) {
+  report::ReportWriter w(out.stream(), o.resolve_format(), report::columns_of(rows), o.precision,
+                         meta);
+  for (const auto& r : rows) w.write(r);
+  w.finish();
+  out.commit();
+}
+
+void write_records(const OutputOptions& o, const std::string& path,
+                   const std::vector<report::Record>& rows, const report::Metadata& meta) {
+  (void)o.resolve_format();
+  OutputFile out(path);
+  write_records(o, out, rows, meta);
+}
+
+void ProgressOptions::add_to(CLI::App& app) {
+  app.add_option("--progress", mode,
+                 "progress on stderr: auto (when stderr is a terminal), always, never")
+      ->capture_default_str();
+}
+
+bool ProgressOptions::enabled() const {
+  if (mode == "always") return true;
+  if (mode == "never") return false;
+  if (mode == "auto") return ::isatty(STDERR_FILENO) != 0;
+  throw InputError(fmt::format("--progress '{}' is unknown (known: auto, always, never)", mode));
+}
+
+void ProgressLine::update(double fraction) {
+  if (!enabled_) return;
+  const int percent = static_cast<int>(100.0 * fraction);
+  if (percent == last_percent_) return;
+  last_percent_ = percent;
+  shown_ = true;
+  std::cerr << fmt::format("\r{}: {:3d}%", label_, percent) << std::flush;
+}
+
+void ProgressLine::done() {
+  if (shown_) std::cerr << "\r\033[K" << std::flush;
+  shown_ = false;
+}
+
+void add_seed_option(CLI::App& app, std::uint64_t& seed, const std::string& what) {
+  app.add_option("--seed", seed, "seed of " + what)->capture_default_str();
+}
+
 Vec parse_state(const std::string& text, const Model& m, const std::string& what) {
   const auto v = parse_double_list(text, what);
   if (static_cast<int>(v.size()) != m.dim())
     throw InputError(fmt::format("{} has {} values; model '{}' has {} state variables ({})", what,
                                  v.size(), m.name(), m.dim(), fmt::join(m.state_names(), ",")));
   return Eigen::Map<const Vec>(v.data(), m.dim());
+}
+
+report::Metadata metadata(const Invocation& inv, const std::vector<ModelCase>& cases) {
+  report::Metadata meta;
+  meta.command = inv.command_line;
+  for (const auto& c : cases) {
+    report::SetParameters s;
+    s.set = c.label;
+    for (const auto& name : c.model->parameter_names())
+      s.values.emplace_back(name, c.model->parameter(name));
+    meta.parameters.push_back(std::move(s));
+  }
+  return meta;
 }
 
 }  // namespace stsp::cli

@@ -1,18 +1,28 @@
 #pragma once
-// Options shared by every `stsp` subcommand, so that --preset, the model
-// parameters, the integrator and the output mean the same everywhere.
+// The command-line vocabulary shared by every `stsp` subcommand: the model
+// (--preset, --model, --set name=value, ...), the integrator, the output
+// (--format, --output, --precision), --seed and --progress mean the same
+// everywhere. Commands declare their own options, call the library and hand
+// the result to the report layer (include/stsp/report/).
 #include <CLI/CLI.hpp>
+#include <functional>
 #include <memory>
 #include <optional>
 #include <string>
 #include <vector>
 
 #include "stsp/integrate/integrator.hpp"
+#include "stsp/io/table.hpp"
 #include "stsp/model/model.hpp"
 #include "stsp/model/presets.hpp"
-#include "stsp/io/table.hpp"
+#include "stsp/report/record.hpp"
 
 namespace stsp::cli {
+
+// The command line as typed, for the metadata of JSON output.
+struct Invocation {
+  std::string command_line;
+};
 
 // One system to analyse: a preset of the STSP network or an explicit model.
 struct ModelCase {
@@ -28,11 +38,8 @@ struct ModelOptions {
   std::string presets_file;
   int neurons = 3;
   bool static_synapses = false;
-  std::optional<double> w0, z0, umax, gamma, a, tu, tphi, p, r;
-  std::vector<std::string> params;  // name=value for any model parameter
-  // Commands whose own --param names the continuation parameter register the
-  // name=value list under another flag.
-  std::string param_flag = "--param";
+  std::optional<double> w0, z0, umax;  // shorthands of --set w0=..., z0=..., umax=...
+  std::vector<std::string> set;        // name=value for any model parameter (--set)
 
   // allow_many: whether --preset all / a list is accepted.
   void add_to(CLI::App& app, bool allow_many);
@@ -55,17 +62,58 @@ struct OutputOptions {
   Format resolve_format() const;
 };
 
+// Writes records (their columns: the union of the records' names) to `path`
+// ("" or "-": standard output) in the chosen format, atomically.
+void write_records(const OutputOptions& o, const std::string& path,
+                   const std::vector<report::Record>& rows, const report::Metadata& meta);
+// The same into a file opened before the work (so a bad path fails first);
+// commits it.
+void write_records(const OutputOptions& o, OutputFile& out, const std::vector<report::Record>& rows,
+                   const report::Metadata& meta);
+
+// --progress auto|always|never: a progress line on stderr (auto: only when
+// stderr is a terminal).
+struct ProgressOptions {
+  std::string mode = "auto";
+  void add_to(CLI::App& app);
+  bool enabled() const;  // validates the mode
+};
+
+// A one-line progress display on stderr, erased by done().
+class ProgressLine {
+ public:
+  ProgressLine(bool enabled, std::string label) : enabled_(enabled), label_(std::move(label)) {}
+  ~ProgressLine() { done(); }
+  void update(double fraction);
+  std::function<void(double)> callback() {
+    return [this](double f) { update(f); };
+  }
+  void done();
+
+ private:
+  bool enabled_, shown_ = false;
+  std::string label_;
+  int last_percent_ = -1;
+};
+
+// --seed: one name for every seeded draw.
+void add_seed_option(CLI::App& app, std::uint64_t& seed, const std::string& what);
+
 // Parses "x1,x2,..." into a state of the model, naming the bad entry.
 Vec parse_state(const std::string& text, const Model& m, const std::string& what);
 
+// The metadata block of JSON output: the command line and each set's parameters.
+report::Metadata metadata(const Invocation& inv, const std::vector<ModelCase>& cases);
+
 // Registration functions, one per subcommand file.
-void register_simulate(CLI::App& root);
-void register_analyse(CLI::App& root);
-void register_orbit(CLI::App& root);
-void register_equilibria(CLI::App& root);
-void register_continue(CLI::App& root);
-void register_scan(CLI::App& root);
-void register_robot(CLI::App& root);
-void register_lyapunov(CLI::App& root);
+void register_simulate(CLI::App& root, const Invocation& inv);
+void register_analyse(CLI::App& root, const Invocation& inv);
+void register_orbit(CLI::App& root, const Invocation& inv);
+void register_equilibria(CLI::App& root, const Invocation& inv);
+void register_continue(CLI::App& root, const Invocation& inv);
+void register_scan(CLI::App& root, const Invocation& inv);
+void register_robot(CLI::App& root, const Invocation& inv);
+void register_lyapunov(CLI::App& root, const Invocation& inv);
+void register_columns(CLI::App& root, const Invocation& inv);
 
 }  // namespace stsp::cli

@@ -10,6 +10,7 @@
 #include "stsp/orbit/attractor.hpp"
 #include "stsp/equilibria/equilibria.hpp"
 #include "stsp/core/error.hpp"
+#include "stsp/report/continuation.hpp"
 
 namespace stsp::cli {
 
@@ -44,70 +45,8 @@ Vec equilibrium_start(const Model& m, const std::string& x0) {
   return best->x;
 }
 
-void write_equilibrium_branch(const ContinueCliOptions& o, const Model& m,
-                              const EquilibriumBranch& br) {
-  const Format f = o.output.resolve_format();
-  std::vector<std::string> cols{"index",    "type",     o.parameter, "stability", "unstable",
-                                "residual", "lead_re",  "lead_im",   "omega",     "norm"};
-  for (const auto& s : m.state_names()) cols.push_back(s);
-  OutputFile out(o.output.output);
-  TableWriter w(out.stream(), f, cols, o.output.precision);
-  // Hopf frequencies are only known for the located points.
-  std::vector<double> omega(br.points.size(), NAN);
-  std::size_t sp = 0;
-  for (std::size_t k = 0; k < br.points.size() && sp < br.special.size(); ++k)
-    if (!br.points[k].type.empty() && br.points[k].type != "EP") omega[k] = br.special[sp++].omega;
-  for (std::size_t k = 0; k < br.points.size(); ++k) {
-    const auto& pt = br.points[k];
-    if (o.special_only && pt.type.empty()) continue;
-    std::vector<Cell> row{static_cast<std::int64_t>(k),
-                          pt.type,
-                          pt.p,
-                          pt.spectrum.stability,
-                          static_cast<std::int64_t>(pt.spectrum.unstable),
-                          pt.residual,
-                          pt.spectrum.eigenvalues[0].real(),
-                          pt.spectrum.eigenvalues[0].imag(),
-                          pt.type == "H" ? Cell(omega[k]) : Cell(),
-                          pt.x.norm()};
-    for (Eigen::Index i = 0; i < pt.x.size(); ++i) row.emplace_back(pt.x[i]);
-    w.row(row);
-  }
-  w.finish();
-  out.commit();
-}
-
-void write_cycle_branch(const ContinueCliOptions& o, const Model& m, const CycleBranch& br) {
-  const Format f = o.output.resolve_format();
-  std::vector<std::string> cols{"index",   "type",     o.parameter, "period",     "amplitude",
-                                "stability", "outside", "mult1_abs", "mult1_arg", "mult2_abs",
-                                "mult2_arg", "trivial_dist", "residual"};
-  for (const auto& s : m.state_names()) cols.push_back(s);
-  OutputFile out(o.output.output);
-  TableWriter w(out.stream(), f, cols, o.output.precision);
-  for (std::size_t k = 0; k < br.points.size(); ++k) {
-    const auto& pt = br.points[k];
-    if (o.special_only && pt.type.empty()) continue;
-    const auto& fl = pt.floquet;
-    // The two largest nontrivial multipliers.
-    std::vector<Cell> mult;
-    for (Eigen::Index i = 0; i < fl.multipliers.size() && mult.size() < 4; ++i) {
-      if (i == fl.trivial) continue;
-      mult.emplace_back(std::abs(fl.multipliers[i]));
-      mult.emplace_back(std::arg(fl.multipliers[i]));
-    }
-    while (mult.size() < 4) mult.emplace_back();
-    std::vector<Cell> row{static_cast<std::int64_t>(k), pt.type, pt.p, pt.period, pt.amplitude,
-                          stability_name(fl.stability), static_cast<std::int64_t>(pt.outside),
-                          mult[0], mult[1], mult[2], mult[3], fl.trivial_distance, pt.residual};
-    for (Eigen::Index i = 0; i < pt.x0.size(); ++i) row.emplace_back(pt.x0[i]);
-    w.row(row);
-  }
-  w.finish();
-  out.commit();
-}
-
-void run_cycle_continue(const ContinueCliOptions& o, const Model& m, const ContinuationOptions& co) {
+void run_cycle_continue(const ContinueCliOptions& o, const Model& m, const ContinuationOptions& co,
+                        const report::Metadata& meta) {
   // The start orbit: the attractor reached from --x0 or the default start.
   const Vec start = o.x0.empty() ? m.default_initial_state() : parse_state(o.x0, m, "--x0");
   const AttractorResult a = find_attractor(m, start, OrbitOptions{});
@@ -122,17 +61,13 @@ void run_cycle_continue(const ContinueCliOptions& o, const Model& m, const Conti
   cc.segments = o.segments;
   const CycleBranch br = continue_cycle(m, a.orbit.x0(), a.orbit.period, cc);
   if (br.points.empty()) throw NumericalError(br.status);
-  write_cycle_branch(o, m, br);
-  std::cerr << fmt::format("{} points, {} special; {}\n", br.points.size(), br.special.size(),
-                           br.status);
-  for (const auto& s : br.special)
-    std::cerr << fmt::format("  {} at {} = {:.10g} (critical multiplier |mu| = {:.8f}, arg = {:.6f})\n",
-                             s.type, o.parameter, s.point.p, std::abs(s.critical),
-                             std::arg(s.critical));
+  write_records(o.output, o.output.output, report::cycle_branch_records(m, br, o.special_only),
+                meta);
+  std::cerr << report::cycle_branch_summary(br);
   if (br.failed) throw NumericalError("branch incomplete: " + br.status);
 }
 
-void run_continue(const ContinueCliOptions& o) {
+void run_continue(const ContinueCliOptions& o, const Invocation& inv) {
   auto cases = o.model.resolve(false);
   const Model& m = *cases.front().model;
   (void)m.parameter(o.parameter);  // unknown names fail before any work
@@ -144,30 +79,24 @@ void run_continue(const ContinueCliOptions& o) {
   co.max_points = o.max_points;
   co.validate();
   (void)o.output.resolve_format();
-  if (o.branch == "cycle") return run_cycle_continue(o, m, co);
+  const auto meta = metadata(inv, cases);
+  if (o.branch == "cycle") return run_cycle_continue(o, m, co, meta);
   if (o.branch != "equilibrium")
     throw InputError(fmt::format("--branch '{}' is not one of: cycle, equilibrium", o.branch));
   const auto br = continue_equilibrium(m, equilibrium_start(m, o.x0), co);
   if (br.points.empty()) throw NumericalError(br.status);
-  write_equilibrium_branch(o, m, br);
-  std::cerr << fmt::format("{} points, {} special; {}\n", br.points.size(), br.special.size(),
-                           br.status);
-  for (const auto& s : br.special)
-    std::cerr << fmt::format("  {} at {} = {:.10g} (critical Re = {:.2e}{})\n", s.type,
-                             o.parameter, s.point.p, s.critical_re,
-                             s.type == "H" ? fmt::format(", omega = {:.8g}, x{}", s.omega,
-                                                         s.multiplicity)
-                                           : "");
+  write_records(o.output, o.output.output,
+                report::equilibrium_branch_records(m, br, o.special_only), meta);
+  std::cerr << report::equilibrium_branch_summary(br);
   if (br.failed) throw NumericalError("branch incomplete: " + br.status);
 }
 
 }  // namespace
 
-void register_continue(CLI::App& root) {
+void register_continue(CLI::App& root, const Invocation& inv) {
   auto opts = std::make_shared<ContinueCliOptions>();
   auto* sub = root.add_subcommand(
       "continue", "pseudo-arclength continuation of a branch in one parameter, with special points");
-  opts->model.param_flag = "--set";
   opts->model.add_to(*sub, false);
   opts->output.add_to(*sub);
   sub->add_option("--param", opts->parameter, "parameter to continue in (e.g. z0, w0, umax)")
@@ -185,7 +114,7 @@ void register_continue(CLI::App& root) {
   sub->add_option("--max-points", opts->max_points, "largest number of branch points")
       ->capture_default_str();
   sub->add_flag("--special-only", opts->special_only, "write only end and special points");
-  sub->callback([opts] { run_continue(*opts); });
+  sub->callback([opts, &inv] { run_continue(*opts, inv); });
 }
 
 }  // namespace stsp::cli

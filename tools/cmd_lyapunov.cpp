@@ -10,6 +10,7 @@
 #include "stsp/core/error.hpp"
 #include "stsp/lyapunov/spectrum.hpp"
 #include "stsp/orbit/attractor.hpp"
+#include "stsp/report/tables.hpp"
 
 namespace stsp::cli {
 
@@ -20,8 +21,9 @@ struct LyapunovCliOptions {
   IntegratorCliOptions integrator;
   OutputOptions output;
   LyapunovOptions lyap;
+  ProgressOptions progress;
   std::string x0, running;
-  bool progress = false, floquet = false;
+  bool floquet = false;
 };
 
 // The cross-check of item 5: the cycle found by `stsp orbit`'s machinery
@@ -64,13 +66,11 @@ FloquetCheck floquet_check(const Model& m, ConstVecRef start) {
   return c;
 }
 
-Cell num(double v) { return std::isfinite(v) ? Cell(v) : Cell(); }
-
-void run_lyapunov(LyapunovCliOptions& o) {
+void run_lyapunov(LyapunovCliOptions& o, const Invocation& inv) {
   auto cases = o.model.resolve(true);
   o.lyap.integrator = o.integrator.resolve();
   o.lyap.validate();
-  const Format f = o.output.resolve_format();
+  (void)o.output.resolve_format();
   const int dim = cases.front().model->dim();
   for (const auto& c : cases)
     if (c.model->dim() != dim) throw InputError("all sets must have the same state dimension");
@@ -87,96 +87,38 @@ void run_lyapunov(LyapunovCliOptions& o) {
   std::unique_ptr<OutputFile> running_out;
   if (!o.running.empty()) running_out = std::make_unique<OutputFile>(o.running);
 
-  std::vector<std::string> cols{"set", "status"};
-  for (int i = 1; i <= k; ++i) cols.push_back(fmt::format("lambda{}", i));
-  for (int i = 1; i <= k; ++i) cols.push_back(fmt::format("se{}", i));
-  for (const char* c : {"sum", "mean_divergence", "sum_minus_divergence", "nearest_zero",
-                        "kaplan_yorke", "verdict", "zero_tolerance", "intervals",
-                        "mean_interval", "steps"})
-    cols.emplace_back(c);
-  if (o.floquet) {
-    cols.emplace_back("orbit");
-    cols.emplace_back("orbit_period");
-    for (int i = 1; i <= k; ++i) cols.push_back(fmt::format("floquet{}", i));
-    // Lyapunov exponents sorted descending minus the Floquet exponents.
-    for (int i = 1; i <= k; ++i) cols.push_back(fmt::format("diff{}", i));
-    cols.emplace_back("max_abs_diff");
-  }
-  TableWriter w(out.stream(), f, cols, o.output.precision);
-  std::unique_ptr<TableWriter> rw;
-  if (running_out) {
-    std::vector<std::string> rc{"set", "t"};
-    for (int i = 1; i <= k; ++i) rc.push_back(fmt::format("lambda{}", i));
-    rw = std::make_unique<TableWriter>(running_out->stream(), Format::Csv, rc, o.output.precision);
-  }
-
-  const bool show_progress = o.progress || ::isatty(STDERR_FILENO);
+  std::vector<report::Record> rows, running;
+  const bool show = o.progress.enabled();
   int failed = 0;
   std::string rule;
   for (std::size_t ci = 0; ci < cases.size(); ++ci) {
     const auto& c = cases[ci];
+    ProgressLine progress(show, fmt::format("lyapunov {} ({}/{})", c.label, ci + 1, cases.size()));
     LyapunovOptions lo = o.lyap;
-    if (show_progress)
-      lo.progress = [&, ci](double frac) {
-        std::cerr << fmt::format("\rlyapunov {} ({}/{}): {:3.0f}%", c.label, ci + 1, cases.size(),
-                                 100 * frac)
-                  << std::flush;
-      };
-    std::vector<Cell> row{c.label};
+    lo.progress = progress.callback();
     try {
       const auto r = lyapunov_spectrum(*c.model, starts[ci], lo);
       rule = r.verdict_rule;
-      row.emplace_back(std::string("ok"));
-      for (double v : r.exponents) row.emplace_back(v);
-      for (double v : r.standard_errors) row.emplace_back(v);
-      row.emplace_back(r.sum);
-      row.emplace_back(r.mean_divergence);
-      row.push_back(r.full_spectrum ? Cell(r.sum - r.mean_divergence) : Cell());
-      row.emplace_back(r.exponents[static_cast<std::size_t>(r.nearest_zero)]);
-      row.push_back(num(r.kaplan_yorke));
-      row.emplace_back(r.verdict);
-      row.emplace_back(lo.zero_tolerance);
-      row.emplace_back(static_cast<std::int64_t>(r.intervals));
-      row.emplace_back(r.mean_interval);
-      row.emplace_back(static_cast<std::int64_t>(r.stats.steps));
+      auto rec = report::lyapunov_record(c.label, r, lo.zero_tolerance);
       if (o.floquet) {
         const auto fc = floquet_check(*c.model, starts[ci]);
-        row.emplace_back(fc.status);
-        row.push_back(num(fc.period));
-        if (fc.exponents.empty()) {
-          row.resize(cols.size());
-        } else {
-          std::vector<double> lam = r.exponents;
-          std::sort(lam.rbegin(), lam.rend());
-          double worst = 0;
-          for (int i = 0; i < k; ++i) row.emplace_back(fc.exponents[static_cast<std::size_t>(i)]);
-          for (int i = 0; i < k; ++i) {
-            const double d = lam[static_cast<std::size_t>(i)] - fc.exponents[static_cast<std::size_t>(i)];
-            worst = std::max(worst, std::abs(d));
-            row.emplace_back(d);
-          }
-          row.emplace_back(worst);
-        }
+        rec.append(report::lyapunov_floquet_record(fc.status, fc.period, fc.exponents, r.exponents));
       }
-      if (rw)
-        for (const auto& p : r.running) {
-          std::vector<Cell> rr{c.label, p.t};
-          for (double v : p.exponents) rr.emplace_back(v);
-          rw->row(rr);
-        }
+      rows.push_back(std::move(rec));
+      for (auto& p : report::lyapunov_running_records(c.label, r)) running.push_back(std::move(p));
     } catch (const NumericalError& e) {
       // The other sets still get their rows; this one says why it has none.
       ++failed;
-      row.emplace_back(fmt::format("failed: {}", e.what()));
-      row.resize(cols.size());
+      rows.push_back(report::lyapunov_failure(c.label, e.what()));
     }
-    if (show_progress) std::cerr << "\r\033[K" << std::flush;
-    w.row(row);
   }
-  w.finish();
-  if (rw) rw->finish();
-  out.commit();
-  if (running_out) running_out->commit();
+  const auto meta = metadata(inv, cases);
+  write_records(o.output, out, rows, meta);
+  if (running_out) {
+    OutputOptions csv = o.output;
+    csv.format = "csv";
+    write_records(csv, *running_out, running, meta);
+  }
   if (!rule.empty()) std::cerr << "verdict rule: " << rule << '\n';
   if (failed)
     throw NumericalError(fmt::format("{} of {} sets failed; see the status column", failed,
@@ -185,7 +127,7 @@ void run_lyapunov(LyapunovCliOptions& o) {
 
 }  // namespace
 
-void register_lyapunov(CLI::App& root) {
+void register_lyapunov(CLI::App& root, const Invocation& inv) {
   auto o = std::make_shared<LyapunovCliOptions>();
   auto* sub = root.add_subcommand(
       "lyapunov", "Lyapunov spectrum (QR method) with error bars, divergence check, "
@@ -215,8 +157,7 @@ void register_lyapunov(CLI::App& root) {
       ->capture_default_str();
   sub->add_option("--blocks", l.blocks, "blocks for the standard errors (>= 2)")
       ->capture_default_str();
-  sub->add_option("--seed", l.seed, "seed of the random initial tangent vectors")
-      ->capture_default_str();
+  add_seed_option(*sub, l.seed, "the random initial tangent vectors");
   sub->add_option("--zero-tolerance", l.zero_tolerance,
                   "exponents with |lambda| <= max(this, 3 s.e.) count as zero [1/s]")
       ->capture_default_str();
@@ -228,9 +169,8 @@ void register_lyapunov(CLI::App& root) {
   sub->add_flag("--floquet", o->floquet,
                 "cross-check: find the cycle by shooting from the same start and add its "
                 "Floquet exponents ln|mu|/T and their differences from the spectrum");
-  sub->add_flag("--progress", o->progress,
-                "progress on stderr even when it is not a terminal");
-  sub->callback([o] { run_lyapunov(*o); });
+  o->progress.add_to(*sub);
+  sub->callback([o, &inv] { run_lyapunov(*o, inv); });
 }
 
 }  // namespace stsp::cli

@@ -158,7 +158,7 @@ void run_summary(const RobotOptions& o, std::vector<ModelCase>& cases) {
                  "displacement_m", "xmin", "xmax", "ymin", "ymax", "msd_tau_min_s",
                  "msd_tau_max_s", "msd_exponent", "msd_fit_rms", "transport",
                  "weight_period_s", "weight_period_crossing_s", "period_jitter",
-                 "max_slider_error", "max_kinetic_energy_J", "ode_messages"},
+                 "max_slider_error_m", "max_kinetic_energy_J", "ode_messages"},
                 o.output.precision);
   for (std::size_t ci = 0; ci < cases.size(); ++ci) {
     const auto& c = cases[ci];
@@ -267,7 +267,7 @@ void run_compare(const RobotOptions& o, std::vector<ModelCase>& cases) {
 
 }  // namespace
 
-void register_robot(CLI::App& root) {
+void register_robot(CLI::App& root, const Invocation& /*inv*/) {
   auto o = std::make_shared<RobotOptions>();
   auto* sub = root.add_subcommand(
       "robot", "the closed loop: sphere robots on ODE driven by the STSP network");

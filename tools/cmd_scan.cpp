@@ -11,6 +11,7 @@
 #include "stsp/io/parse.hpp"
 #include "stsp/scan/phase_scan.hpp"
 #include "stsp/scan/engine.hpp"
+#include "stsp/report/scan.hpp"
 
 namespace stsp::cli {
 
@@ -71,7 +72,7 @@ void run_scan_command(const ScanCliOptions& o) {
 
   ScanRun run;
   run.definition = scan.definition();
-  run.columns = scan.columns();
+  run.columns = report::phase_scan_columns(scan);
   run.lines = scan.lines();
   run.line_length = scan.line_length();
   run.shard = ShardSpec::parse(o.shard);
@@ -84,12 +85,17 @@ void run_scan_command(const ScanCliOptions& o) {
   else if (o.progress == "always") run.progress = true;
   else if (o.progress != "never")
     throw InputError(fmt::format("--progress '{}' must be auto, always or never", o.progress));
-  run_scan(run, [&scan](int l) { return scan.line(l); });
+  run_scan(run, [&scan, &run](int l) {
+    std::vector<std::vector<Cell>> rows;
+    for (const auto& p : scan.line(l))
+      rows.push_back(report::cells_in_order(report::phase_point_record(scan, p), run.columns));
+    return rows;
+  });
 }
 
 }  // namespace
 
-void register_scan(CLI::App& root) {
+void register_scan(CLI::App& root, const Invocation& /*inv*/) {
   auto opts = std::make_shared<ScanCliOptions>();
   auto* sub = root.add_subcommand(
       "scan", "phase diagram of the isolated network on a (w0, z0) grid (CSV rows, resumable)");

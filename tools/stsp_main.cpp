@@ -7,26 +7,35 @@
 
 #include "cli_common.hpp"
 #include "stsp/core/error.hpp"
+#include "stsp/core/version.hpp"
 
 int main(int argc, char** argv) {
   // Ceres logs a failed residual evaluation through glog; the toolkit reports
   // every failure itself, in one line, so glog keeps only fatal messages.
   FLAGS_minloglevel = google::GLOG_FATAL;
+  stsp::cli::Invocation inv;
+  inv.command_line = "stsp";
+  for (int i = 1; i < argc; ++i) inv.command_line += std::string(" ") + argv[i];
+
   CLI::App app{"stsp: dynamics of small STSP neural controllers, isolated and embodied"};
   app.require_subcommand(1);
   app.failure_message(CLI::FailureMessage::simple);
-  stsp::cli::register_simulate(app);
-  stsp::cli::register_analyse(app);
-  stsp::cli::register_orbit(app);
-  stsp::cli::register_equilibria(app);
-  stsp::cli::register_continue(app);
-  stsp::cli::register_robot(app);
-  stsp::cli::register_scan(app);
-  stsp::cli::register_lyapunov(app);
+  app.set_version_flag("--version", [] {
+    return "stsp " + stsp::version() + "\n" + stsp::library_versions();
+  });
+  stsp::cli::register_simulate(app, inv);
+  stsp::cli::register_analyse(app, inv);
+  stsp::cli::register_orbit(app, inv);
+  stsp::cli::register_equilibria(app, inv);
+  stsp::cli::register_continue(app, inv);
+  stsp::cli::register_robot(app, inv);
+  stsp::cli::register_scan(app, inv);
+  stsp::cli::register_lyapunov(app, inv);
+  stsp::cli::register_columns(app, inv);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
-    if (e.get_exit_code() == 0) return app.exit(e);  // --help
+    if (e.get_exit_code() == 0) return app.exit(e);  // --help, --version
     std::cerr << "stsp: error: " << e.what() << '\n';
     return 2;
   } catch (const stsp::InputError& e) {

@@ -43,8 +43,9 @@ std::string csv_quote(const std::string& s) {
 }  // namespace
 
 TableWriter::TableWriter(std::ostream& out, Format format, std::vector<std::string> columns,
-                         int precision)
-    : out_(out), format_(format), columns_(std::move(columns)), precision_(precision) {
+                         int precision, std::string json_metadata)
+    : out_(out), format_(format), columns_(std::move(columns)), precision_(precision),
+      json_metadata_(std::move(json_metadata)) {
   widths_.resize(columns_.size());
   for (std::size_t i = 0; i < columns_.size(); ++i) widths_[i] = columns_[i].size();
   if (format_ == Format::Csv) {
@@ -52,7 +53,7 @@ TableWriter::TableWriter(std::ostream& out, Format format, std::vector<std::stri
       out_ << (i ? "," : "") << csv_quote(columns_[i]);
     out_ << '\n';
   } else if (format_ == Format::Json) {
-    out_ << "[";
+    out_ << (json_metadata_.empty() ? "[" : "{\"metadata\": " + json_metadata_ + ",\n\"rows\": [");
   }
 }
 
@@ -128,7 +129,8 @@ void TableWriter::finish() {
   if (finished_) return;
   finished_ = true;
   if (format_ == Format::Table) flush_buffer();
-  if (format_ == Format::Json) out_ << (rows_ ? "\n]\n" : "]\n");
+  if (format_ == Format::Json)
+    out_ << (rows_ ? "\n]" : "]") << (json_metadata_.empty() ? "\n" : "}\n");
   out_.flush();
 }
 

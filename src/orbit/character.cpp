@@ -83,6 +83,15 @@ std::string detail::symmetry_summary(const std::vector<SymmetryElement>& element
   return s;
 }
 
+std::string peak_order_text(const std::vector<int>& order) {
+  std::string s;
+  for (int i : order) {
+    if (!s.empty()) s += '-';
+    s += std::to_string(i + 1);
+  }
+  return s;
+}
+
 std::string SymmetryElement::label() const {
   std::string s;
   for (const auto& c : cycles_of(permutation)) {

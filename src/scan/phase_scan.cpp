@@ -65,13 +65,6 @@ PhaseScan::PhaseScan(StspParameters base, ScanAxis outer, ScanAxis inner, PhaseS
     }
 }
 
-std::vector<std::string> PhaseScan::columns() const {
-  return {outer_.name,   inner_.name, "kind",          "source",        "period",
-          "mult_abs",    "mult_arg",  "leading_kind",  "stability",     "trivial_dist",
-          "symmetry",    "peak_order", "x_amplitude",  "eq_symmetry",   "eq_max_re",
-          "attractors",  "reason"};
-}
-
 std::string PhaseScan::definition() const {
   const StspParameters& p = base_;
   return fmt::format(
@@ -83,11 +76,6 @@ std::string PhaseScan::definition() const {
 
 namespace {
 
-enum Col {
-  kOuter, kInner, kKind, kSource, kPeriod, kMultAbs, kMultArg, kLeadingKind, kStability,
-  kTrivial, kSymmetry, kPeakOrder, kAmplitude, kEqSymmetry, kEqMaxRe, kAttractors, kReason, kColumns
-};
-
 // What the next point of a line starts from.
 struct Carry {
   AttractorKind kind = AttractorKind::Failed;
@@ -95,40 +83,31 @@ struct Carry {
   double period = 0;
 };
 
-std::string peak_order_text(const std::vector<int>& order) {
-  std::string s;
-  for (int i : order) {
-    if (!s.empty()) s += '-';
-    s += std::to_string(i + 1);
-  }
-  return s;
-}
-
-void fill_cycle(std::vector<Cell>& r, const Model& m, const ShootingResult& orbit,
+void fill_cycle(PhasePoint& r, const Model& m, const ShootingResult& orbit,
                 const FloquetResult& fl, const OrbitCharacter& ch) {
-  r[kKind] = std::string("cycle");
-  r[kPeriod] = orbit.period;
+  r.kind = "cycle";
+  r.period = orbit.period;
   if (fl.leading >= 0) {
     const auto mu = fl.multipliers[fl.leading];
-    r[kMultAbs] = std::abs(mu);
-    r[kMultArg] = std::arg(mu);
-    r[kLeadingKind] = fl.leading_kind;
+    r.lead_abs = std::abs(mu);
+    r.lead_arg = std::arg(mu);
+    r.lead_kind = fl.leading_kind;
   }
-  r[kStability] = stability_name(fl.stability);
-  r[kTrivial] = fl.trivial_distance;
-  r[kSymmetry] = ch.symmetry;
-  r[kPeakOrder] = peak_order_text(ch.peak_order);
+  r.stability = fl.stability;
+  r.trivial_distance = fl.trivial_distance;
+  r.symmetry = ch.symmetry;
+  r.peak_order = peak_order_text(ch.peak_order);
   const int units = m.units() > 0 ? m.units() : m.dim();
   double amp = 0;
   for (int i = 0; i < units && i < ch.amplitude.size(); ++i) amp = std::max(amp, ch.amplitude[i]);
-  r[kAmplitude] = amp;
+  r.amplitude = amp;
 }
 
-void fill_equilibrium(std::vector<Cell>& r, const EquilibriumResult& e) {
-  r[kKind] = std::string("equilibrium");
-  r[kStability] = stability_name(e.stability);
-  r[kEqSymmetry] = e.symmetry;
-  if (e.eigenvalues.size()) r[kEqMaxRe] = e.eigenvalues[0].real();
+void fill_equilibrium(PhasePoint& r, const EquilibriumResult& e) {
+  r.kind = "equilibrium";
+  r.stability = e.stability;
+  r.eq_symmetry = e.symmetry;
+  if (e.eigenvalues.size()) r.eq_max_re = e.eigenvalues[0].real();
 }
 
 // A small deterministic kick off an equilibrium or cycle that lost
@@ -144,15 +123,15 @@ Vec kicked(ConstVecRef x, std::uint64_t seed) {
 
 }  // namespace
 
-std::vector<std::vector<Cell>> PhaseScan::line(int l) const {
-  std::vector<std::vector<Cell>> rows;
+std::vector<PhasePoint> PhaseScan::line(int l) const {
+  std::vector<PhasePoint> rows;
   Carry carry;
   const bool continuation = o_.mode == "continuation";
   for (int k = 0; k < inner_.count; ++k) {
     const long index = static_cast<long>(l) * inner_.count + k;
-    std::vector<Cell> r(kColumns);
-    r[kOuter] = outer_.value(l);
-    r[kInner] = inner_.value(k);
+    PhasePoint r;
+    r.outer = outer_.value(l);
+    r.inner = inner_.value(k);
     try {
       StspParameters q = base_;
       q.set(outer_.name, outer_.value(l));
@@ -169,7 +148,7 @@ std::vector<std::vector<Cell>> PhaseScan::line(int l) const {
                 characterise_orbit(m, s.x0(), s.period, o_.orbit.shooting.integrator,
                                    o_.character_samples, o_.orbit.symmetry_tolerance);
             fill_cycle(r, m, s, fl, ch);
-            r[kSource] = std::string("continued");
+            r.source = "continued";
             carry = {AttractorKind::Cycle, s.x0(), s.period};
             done = true;
           } else {
@@ -184,7 +163,7 @@ std::vector<std::vector<Cell>> PhaseScan::line(int l) const {
             refine_equilibrium(m, carry.x, o_.orbit.equilibrium_tolerance);
         if (e.converged && e.stability == Stability::Stable) {
           fill_equilibrium(r, e);
-          r[kSource] = std::string("continued");
+          r.source = "continued";
           carry = {AttractorKind::Equilibrium, e.x, 0.0};
           done = true;
         } else {
@@ -208,7 +187,7 @@ std::vector<std::vector<Cell>> PhaseScan::line(int l) const {
             if (c.representative.kind == AttractorKind::Cycle ||
                 c.representative.kind == AttractorKind::Equilibrium)
               ++real;
-          r[kAttractors] = real;
+          r.attractors = static_cast<int>(real);
         } else {
           classes.push_back({find_attractor(m, start, o_.orbit), {0}});
         }
@@ -216,7 +195,7 @@ std::vector<std::vector<Cell>> PhaseScan::line(int l) const {
         const AttractorResult* a = &classes.front().representative;
         for (const auto& c : classes)
           if (!c.starts.empty() && c.starts.front() == 0) a = &c.representative;
-        r[kSource] = std::string("transient");
+        r.source = "transient";
         std::string lyapunov_note;
         switch (a->kind) {
           case AttractorKind::Cycle:
@@ -228,7 +207,7 @@ std::vector<std::vector<Cell>> PhaseScan::line(int l) const {
             carry = {AttractorKind::Equilibrium, a->equilibrium.x, 0.0};
             break;
           case AttractorKind::Unresolved: {
-            r[kKind] = std::string("unresolved");
+            r.kind = "unresolved";
             carry = {AttractorKind::Unresolved, a->transient.x, 0.0};
             if (o_.lyapunov_duration > 0) {
               // No periodic return: let the spectrum decide between torus and
@@ -244,7 +223,7 @@ std::vector<std::vector<Cell>> PhaseScan::line(int l) const {
                     "lyapunov {}: l1 = {:.4g} +- {:.2g}, l2 = {:.4g} +- {:.2g}", ly.verdict,
                     ly.exponents.at(0), ly.standard_errors.at(0), ly.exponents.at(1),
                     ly.standard_errors.at(1));
-                if (ly.verdict == "torus" || ly.verdict == "chaos") r[kKind] = ly.verdict;
+                if (ly.verdict == "torus" || ly.verdict == "chaos") r.kind = ly.verdict;
                 lyapunov_note = spectrum;
               } catch (const Error& e) {
                 lyapunov_note = std::string("lyapunov failed: ") + e.what();
@@ -253,7 +232,7 @@ std::vector<std::vector<Cell>> PhaseScan::line(int l) const {
             break;
           }
           case AttractorKind::Failed:
-            r[kKind] = std::string("failed");
+            r.kind = "failed";
             carry = {};
             break;
         }
@@ -262,11 +241,11 @@ std::vector<std::vector<Cell>> PhaseScan::line(int l) const {
                                  : a->message;
         if (!lyapunov_note.empty()) reason = reason.empty() ? lyapunov_note : reason + "; " + lyapunov_note;
         if (!lost.empty()) reason = reason.empty() ? lost : lost + "; " + reason;
-        if (!reason.empty()) r[kReason] = reason;
+        r.note = reason;
       }
     } catch (const NumericalError& e) {
-      r[kKind] = std::string("failed");
-      r[kReason] = std::string(e.what());
+      r.kind = "failed";
+      r.note = e.what();
       carry = {};
     }
     rows.push_back(std::move(r));

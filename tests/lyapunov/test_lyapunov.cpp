@@ -303,7 +303,7 @@ TEST(LyapunovCli, LorenzCsvWithRunningEstimate) {
   EXPECT_EQ(col("status"), "ok");
   EXPECT_EQ(col("verdict"), "chaos");
   EXPECT_NEAR(std::stod(col("lambda1")), 0.9056, 0.1);
-  EXPECT_NEAR(std::stod(col("sum")), -(10.0 + 1.0 + 8.0 / 3.0), 1e-6);
+  EXPECT_NEAR(std::stod(col("lambda_sum")), -(10.0 + 1.0 + 8.0 / 3.0), 1e-6);
   EXPECT_NE(r.err.find("verdict rule"), std::string::npos);
   std::ifstream run(dir / "run.csv");
   std::string line;

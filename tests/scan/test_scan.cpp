@@ -255,14 +255,8 @@ TEST(PhaseScan, AperiodicPointsAreClassifiedByTheirLyapunovSpectrum) {
     stsp::PhaseScanOptions o;
     o.lyapunov_duration = duration;
     const stsp::PhaseScan scan(base, w0, z0, o);
-    const auto cols = scan.columns();
-    const auto row = scan.line(0).at(0);
-    auto cell = [&](const std::string& name) {
-      const auto i = std::find(cols.begin(), cols.end(), name) - cols.begin();
-      const auto* s = std::get_if<std::string>(&row.at(static_cast<std::size_t>(i)));
-      return s ? *s : std::string();
-    };
-    return std::make_pair(cell("kind"), cell("reason"));
+    const auto point = scan.line(0).at(0);
+    return std::make_pair(point.kind, point.note);
   };
   const auto [kind, reason] = kind_and_reason(200.0);
   EXPECT_EQ(kind, "chaos") << reason;

@@ -1,5 +1,7 @@
 // End-to-end checks of the `stsp` binary: what a user sees.
 #include <gtest/gtest.h>
+
+#include <nlohmann/json.hpp>
 #include <sys/wait.h>
 
 #include <array>
@@ -14,6 +16,7 @@
 #include <unistd.h>
 
 #include "cli_run.hpp"
+#include "stsp/core/version.hpp"
 #include "stsp/io/parse.hpp"
 
 namespace fs = std::filesystem;
@@ -59,7 +62,7 @@ TEST(Cli, BadInputGivesOneLineAndNonZeroStatus) {
       "simulate --w0 abc",                       // not a number
       "simulate --w0 nan",                       // NaN
       "simulate --umax 0.5",                     // out of range
-      "simulate --tu 0",                         // out of range
+      "simulate --set tu=0",                     // out of range
       "simulate --preset C9",                    // unknown preset
       "simulate --preset all",                   // one set only
       "simulate --model nope",                   // unknown model
@@ -134,12 +137,18 @@ TEST(Cli, C1ShowsSequentialActivationAndStaticSynapsesSettle) {
 }
 
 TEST(Cli, JsonAndOtherModelsAndNetworkSizes) {
-  const CliRun j = run("simulate --model van-der-pol --param mu=2 --t-end 1 --dt 0.5 --format json");
+  const CliRun j = run("simulate --model van-der-pol --set mu=2 --t-end 1 --dt 0.5 --format json");
   ASSERT_EQ(j.status, 0) << j.err;
-  EXPECT_EQ(j.out.front(), '[');
-  EXPECT_NE(j.out.find("\"x\":"), std::string::npos);
-  EXPECT_NE(j.out.find("\"v\":"), std::string::npos);
-  EXPECT_EQ(std::count(j.out.begin(), j.out.end(), '{'), 3);  // t = 0, 0.5, 1
+  // A metadata block (toolkit version, command line, parameters), then the rows.
+  const auto doc = nlohmann::json::parse(j.out);
+  EXPECT_EQ(doc["metadata"]["toolkit"], "stsp");
+  EXPECT_EQ(doc["metadata"]["version"], stsp::version());
+  EXPECT_EQ(doc["metadata"]["command"],
+            "stsp simulate --model van-der-pol --set mu=2 --t-end 1 --dt 0.5 --format json");
+  EXPECT_EQ(doc["metadata"]["parameters"]["van-der-pol"]["mu"], 2.0);
+  ASSERT_EQ(doc["rows"].size(), 3u);  // t = 0, 0.5, 1
+  EXPECT_EQ(doc["rows"][2]["t"], 1.0);
+  EXPECT_TRUE(doc["rows"][0].contains("x") && doc["rows"][0].contains("v"));
   const CliRun five = run("simulate --neurons 5 --t-end 2 --dt 1 --format csv");
   ASSERT_EQ(five.status, 0) << five.err;
   EXPECT_NE(five.out.find("phi5"), std::string::npos);
@@ -147,7 +156,7 @@ TEST(Cli, JsonAndOtherModelsAndNetworkSizes) {
   const CliRun two = run("simulate --neurons 2 --t-end 2 --dt 1 --format csv --integrator dopri5");
   ASSERT_EQ(two.status, 0) << two.err;
   EXPECT_EQ(run("simulate --model lorenz --w0 3").status, 2);
-  EXPECT_EQ(run("simulate --model lorenz --param nope=3").status, 2);
+  EXPECT_EQ(run("simulate --model lorenz --set nope=3").status, 2);
 }
 
 // `stsp robot` (issue 6).
@@ -161,20 +170,20 @@ TEST(Cli, AnalyseRowsAgreeAcrossMethods) {
   for (int k = 0; k < 2; ++k) {
     SCOPED_TRACE(k);
     // The period from crossings of a sampled run against the shooting period.
-    EXPECT_NEAR(c["sim_period_s"][k], c["orbit_period_s"][k], 1e-5 * c["orbit_period_s"][k]);
+    EXPECT_NEAR(c["sim_period_s"][k], c["period_s"][k], 1e-5 * c["period_s"][k]);
     EXPECT_LT(c["mu_trivial_err"][k], 1e-6);
     EXPECT_LT(c["mu_lead_abs"][k], 1.0);
     // A stable cycle has its leading Lyapunov exponent at zero.
-    EXPECT_LT(std::abs(c["lyap_leading"][k]), 5 * c["lyap_leading_se"][k] + 0.01);
+    EXPECT_LT(std::abs(c["lambda1"][k]), 5 * c["lambda1_se"][k] + 0.01);
     EXPECT_LT(c["static_x1_range"][k], 1e-6);  // static synapses: at rest
   }
-  EXPECT_NEAR(c["orbit_period_s"][0], 4.603166, 1e-5);  // C1, as stsp orbit gives it
+  EXPECT_NEAR(c["period_s"][0], 4.603166, 1e-5);  // C1, as stsp orbit gives it
   const auto t = text_columns(r.out);
   for (int k = 0; k < 2; ++k) {
-    EXPECT_EQ(t.at("orbit_kind")[k], "cycle");
-    EXPECT_EQ(t.at("orbit_stability")[k], "stable");
-    EXPECT_EQ(t.at("orbit_symmetry")[k], "rotating wave Z3");
-    EXPECT_EQ(t.at("lyap_verdict")[k], "limit cycle");
+    EXPECT_EQ(t.at("kind")[k], "cycle");
+    EXPECT_EQ(t.at("stability")[k], "stable");
+    EXPECT_EQ(t.at("symmetry")[k], "rotating wave Z3");
+    EXPECT_EQ(t.at("verdict")[k], "limit cycle");
     EXPECT_EQ(t.at("peak_order")[k], "1-3-2");
   }
 }

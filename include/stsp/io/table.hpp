@@ -22,8 +22,10 @@ using Cell = std::variant<std::monostate, double, std::int64_t, std::string>;
 
 class TableWriter {
  public:
+  // json_metadata: a JSON object; when given, the JSON format writes
+  // {"metadata": <it>, "rows": [...]} instead of a bare array of rows.
   TableWriter(std::ostream& out, Format format, std::vector<std::string> columns,
-              int precision = 10);
+              int precision = 10, std::string json_metadata = "");
   ~TableWriter();
   TableWriter(const TableWriter&) = delete;
   TableWriter& operator=(const TableWriter&) = delete;
@@ -43,6 +45,7 @@ class TableWriter {
   // The aligned format learns its column widths from the first rows.
   std::vector<std::vector<std::string>> buffer_;
   std::vector<std::size_t> widths_;
+  std::string json_metadata_;
   bool widths_fixed_ = false, finished_ = false;
   std::size_t rows_ = 0;
 };

@@ -40,4 +40,7 @@ OrbitCharacter characterise_orbit(const Model& m, ConstVecRef x0, double period,
                                   const IntegratorOptions& opts, int samples = 1200,
                                   double symmetry_tolerance = 1e-5);
 
+// Units in peak order, 1-based and joined by '-', e.g. "1-3-2".
+std::string peak_order_text(const std::vector<int>& order);
+
 }  // namespace stsp

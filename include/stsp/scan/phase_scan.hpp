@@ -15,7 +15,9 @@
 //    lost a transient run from the old state finds the new attractor.
 //  - independent: every point from the same default start, plus `starts - 1`
 //    random starts seeded by the grid index (multistability census).
+#include <cmath>
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -40,17 +42,38 @@ struct PhaseScanOptions {
   static OrbitOptions default_orbit_options();
 };
 
+// What one grid point reached. Fields that do not apply stay NaN / empty.
+struct PhasePoint {
+  double outer = 0, inner = 0;   // the point's values of the two axes
+  std::string kind;              // cycle, equilibrium, torus, chaos, unresolved, failed
+  std::string source;            // "transient" or "continued" (from the neighbour)
+  std::optional<Stability> stability;
+  // Cycle.
+  double period = NAN;
+  double lead_abs = NAN, lead_arg = NAN;  // leading nontrivial Floquet multiplier
+  std::string lead_kind;
+  double trivial_distance = NAN;          // |mu_trivial - 1|
+  std::string symmetry, peak_order;
+  double amplitude = NAN;                 // largest half peak-to-peak of a unit's x
+  // Equilibrium.
+  std::string eq_symmetry;
+  double eq_max_re = NAN;                 // real part of the leading eigenvalue
+  std::optional<int> attractors;          // independent mode with starts > 1
+  std::string note;                       // failure, lost continuation, Lyapunov verdict
+};
+
 class PhaseScan {
  public:
   // outer: the axis of grid lines (constant along a line); inner: the axis
   // continuation runs along. Both name StspParameters fields.
   PhaseScan(StspParameters base, ScanAxis outer, ScanAxis inner, PhaseScanOptions opts);
-  std::vector<std::string> columns() const;
+  const ScanAxis& outer() const { return outer_; }
+  const ScanAxis& inner() const { return inner_; }
   std::string definition() const;
   int lines() const { return outer_.count; }
   int line_length() const { return inner_.count; }
   // Thread-safe: no state shared between calls.
-  std::vector<std::vector<Cell>> line(int l) const;
+  std::vector<PhasePoint> line(int l) const;
 
  private:
   StspParameters base_;
