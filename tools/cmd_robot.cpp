@@ -216,7 +216,7 @@ void run_compare(const RobotOptions& o, std::vector<ModelCase>& cases) {
   for (const auto& c : cases) {
     const auto iso_series = isolated_targets(c.params, transient, o.t_end, o.sample);
     const Oscillation iso = oscillation(iso_series.t, iso_series.xt);
-    // The isolated cycle once more by shooting (issue 3's orbit code), with
+    // The isolated cycle once more by shooting (the orbit code), with
     // its own check: the trivial Floquet multiplier's distance from 1.
     const IsolatedNetwork net(c.params);
     const AttractorResult cycle = find_attractor(net, net.default_initial_state(), OrbitOptions{});

@@ -159,7 +159,7 @@ TEST(Cli, JsonAndOtherModelsAndNetworkSizes) {
   EXPECT_EQ(run("simulate --model lorenz --set nope=3").status, 2);
 }
 
-// `stsp robot` (issue 6).
+// `stsp robot`.
 // The main job's table: one row per set, with the simulation, orbit and
 // Lyapunov columns telling one consistent story for C1 and S2.
 TEST(Cli, AnalyseRowsAgreeAcrossMethods) {
@@ -268,4 +268,17 @@ TEST(CliRobot, CompareIsolatedAirGround) {
   // shooting, whose trivial Floquet multiplier checks it.
   EXPECT_NEAR(c["shooting_period_s"][0], c["period_s"][0], 1e-4 * c["period_s"][0]);
   EXPECT_LT(c["trivial_multiplier_distance"][0], 1e-6);
+}
+
+// docs/columns.md is the vocabulary as `stsp columns --format md` prints it;
+// every column a command writes is checked against the vocabulary when it is
+// set (report::Record), so the table documents every output there is.
+TEST(Cli, ColumnVocabularyDocumentIsCurrent) {
+  const CliRun r = run("columns --format md");
+  ASSERT_EQ(r.status, 0) << r.err;
+  std::ifstream in(std::string(STSP_SOURCE_DIR) + "/docs/columns.md");
+  std::stringstream doc;
+  doc << in.rdbuf();
+  EXPECT_EQ(doc.str(), r.out) << "regenerate: stsp columns --format md > docs/columns.md";
+  EXPECT_NE(r.out.find("| `mu_trivial_err` |"), std::string::npos);
 }
