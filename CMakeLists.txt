@@ -1,5 +1,5 @@
 cmake_minimum_required(VERSION 3.24)
-project(stsp VERSION 0.1.0 LANGUAGES C CXX
+project(stsp VERSION 0.2.0 LANGUAGES C CXX
         DESCRIPTION "Dynamics of small STSP neural controllers, isolated and embodied")
 
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
@@ -11,13 +11,17 @@ option(STSP_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(STSP_BUILD_BENCHMARKS "Build the Google Benchmark targets" ON)
 
 list(APPEND CMAKE_MODULE_PATH "${CMAKE_CURRENT_SOURCE_DIR}/cmake")
+include(GNUInstallDirs)
 include(StspDependencies)
 include(StspWarnings)
 
-add_subdirectory(src)
-add_subdirectory(tools)
 if(STSP_BUILD_TESTS)
   enable_testing()
+endif()
+add_subdirectory(src)
+add_subdirectory(tools)
+include(StspInstall)
+if(STSP_BUILD_TESTS)
   add_subdirectory(tests)
 endif()
 if(STSP_BUILD_BENCHMARKS)

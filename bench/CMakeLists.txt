@@ -2,7 +2,7 @@
 # the same work in SciPy (Debian's python3-scipy) and prints the ratio.
 function(stsp_benchmark name)
   add_executable(${name} ${ARGN})
-  target_link_libraries(${name} PRIVATE stsp benchmark::benchmark stsp_warnings)
+  target_link_libraries(${name} PRIVATE stsp benchmark::benchmark fmt::fmt stsp_warnings)
 endfunction()
 
 stsp_benchmark(bench_integrate bench_integrate.cpp)

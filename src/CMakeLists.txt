@@ -1,7 +1,11 @@
 # One library, its sources in folders by pipeline stage (the same folders as
 # include/stsp/): model -> integrate -> equilibria / orbit -> lyapunov ->
 # continuation -> scan -> robot, with core, io and signal beside them.
-add_library(stsp
+# Shared: consumers of the installed package (and the Python module) then
+# link one copy and need only its public dependency, Eigen; SUNDIALS, Ceres,
+# ODE and Boost stay private to libstsp.so.
+add_library(stsp SHARED
+  core/data.cpp
   core/stability.cpp
   core/version.cpp
   model/model.cpp
@@ -52,14 +56,36 @@ add_library(stsp::stsp ALIAS stsp)
 # std::allocator::construct, which C++20 removed; this one file is C++17.
 set_source_files_properties(integrate/odeint_integrator.cpp PROPERTIES COMPILE_OPTIONS "-std=gnu++17")
 target_compile_features(stsp PUBLIC cxx_std_20)
-target_include_directories(stsp PUBLIC ${PROJECT_SOURCE_DIR}/include)
-target_compile_definitions(stsp PRIVATE STSP_SOURCE_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
+set_target_properties(stsp PROPERTIES
+  VERSION ${PROJECT_VERSION}
+  # 0.x: every minor version may change the ABI.
+  SOVERSION ${PROJECT_VERSION_MAJOR}.${PROJECT_VERSION_MINOR})
+# Without it GCC treats every exported function as interposable and stops
+# inlining calls between the library's own functions.
+target_compile_options(stsp PRIVATE $<$<CXX_COMPILER_ID:GNU>:-fno-semantic-interposition>)
+target_include_directories(stsp PUBLIC
+  $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+# The data directory (core/data.cpp): the source tree's data/ for the library
+# in its build folder, else share/stsp found relative to the library file.
+file(RELATIVE_PATH STSP_LIBRARY_TO_DATA "${CMAKE_INSTALL_FULL_LIBDIR}"
+     "${CMAKE_INSTALL_FULL_DATADIR}/stsp")
+set_source_files_properties(core/data.cpp PROPERTIES COMPILE_DEFINITIONS
+  "STSP_SOURCE_DATA_DIR=\"${PROJECT_SOURCE_DIR}/data\";STSP_BUILD_LIBRARY_DIR=\"$<TARGET_FILE_DIR:stsp>\";STSP_LIBRARY_TO_DATA=\"${STSP_LIBRARY_TO_DATA}\"")
 set_source_files_properties(core/version.cpp PROPERTIES COMPILE_DEFINITIONS
   "STSP_VERSION=\"${PROJECT_VERSION}\";STSP_ODE_VERSION=\"${ODE_VERSION}\"")
 target_link_libraries(stsp
-  PUBLIC Eigen3::Eigen fmt::fmt Threads::Threads stsp_sanitize
+  PUBLIC Eigen3::Eigen $<BUILD_INTERFACE:stsp_sanitize>
   PRIVATE
     SUNDIALS::cvodes_shared SUNDIALS::nvecserial_shared
     SUNDIALS::sunmatrixdense_shared SUNDIALS::sunlinsoldense_shared
     Ceres::ceres Boost::headers PkgConfig::ODE nlohmann_json::nlohmann_json
+    fmt::fmt Threads::Threads ${CMAKE_DL_LIBS}
     stsp_warnings)
+
+install(TARGETS stsp EXPORT stspTargets
+  LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
+  ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+  RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(DIRECTORY ${PROJECT_SOURCE_DIR}/include/stsp DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}
+  FILES_MATCHING PATTERN "*.hpp")

@@ -6,7 +6,7 @@ include(GoogleTest)
 # default run (ctest -LE long).
 function(stsp_test name)
   add_executable(${name} ${ARGN})
-  target_link_libraries(${name} PRIVATE stsp GTest::gtest_main stsp_warnings)
+  target_link_libraries(${name} PRIVATE stsp GTest::gtest_main fmt::fmt stsp_warnings)
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support)
   target_compile_definitions(${name} PRIVATE
     STSP_CLI_PATH="$<TARGET_FILE:stsp_tool>"
@@ -40,3 +40,12 @@ if(STSP_SYSTEM_PYTHON)
 endif()
 stsp_test(test_orbit orbit/test_orbit.cpp)
 add_dependencies(test_orbit stsp_tool)
+
+# Installs into a prefix under the build tree, builds examples/ against it,
+# moves it and uses it again (tests/install/check_install.cmake).
+add_test(NAME install_example
+         COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${PROJECT_BINARY_DIR} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
+                 -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/install-check -DCXX=${CMAKE_CXX_COMPILER}
+                 -DLAUNCHER=${CMAKE_CXX_COMPILER_LAUNCHER} -DLIBDIR=${CMAKE_INSTALL_LIBDIR}
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/install/check_install.cmake)
+set_tests_properties(install_example PROPERTIES LABELS install TIMEOUT 600)

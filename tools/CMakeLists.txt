@@ -4,9 +4,14 @@ add_library(stsp_cli STATIC cli_common.cpp cmd_simulate.cpp cmd_analyse.cpp
   cmd_lyapunov.cpp
   cmd_orbit.cpp cmd_columns.cpp)
 target_include_directories(stsp_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(stsp_cli PUBLIC stsp CLI11::CLI11 PRIVATE stsp_warnings)
+target_link_libraries(stsp_cli PUBLIC stsp CLI11::CLI11 fmt::fmt PRIVATE stsp_warnings)
 
 add_executable(stsp_tool stsp_main.cpp)
 set_target_properties(stsp_tool PROPERTIES OUTPUT_NAME stsp)
 # glog (a dependency of Ceres) only to silence Ceres' own log lines.
 target_link_libraries(stsp_tool PRIVATE stsp_cli glog::glog stsp_warnings)
+
+# Relative, so a moved installation still finds its library.
+file(RELATIVE_PATH _stsp_bin_to_lib "${CMAKE_INSTALL_FULL_BINDIR}" "${CMAKE_INSTALL_FULL_LIBDIR}")
+set_target_properties(stsp_tool PROPERTIES INSTALL_RPATH "$ORIGIN/${_stsp_bin_to_lib}")
+install(TARGETS stsp_tool RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -20,7 +20,8 @@ void ModelOptions::add_to(CLI::App& app, bool allow_many) {
   app.add_option("--model", model, "system: stsp, stuart-landau, van-der-pol, lorenz, bautin")
       ->capture_default_str();
   app.add_option("--presets-file", presets_file,
-                 "preset table (default: $STSP_DATA_DIR/presets.csv or the source data/)");
+                 "preset table (default: presets.csv in $STSP_DATA_DIR, else in the "
+                 "installation's share/stsp)");
   app.add_option("--neurons", neurons, "number of STSP neurons N (>= 2)")->capture_default_str();
   app.add_flag("--static-synapses", static_synapses, "static synapses: u phi = 1 (no STSP)");
   app.add_option("--w0", w0, "excitatory weight w0 (default 190, or the preset's); = --set w0=");

@@ -1,16 +1,12 @@
 #include "stsp/model/presets.hpp"
 
-#include <cstdlib>
 #include <fmt/format.h>
 #include <fstream>
 #include <sstream>
 
+#include "stsp/core/data.hpp"
 #include "stsp/core/error.hpp"
 #include "stsp/io/parse.hpp"
-
-#ifndef STSP_SOURCE_DATA_DIR
-#error "STSP_SOURCE_DATA_DIR must be defined by the build"
-#endif
 
 namespace stsp {
 
@@ -22,11 +18,7 @@ StspParameters Preset::apply(StspParameters base) const {
   return base;
 }
 
-std::filesystem::path default_presets_path() {
-  if (const char* dir = std::getenv("STSP_DATA_DIR"); dir && *dir)
-    return std::filesystem::path(dir) / "presets.csv";
-  return std::filesystem::path(STSP_SOURCE_DATA_DIR) / "presets.csv";
-}
+std::filesystem::path default_presets_path() { return data_file("presets.csv"); }
 
 std::vector<Preset> load_presets(const std::filesystem::path& path) {
   std::ifstream in(path);

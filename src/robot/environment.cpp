@@ -7,11 +7,8 @@
 #include <random>
 #include <sstream>
 
+#include "stsp/core/data.hpp"
 #include "stsp/core/error.hpp"
-
-#ifndef STSP_SOURCE_DATA_DIR
-#error "STSP_SOURCE_DATA_DIR must be defined by the build"
-#endif
 
 namespace stsp::robot {
 
@@ -101,11 +98,7 @@ Layout load_maze(const std::filesystem::path& path, double cell) {
   return parse_maze(ss.str(), path.string(), cell);
 }
 
-std::filesystem::path default_maze_path() {
-  if (const char* dir = std::getenv("STSP_DATA_DIR"); dir && *dir)
-    return std::filesystem::path(dir) / "maze.txt";
-  return std::filesystem::path(STSP_SOURCE_DATA_DIR) / "maze.txt";
-}
+std::filesystem::path default_maze_path() { return data_file("maze.txt"); }
 
 Layout arena_layout(double width, double height, int blocks, std::uint64_t seed) {
   Layout l;

@@ -17,7 +17,7 @@ struct Preset {
   StspParameters apply(StspParameters base = {}) const;
 };
 
-// $STSP_DATA_DIR/presets.csv if set, else the source tree's data/presets.csv.
+// presets.csv in the data directory (stsp/core/data.hpp).
 std::filesystem::path default_presets_path();
 
 // Throws InputError naming file, line and field on any malformed entry.

@@ -37,7 +37,7 @@ struct Layout {
 // row become one box. Throws InputError naming source, line and column.
 Layout parse_maze(const std::string& text, const std::string& source, double cell = 1.0);
 Layout load_maze(const std::filesystem::path& path, double cell = 1.0);
-// $STSP_DATA_DIR/maze.txt if set, else the source tree's data/maze.txt.
+// maze.txt in the data directory (stsp/core/data.hpp).
 std::filesystem::path default_maze_path();
 
 // A rectangle of walls centred on the origin with `blocks` movable blocks at
