@@ -49,6 +49,7 @@ add_library(stsp SHARED
   report/scan.cpp
   report/analyse.cpp
   report/continuation.cpp
+  report/robot.cpp
   pipeline/analyse.cpp
 )
 add_library(stsp::stsp ALIAS stsp)

@@ -8,6 +8,7 @@
 #include "cli_common.hpp"
 #include "stsp/core/error.hpp"
 #include "stsp/orbit/attractor.hpp"
+#include "stsp/report/robot.hpp"
 #include "stsp/robot/summary.hpp"
 #include "stsp/signal/waveform.hpp"
 
@@ -35,24 +36,6 @@ struct RobotOptions {
 };
 
 Cell num(double v) { return std::isfinite(v) ? Cell(v) : Cell(); }
-
-// The paper's transport for its mode names: loops (tori) and circles stay
-// bounded, snakes move ballistically, chaos diffuses.
-std::string paper_transport(const std::string& mode) {
-  if (mode == "torus" || mode == "circle") return "bounded";
-  if (mode == "snake") return "ballistic";
-  if (mode == "chaos") return "diffusive";
-  return "";
-}
-
-// Classification of the fitted MSD exponent: d² ~ τ^2 ballistic, τ diffusive,
-// τ^0 bounded; the thresholds sit halfway between.
-std::string transport(const RunSummary& s) {
-  if (!(s.distance > 1e-3) || !std::isfinite(s.msd.exponent)) return "at rest";
-  if (s.msd.exponent > 1.5) return "ballistic";
-  if (s.msd.exponent > 0.5) return "diffusive";
-  return "bounded";
-}
 
 WorldConfig world_config(const RobotOptions& o, const StspParameters& p, EnvironmentKind env) {
   WorldConfig c;
@@ -97,28 +80,9 @@ void check_times(const RobotOptions& o, double& transient) {
         fmt::format("--transient {} s must be shorter than --t-end {} s", transient, o.t_end));
 }
 
-std::vector<std::string> series_columns() {
-  std::vector<std::string> c{"t", "robot", "x", "y", "z", "qw", "qx", "qy", "qz", "vx", "vy",
-                             "vz", "wx", "wy", "wz"};
-  for (const char* v : {"xa", "xt", "x", "u", "phi"})
-    for (int i = 1; i <= 3; ++i) c.push_back(fmt::format("{}{}", v, i));
-  return c;
-}
-
-void series_rows(TableWriter& w, const World& world) {
-  std::vector<Cell> row;
-  for (int i = 0; i < world.robot_count(); ++i) {
-    const auto s = world.robot(i);
-    row.assign({world.time(), std::int64_t{i + 1}});
-    for (double v : s.position) row.emplace_back(v);
-    for (double v : s.quaternion) row.emplace_back(v);
-    for (double v : s.velocity) row.emplace_back(v);
-    for (double v : s.angular_velocity) row.emplace_back(v);
-    for (double v : s.xa) row.emplace_back(v);
-    for (double v : s.xt) row.emplace_back(v);
-    for (Eigen::Index k = 0; k < s.network.size(); ++k) row.emplace_back(s.network[k]);
-    w.row(row);
-  }
+void series_rows(TableWriter& w, const World& world, const std::vector<std::string>& columns) {
+  for (int i = 0; i < world.robot_count(); ++i)
+    w.row(report::cells_in_order(report::robot_sample_record(world, i), columns));
 }
 
 void run_summary(const RobotOptions& o, std::vector<ModelCase>& cases) {
@@ -148,49 +112,30 @@ void run_summary(const RobotOptions& o, std::vector<ModelCase>& cases) {
   std::unique_ptr<TableWriter> series;
   if (!o.series.empty()) {
     series_file = std::make_unique<OutputFile>(o.series);
-    series = std::make_unique<TableWriter>(series_file->stream(), f, series_columns(),
-                                           o.output.precision);
+    series = std::make_unique<TableWriter>(series_file->stream(), f,
+                                           report::robot_sample_columns(), o.output.precision);
   }
   OutputFile out(o.output.output);
-  TableWriter w(out.stream(), f,
-                {"set", "robot", "umax", "w0", "z0", "paper_mode", "paper_transport",
-                 "environment", "actuator", "status", "window_s", "distance_m", "mean_speed_m_s",
-                 "displacement_m", "xmin", "xmax", "ymin", "ymax", "msd_tau_min_s",
-                 "msd_tau_max_s", "msd_exponent", "msd_fit_rms", "transport",
-                 "weight_period_s", "weight_period_crossing_s", "period_jitter",
-                 "max_slider_error_m", "max_kinetic_energy_J", "ode_messages"},
-                o.output.precision);
+  TableWriter w(out.stream(), f, report::robot_summary_columns(), o.output.precision);
   for (std::size_t ci = 0; ci < cases.size(); ++ci) {
     const auto& c = cases[ci];
-    const std::string mode = c.preset ? c.preset->ground_mode : "";
-    std::vector<Cell> head{c.label, Cell(), c.params.umax, c.params.w0, c.params.z0, mode,
-                           paper_transport(mode), o.environment, o.actuator};
+    const report::RobotRunId id{c.label, c.params, c.preset ? c.preset->ground_mode : "",
+                                o.environment, o.actuator};
     World world(configs[ci]);
     RunRecord rec;
     try {
       rec = run(world, o.t_end, o.sample, series ? o.sample : 0.0,
-                [&](const World& wd) { series_rows(*series, wd); });
+                [&](const World& wd) { series_rows(*series, wd, series->columns()); });
     } catch (const NumericalError& e) {
       if (series) throw;  // a single run: fail as a whole, nothing written
-      head.emplace_back(fmt::format("failed: {}", e.what()));
-      head.resize(w.columns().size());
-      w.row(head);
+      w.row(report::cells_in_order(report::robot_failure_record(id, e.what()), w.columns()));
       continue;
     }
     for (std::size_t r = 0; r < rec.tracks.size(); ++r) {
       const auto s = summarise(rec.tracks[r], transient, tau_min, tau_max);
-      std::vector<Cell> row = head;
-      row[1] = static_cast<std::int64_t>(r + 1);
-      for (Cell v : {Cell("ok"), Cell(s.window), Cell(s.distance), Cell(s.mean_speed),
-                     Cell(s.displacement), Cell(s.xmin), Cell(s.xmax), Cell(s.ymin),
-                     Cell(s.ymax), Cell(s.msd.tau_min), Cell(s.msd.tau_max),
-                     num(s.msd.exponent), num(s.msd.fit_rms), Cell(transport(s)),
-                     num(s.spectral_period), num(s.weight_period.period),
-                     num(s.weight_period.jitter), Cell(rec.max_slider_error),
-                     Cell(rec.max_kinetic_energy),
-                     Cell(static_cast<std::int64_t>(world.solver_messages()))})
-        row.push_back(v);
-      w.row(row);
+      w.row(report::cells_in_order(
+          report::robot_summary_record(id, static_cast<int>(r + 1), s, rec, world.solver_messages()),
+          w.columns()));
     }
   }
   w.finish();

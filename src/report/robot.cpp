@@ -1,0 +1,110 @@
+#include "stsp/report/robot.hpp"
+
+#include <fmt/format.h>
+
+#include <cmath>
+
+namespace stsp::report {
+
+std::string paper_transport(const std::string& mode) {
+  if (mode == "torus" || mode == "circle") return "bounded";
+  if (mode == "snake") return "ballistic";
+  if (mode == "chaos") return "diffusive";
+  return "";
+}
+
+std::string transport(const robot::RunSummary& s) {
+  if (!(s.distance > 1e-3) || !std::isfinite(s.msd.exponent)) return "at rest";
+  if (s.msd.exponent > 1.5) return "ballistic";
+  if (s.msd.exponent > 0.5) return "diffusive";
+  return "bounded";
+}
+
+namespace {
+
+Record head(const RobotRunId& id, Cell robot) {
+  Record r;
+  r.set("set", id.set)
+      .set("robot", std::move(robot))
+      .set_var("{parameter}", "umax", id.params.umax)
+      .set_var("{parameter}", "w0", id.params.w0)
+      .set_var("{parameter}", "z0", id.params.z0)
+      .set("paper_mode", id.paper_mode)
+      .set("paper_transport", paper_transport(id.paper_mode))
+      .set("environment", id.environment)
+      .set("actuator", id.actuator);
+  return r;
+}
+
+}  // namespace
+
+Record robot_summary_record(const RobotRunId& id, int robot, const robot::RunSummary& s,
+                            const robot::RunRecord& run, long solver_messages) {
+  Record r = head(id, std::int64_t{robot});
+  r.set("status", std::string("ok"))
+      .set("window_s", s.window)
+      .set("distance_m", s.distance)
+      .set("mean_speed_m_s", s.mean_speed)
+      .set("displacement_m", s.displacement)
+      .set("xmin", s.xmin)
+      .set("xmax", s.xmax)
+      .set("ymin", s.ymin)
+      .set("ymax", s.ymax)
+      .set("msd_tau_min_s", s.msd.tau_min)
+      .set("msd_tau_max_s", s.msd.tau_max)
+      .num("msd_exponent", s.msd.exponent)
+      .num("msd_fit_rms", s.msd.fit_rms)
+      .set("transport", transport(s))
+      .num("weight_period_s", s.spectral_period)
+      .num("weight_period_crossing_s", s.weight_period.period)
+      .num("period_jitter", s.weight_period.jitter)
+      .set("max_slider_error_m", run.max_slider_error)
+      .set("max_kinetic_energy_J", run.max_kinetic_energy)
+      .set("ode_messages", static_cast<std::int64_t>(solver_messages));
+  return r;
+}
+
+Record robot_failure_record(const RobotRunId& id, const std::string& why) {
+  Record r = head(id, Cell());
+  r.set("status", fmt::format("failed: {}", why));
+  return r;
+}
+
+std::vector<std::string> robot_summary_columns() {
+  return robot_summary_record(RobotRunId{}, 1, robot::RunSummary{}, robot::RunRecord{}, 0).names();
+}
+
+Record robot_sample_record(const robot::World& world, int i) {
+  const auto s = world.robot(i);
+  Record r;
+  r.set("t", world.time()).set("robot", std::int64_t{i + 1});
+  const char* pos[] = {"x", "y", "z"};
+  const char* quat[] = {"qw", "qx", "qy", "qz"};
+  const char* vel[] = {"vx", "vy", "vz"};
+  const char* ang[] = {"wx", "wy", "wz"};
+  for (int k = 0; k < 3; ++k) r.set(pos[k], s.position[static_cast<std::size_t>(k)]);
+  for (int k = 0; k < 4; ++k) r.set(quat[k], s.quaternion[static_cast<std::size_t>(k)]);
+  for (int k = 0; k < 3; ++k) r.set(vel[k], s.velocity[static_cast<std::size_t>(k)]);
+  for (int k = 0; k < 3; ++k) r.set(ang[k], s.angular_velocity[static_cast<std::size_t>(k)]);
+  for (int k = 0; k < 3; ++k) r.set_k("xa{k}", k + 1, s.xa[static_cast<std::size_t>(k)]);
+  for (int k = 0; k < 3; ++k)
+    r.set_var("{observable}", fmt::format("xt{}", k + 1), s.xt[static_cast<std::size_t>(k)]);
+  // The network's state in its own order: x_1..x_3, u_1..u_3, phi_1..phi_3.
+  const int n = static_cast<int>(s.network.size()) / 3;
+  for (Eigen::Index k = 0; k < s.network.size(); ++k) {
+    const int var = static_cast<int>(k) / n, unit = static_cast<int>(k) % n + 1;
+    static constexpr const char* names[] = {"x", "u", "phi"};
+    r.set_var("{state}", fmt::format("{}{}", names[var], unit), s.network[k]);
+  }
+  return r;
+}
+
+std::vector<std::string> robot_sample_columns() {
+  std::vector<std::string> c{"t", "robot", "x", "y", "z", "qw", "qx", "qy", "qz", "vx", "vy",
+                             "vz", "wx", "wy", "wz"};
+  for (const char* v : {"xa", "xt", "x", "u", "phi"})
+    for (int i = 1; i <= 3; ++i) c.push_back(fmt::format("{}{}", v, i));
+  return c;
+}
+
+}  // namespace stsp::report
