@@ -27,8 +27,31 @@ if(NOT ODE_FOUND)
   message(FATAL_ERROR "missing ODE (Open Dynamics Engine): apt-get install libode-dev")
 endif()
 
+if(STSP_BUILD_PYTHON)
+  # Debian's interpreter: its NumPy is the one the module is tested with (a
+  # pyenv python3 earlier on PATH may lack it).
+  if(NOT DEFINED Python3_EXECUTABLE AND EXISTS /usr/bin/python3)
+    set(Python3_EXECUTABLE /usr/bin/python3 CACHE FILEPATH "Python of the module and its tests")
+  endif()
+  stsp_require(Python3 python3-dev COMPONENTS Interpreter Development.Module)
+  stsp_require(pybind11 "pybind11-dev python3-pybind11" CONFIG)
+endif()
+
+# A Python module that the tests import; a missing one stops configure.
+macro(stsp_require_python_module module debian_package)
+  execute_process(COMMAND ${Python3_EXECUTABLE} -c "import ${module}"
+                  RESULT_VARIABLE _stsp_rc OUTPUT_QUIET ERROR_QUIET)
+  if(NOT _stsp_rc EQUAL 0)
+    message(FATAL_ERROR "missing Python module ${module} for ${Python3_EXECUTABLE}: apt-get install ${debian_package}")
+  endif()
+endmacro()
+
 if(STSP_BUILD_TESTS)
   stsp_require(GTest libgtest-dev)
+  if(STSP_BUILD_PYTHON)
+    stsp_require_python_module(numpy python3-numpy)
+    stsp_require_python_module(pytest python3-pytest)
+  endif()
 endif()
 if(STSP_BUILD_BENCHMARKS)
   stsp_require(benchmark libbenchmark-dev)

@@ -5,7 +5,8 @@ packages=(
   build-essential cmake pkg-config git
   libsundials-dev libceres-dev libgoogle-glog-dev libeigen3-dev libboost-dev libode-dev
   libcli11-dev libfmt-dev nlohmann-json3-dev libgtest-dev libbenchmark-dev
-  python3 python3-numpy python3-scipy python3-matplotlib
+  python3 python3-dev python3-numpy python3-scipy python3-matplotlib
+  pybind11-dev python3-pybind11 python3-pytest
 )
 missing=()
 for p in "${packages[@]}"; do

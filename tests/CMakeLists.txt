@@ -48,5 +48,7 @@ add_test(NAME install_example
          COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${PROJECT_BINARY_DIR} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
                  -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/install-check -DCXX=${CMAKE_CXX_COMPILER}
                  -DLAUNCHER=${CMAKE_CXX_COMPILER_LAUNCHER} -DLIBDIR=${CMAKE_INSTALL_LIBDIR}
+                 -DPYTHON=$<$<BOOL:${STSP_BUILD_PYTHON}>:${Python3_EXECUTABLE}>
+                 -DPYTHON_DIR=${STSP_PYTHON_INSTALL_DIR}
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/install/check_install.cmake)
 set_tests_properties(install_example PROPERTIES LABELS install TIMEOUT 600)

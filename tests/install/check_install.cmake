@@ -8,6 +8,7 @@
 #     its library and the installed data without environment variables (a
 #     missing preset table is reported at the moved prefix's share/stsp),
 #     $STSP_DATA_DIR still overrides it;
+#     and so does the installed Python module;
 #  4. pkg-config's flags build and run a program against it.
 #
 # cmake -DBUILD_DIR=... -DSOURCE_DIR=... -DWORK_DIR=... -DCXX=... -P check_install.cmake
@@ -91,6 +92,16 @@ if(NOT out MATCHES "^stsp ${version}\n")
 endif()
 run("the installed stsp at a preset" ${CMAKE_COMMAND} -E env --unset=STSP_DATA_DIR
     ${moved}/bin/stsp simulate --preset C1 --t-end 0.1 --format csv)
+# The installed Python module: its library and data from the moved prefix.
+if(PYTHON)
+  run("importing the installed module" ${CMAKE_COMMAND} -E env --unset=STSP_DATA_DIR
+      PYTHONPATH=${moved}/${PYTHON_DIR} ${PYTHON} -c
+      "import stsp\nprint(stsp.__file__)\nprint(stsp.data_directory())\nprint(len(stsp.presets()))")
+  if(NOT out MATCHES "^${moved}/${PYTHON_DIR}/stsp[^\n/]*\\.so\n${moved}/share/stsp\n9\n$")
+    message(FATAL_ERROR "the installed module printed\n${out}")
+  endif()
+endif()
+
 file(RENAME ${moved}/share/stsp/presets.csv ${WORK_DIR}/presets.csv)
 execute_process(COMMAND ${CMAKE_COMMAND} -E env --unset=STSP_DATA_DIR
                 ${moved}/bin/stsp simulate --preset C1 --t-end 0.1
