@@ -11,6 +11,14 @@ option(STSP_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(STSP_BUILD_BENCHMARKS "Build the Google Benchmark targets" ON)
 option(STSP_BUILD_PYTHON "Build the Python module (pybind11)" ON)
 
+# A sanitized libstsp.so can be loaded only by a sanitized executable:
+# python3 is not one, nor is the example built against the installation.
+if(STSP_SANITIZE)
+  set(STSP_PYTHON OFF)
+else()
+  set(STSP_PYTHON ${STSP_BUILD_PYTHON})
+endif()
+
 list(APPEND CMAKE_MODULE_PATH "${CMAKE_CURRENT_SOURCE_DIR}/cmake")
 include(GNUInstallDirs)
 include(StspDependencies)
@@ -21,7 +29,7 @@ if(STSP_BUILD_TESTS)
 endif()
 add_subdirectory(src)
 add_subdirectory(tools)
-if(STSP_BUILD_PYTHON)
+if(STSP_PYTHON)
   add_subdirectory(python)
 endif()
 include(StspInstall)

@@ -27,7 +27,7 @@ if(NOT ODE_FOUND)
   message(FATAL_ERROR "missing ODE (Open Dynamics Engine): apt-get install libode-dev")
 endif()
 
-if(STSP_BUILD_PYTHON)
+if(STSP_PYTHON)
   # Debian's interpreter: its NumPy is the one the module is tested with (a
   # pyenv python3 earlier on PATH may lack it).
   if(NOT DEFINED Python3_EXECUTABLE AND EXISTS /usr/bin/python3)
@@ -48,7 +48,7 @@ endmacro()
 
 if(STSP_BUILD_TESTS)
   stsp_require(GTest libgtest-dev)
-  if(STSP_BUILD_PYTHON)
+  if(STSP_PYTHON)
     stsp_require_python_module(numpy python3-numpy)
     stsp_require_python_module(pytest python3-pytest)
   endif()

@@ -42,13 +42,15 @@ endif()
 stsp_test(test_orbit orbit/test_orbit.cpp)
 add_dependencies(test_orbit stsp_tool)
 
-# Installs into a prefix under the build tree, builds examples/ against it,
-# moves it and uses it again (tests/install/check_install.cmake).
-add_test(NAME install_example
-         COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${PROJECT_BINARY_DIR} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
-                 -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/install-check -DCXX=${CMAKE_CXX_COMPILER}
-                 -DLAUNCHER=${CMAKE_CXX_COMPILER_LAUNCHER} -DLIBDIR=${CMAKE_INSTALL_LIBDIR}
-                 -DPYTHON=$<$<BOOL:${STSP_BUILD_PYTHON}>:${Python3_EXECUTABLE}>
-                 -DPYTHON_DIR=${STSP_PYTHON_INSTALL_DIR}
-                 -P ${CMAKE_CURRENT_SOURCE_DIR}/install/check_install.cmake)
-set_tests_properties(install_example PROPERTIES LABELS install TIMEOUT 600)
+if(NOT STSP_SANITIZE)
+  # Installs into a prefix under the build tree, builds examples/ against it,
+  # moves it and uses it again (tests/install/check_install.cmake).
+  add_test(NAME install_example
+           COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${PROJECT_BINARY_DIR} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
+                   -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/install-check -DCXX=${CMAKE_CXX_COMPILER}
+                   -DLAUNCHER=${CMAKE_CXX_COMPILER_LAUNCHER} -DLIBDIR=${CMAKE_INSTALL_LIBDIR}
+                   -DPYTHON=$<$<BOOL:${STSP_PYTHON}>:${Python3_EXECUTABLE}>
+                   -DPYTHON_DIR=${STSP_PYTHON_INSTALL_DIR}
+                   -P ${CMAKE_CURRENT_SOURCE_DIR}/install/check_install.cmake)
+  set_tests_properties(install_example PROPERTIES LABELS install TIMEOUT 600)
+endif()
