@@ -29,15 +29,15 @@ add_dependencies(test_cli stsp_tool)
 target_link_libraries(test_cli PRIVATE nlohmann_json::nlohmann_json)
 add_dependencies(test_lyapunov stsp_tool)
 
-# The notebooks are executed headless as a test that every figure can still be
-# drawn from the tools' output. Debian's python3 carries numpy and matplotlib
-# (scripts/install-deps.sh); a pyenv python3 earlier on PATH may not.
-find_program(STSP_SYSTEM_PYTHON python3 PATHS /usr/bin NO_DEFAULT_PATH)
-if(STSP_SYSTEM_PYTHON)
+# The notebooks run on Jupyter's executor (nbclient) as a test that every
+# figure can still be drawn from the Python module; small grids and short
+# runs (STSP_NOTEBOOK_QUICK=1).
+if(STSP_PYTHON)
   add_test(NAME notebooks
-           COMMAND ${STSP_SYSTEM_PYTHON} ${PROJECT_SOURCE_DIR}/scripts/run_notebooks.py ${PROJECT_BINARY_DIR})
-  set_tests_properties(notebooks PROPERTIES LABELS notebooks TIMEOUT 600
-                       ENVIRONMENT "STSP_BIN=$<TARGET_FILE:stsp_tool>;STSP_FIGURES=${PROJECT_BINARY_DIR}/figures")
+           COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider
+                   ${CMAKE_CURRENT_SOURCE_DIR}/notebooks/test_notebooks.py)
+  set_tests_properties(notebooks PROPERTIES LABELS notebooks TIMEOUT 900
+    ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/python;STSP_NOTEBOOK_QUICK=1;STSP_FIGURES=${PROJECT_BINARY_DIR}/figures;MPLBACKEND=Agg;PYDEVD_DISABLE_FILE_VALIDATION=1")
 endif()
 stsp_test(test_orbit orbit/test_orbit.cpp)
 add_dependencies(test_orbit stsp_tool)
