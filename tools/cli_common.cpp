@@ -32,17 +32,17 @@ void ModelOptions::add_to(CLI::App& app, bool allow_many) {
                  "sigma, rho, beta");
 }
 
-namespace {
-
-std::pair<std::string, double> name_value(const std::string& kv) {
-  const auto eq = kv.find('=');
-  if (eq == std::string::npos || eq == 0)
-    throw InputError(fmt::format("--set '{}' must have the form name=value", kv));
-  const std::string name = kv.substr(0, eq);
-  return {name, parse_double(kv.substr(eq + 1), "--set " + name)};
+std::vector<std::pair<std::string, double>> parse_sets(const std::vector<std::string>& set) {
+  std::vector<std::pair<std::string, double>> out;
+  for (const auto& kv : set) {
+    const auto eq = kv.find('=');
+    if (eq == std::string::npos || eq == 0)
+      throw InputError(fmt::format("--set '{}' must have the form name=value", kv));
+    const std::string name = kv.substr(0, eq);
+    out.emplace_back(name, parse_double(kv.substr(eq + 1), "--set " + name));
+  }
+  return out;
 }
-
-}  // namespace
 
 std::vector<ModelCase> ModelOptions::resolve(bool allow_many) const {
   std::vector<ModelCase> cases;
@@ -50,7 +50,7 @@ std::vector<ModelCase> ModelOptions::resolve(bool allow_many) const {
   std::vector<std::pair<std::string, double>> sets;
   for (const auto& [name, v] : {std::pair{"w0", &w0}, std::pair{"z0", &z0}, std::pair{"umax", &umax}})
     if (v->has_value()) sets.emplace_back(name, **v);
-  for (const auto& kv : set) sets.push_back(name_value(kv));
+  for (auto& nv : parse_sets(set)) sets.push_back(std::move(nv));
   auto stsp_params = [&](StspParameters q) {
     q.n = neurons;
     q.static_synapses = static_synapses;

@@ -99,6 +99,9 @@ class ProgressLine {
 // --seed: one name for every seeded draw.
 void add_seed_option(CLI::App& app, std::uint64_t& seed, const std::string& what);
 
+// The name=value pairs of --set, in the order given; names are not checked.
+std::vector<std::pair<std::string, double>> parse_sets(const std::vector<std::string>& set);
+
 // Parses "x1,x2,..." into a state of the model, naming the bad entry.
 Vec parse_state(const std::string& text, const Model& m, const std::string& what);
 

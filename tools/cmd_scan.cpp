@@ -8,7 +8,6 @@
 
 #include "cli_common.hpp"
 #include "stsp/core/error.hpp"
-#include "stsp/io/parse.hpp"
 #include "stsp/scan/phase_scan.hpp"
 #include "stsp/scan/engine.hpp"
 #include "stsp/report/scan.hpp"
@@ -51,14 +50,10 @@ void run_scan_command(const ScanCliOptions& o) {
   base.n = o.neurons;
   base.static_synapses = o.static_synapses;
   if (o.umax) base.set("umax", *o.umax);
-  for (const auto& kv : o.set) {
-    const auto eq = kv.find('=');
-    if (eq == std::string::npos || eq == 0)
-      throw InputError(fmt::format("--set '{}' must have the form name=value", kv));
-    const std::string name = kv.substr(0, eq);
+  for (const auto& [name, v] : parse_sets(o.set)) {
     if (name == "w0" || name == "z0")
-      throw InputError(fmt::format("--set {}: {} is a scan axis, use --{}", kv, name, name));
-    base.set(name, parse_double(kv.substr(eq + 1), "--set " + name));
+      throw InputError(fmt::format("--set {}: {} is a scan axis, use --{}", name, name, name));
+    base.set(name, v);
   }
   base.validate();
   const ScanAxis w0 = ScanAxis::parse("w0", o.w0), z0 = ScanAxis::parse("z0", o.z0);
