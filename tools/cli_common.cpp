@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 #include <unistd.h>
 
+#include <charconv>
 #include <iostream>
 
 #include "stsp/core/error.hpp"
@@ -16,11 +17,13 @@ void ModelOptions::add_to(CLI::App& app, bool allow_many) {
                  allow_many ? "paper parameter set: T1, T2, C1, S1, S2, S3, chaos-U1a, chaos-U1b, "
                               "chaos-U4, a comma-separated list, or all"
                             : "paper parameter set: T1, T2, C1, S1, S2, S3, chaos-U1a, chaos-U1b, "
-                              "chaos-U4");
+                              "chaos-U4")
+      ->check(non_empty());
   app.add_option("--model", model, "system: stsp, stuart-landau, van-der-pol, lorenz, bautin")
       ->capture_default_str();
   app.add_option("--presets-file", presets_file,
-                 "preset table (default: $STSP_DATA_DIR/presets.csv or the source data/)");
+                 "preset table (default: $STSP_DATA_DIR/presets.csv or the source data/)")
+      ->check(non_empty());
   app.add_option("--neurons", neurons, "number of STSP neurons N (>= 2)")->capture_default_str();
   app.add_flag("--static-synapses", static_synapses, "static synapses: u phi = 1 (no STSP)");
   app.add_option("--w0", w0, "excitatory weight w0 (default 190, or the preset's); = --set w0=");
@@ -121,7 +124,8 @@ IntegratorOptions IntegratorCliOptions::resolve() const {
 void OutputOptions::add_to(CLI::App& app, const std::string& default_format) {
   format = default_format;
   app.add_option("--format", format, "output format: table, csv, json")->capture_default_str();
-  app.add_option("--output,-o", output, "output file (default: standard output)");
+  app.add_option("--output,-o", output, "output file (default: standard output; - as well)")
+      ->check(non_empty());
   app.add_option("--precision", precision, "significant digits of numbers (1..17)")
       ->capture_default_str();
 }
@@ -175,8 +179,28 @@ void ProgressLine::done() {
   shown_ = false;
 }
 
+CLI::Validator non_empty() {
+  return CLI::Validator(
+      [](std::string& s) { return s.empty() ? std::string("must not be empty") : std::string(); },
+      "", "NONEMPTY");
+}
+
+CLI::Validator seed_text() {
+  return CLI::Validator(
+      [](std::string& s) {
+        std::uint64_t v = 0;
+        const auto [end, ec] = std::from_chars(s.data(), s.data() + s.size(), v);
+        if (s.empty() || ec != std::errc() || end != s.data() + s.size())
+          return fmt::format("'{}' is not a whole number in [0, 18446744073709551615]", s);
+        return std::string();
+      },
+      "", "SEED");
+}
+
 void add_seed_option(CLI::App& app, std::uint64_t& seed, const std::string& what) {
-  app.add_option("--seed", seed, "seed of " + what)->capture_default_str();
+  app.add_option("--seed", seed, "seed of " + what + " (0 .. 2^64-1)")
+      ->check(seed_text())
+      ->capture_default_str();
 }
 
 Vec parse_state(const std::string& text, const Model& m, const std::string& what) {

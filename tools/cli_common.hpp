@@ -96,6 +96,11 @@ class ProgressLine {
   int last_percent_ = -1;
 };
 
+// Validators for options whose text has a form: not empty (a state, a
+// preset, a path); a seed, a whole number in [0, 2^64 - 1].
+CLI::Validator non_empty();
+CLI::Validator seed_text();
+
 // --seed: one name for every seeded draw.
 void add_seed_option(CLI::App& app, std::uint64_t& seed, const std::string& what);
 

@@ -161,7 +161,8 @@ void register_lyapunov(CLI::App& root, const Invocation& inv) {
   sub->add_option("--zero-tolerance", l.zero_tolerance,
                   "exponents with |lambda| <= max(this, 3 s.e.) count as zero [1/s]")
       ->capture_default_str();
-  sub->add_option("--x0", o->x0, "initial state, comma-separated (default: the model's)");
+  sub->add_option("--x0", o->x0, "initial state, comma-separated (default: the model's)")
+      ->check(non_empty());
   sub->add_option("--running", o->running,
                   "also write the running estimate (CSV: set, t, lambda...) to this file");
   sub->add_option("--running-every", l.running_every,

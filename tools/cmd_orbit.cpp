@@ -50,8 +50,11 @@ void run_orbit(const OrbitCliOptions& o, const Invocation& inv) {
     if (c.model->dim() != cases.front().model->dim())
       throw InputError("all sets must have the same state dimension");
 
-  // Everything is computed before the output is opened: a failure of a
-  // single run writes nothing and ends with a non-zero status.
+  // Both outputs are opened before the work (a bad path fails first) and
+  // committed after it: a failed single run writes nothing.
+  OutputFile out(o.output.output);
+  std::unique_ptr<OutputFile> orbit_out;
+  if (!o.orbit_file.empty()) orbit_out = std::make_unique<OutputFile>(o.orbit_file);
   std::vector<report::Record> rows, samples;
   int failed = 0;
   ProgressLine progress(o.progress.enabled() && o.starts > 0, "orbit");
@@ -81,12 +84,12 @@ void run_orbit(const OrbitCliOptions& o, const Invocation& inv) {
   }
   progress.done();
   const auto meta = metadata(inv, cases);
-  write_records(o.output, o.output.output, rows, meta);
-  if (!o.orbit_file.empty()) {
+  write_records(o.output, out, rows, meta);
+  if (orbit_out) {
     OutputOptions csv = o.output;
     csv.format = "csv";
     csv.precision = 12;
-    write_records(csv, o.orbit_file, samples, meta);
+    write_records(csv, *orbit_out, samples, meta);
   }
   if (failed > 0)
     std::cerr << fmt::format("stsp orbit: {} of {} rows failed (see the status column)\n", failed,
@@ -105,7 +108,8 @@ void register_orbit(CLI::App& root, const Invocation& inv) {
   opts->integrator.method = "dopri5";
   opts->output.add_to(*sub);
   opts->progress.add_to(*sub);
-  sub->add_option("--x0", opts->x0, "start state (default: the model's default start)");
+  sub->add_option("--x0", opts->x0, "start state (default: the model's default start)")
+      ->check(non_empty());
   sub->add_option("--starts", opts->starts,
                   "K > 0: K seeded random starts; one row per distinct attractor (up to symmetry)")
       ->capture_default_str();
@@ -130,7 +134,8 @@ void register_orbit(CLI::App& root, const Invocation& inv) {
   sub->add_flag("--multipliers", opts->multipliers,
                 "add |mu|, arg mu and ln|mu|/T of every Floquet multiplier");
   sub->add_option("--orbit-file", opts->orbit_file,
-                  "write each converged orbit, sampled over one period, as CSV to this file");
+                  "write each converged orbit, sampled over one period, as CSV to this file")
+      ->check(non_empty());
   sub->callback([opts, &inv] { run_orbit(*opts, inv); });
 }
 

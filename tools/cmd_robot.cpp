@@ -308,8 +308,7 @@ void register_robot(CLI::App& root, const Invocation& /*inv*/) {
       ->capture_default_str();
   sub->add_option("--noise", o->noise, "relative sensor noise sigma: x^a (1 + N(0, sigma))")
       ->capture_default_str();
-  sub->add_option("--seed", o->seed, "seed of the noise and of the block positions")
-      ->capture_default_str();
+  add_seed_option(*sub, o->seed, "the noise and of the block positions");
   sub->add_option("--controller-step", o->controller_step,
                   "network step over one physics step: rk4 or euler")
       ->capture_default_str();

@@ -65,6 +65,7 @@ void run_scan_command(const ScanCliOptions& o) {
   po.orbit.transient.t_max = o.t_max;
   const PhaseScan scan = o.along == "z0" ? PhaseScan(base, w0, z0, po) : PhaseScan(base, z0, w0, po);
 
+  if (o.threads < 0) throw InputError(fmt::format("--threads {} must be >= 0 (0: all cores)", o.threads));
   ScanRun run;
   run.definition = scan.definition();
   run.columns = report::phase_scan_columns(scan);
@@ -109,7 +110,7 @@ void register_scan(CLI::App& root, const Invocation& /*inv*/) {
       ->capture_default_str();
   sub->add_option("--starts", opts->starts, "starts per point in independent mode")
       ->capture_default_str();
-  sub->add_option("--seed", opts->seed, "seed of the random starts and kicks")->capture_default_str();
+  add_seed_option(*sub, opts->seed, "the random starts and kicks");
   sub->add_option("--lyapunov-duration", opts->lyapunov_duration,
                   "averaging time [s] of the Lyapunov spectrum that classifies points with no "
                   "periodic return as torus or chaos (0: off)")

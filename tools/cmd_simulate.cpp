@@ -41,7 +41,8 @@ void register_simulate(CLI::App& root, const Invocation& inv) {
   sub->add_option("--dt", opts->dt, "sampling interval of the output [s]")->capture_default_str();
   sub->add_option("--x0", opts->x0,
                   "initial state, comma-separated in the order of the state columns "
-                  "(default: the model's asymmetric default start)");
+                  "(default: the model's asymmetric default start)")
+      ->check(non_empty());
   sub->callback([opts, &inv] { run_simulate(*opts, inv); });
 }
 

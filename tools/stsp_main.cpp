@@ -3,6 +3,10 @@
 #include <CLI/CLI.hpp>
 #include <glog/logging.h>
 
+#include <fmt/format.h>
+#include <fmt/ranges.h>
+
+#include <algorithm>
 #include <iostream>
 
 #include "cli_common.hpp"
@@ -33,6 +37,15 @@ int main(int argc, char** argv) {
   stsp::cli::register_lyapunov(app, inv);
   stsp::cli::register_columns(app, inv);
   try {
+    // CLI11 would only say that a subcommand is required.
+    if (argc > 1 && argv[1][0] != '-') {
+      const std::string word = argv[1];
+      std::vector<std::string> known;
+      for (const auto* s : app.get_subcommands({})) known.push_back(s->get_name());
+      if (std::find(known.begin(), known.end(), word) == known.end())
+        throw stsp::InputError("unknown subcommand '" + word + "' (known: " +
+                               fmt::format("{}", fmt::join(known, ", ")) + ")");
+    }
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
     if (e.get_exit_code() == 0) return app.exit(e);  // --help, --version
