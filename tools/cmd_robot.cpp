@@ -1,7 +1,10 @@
 // `stsp robot`: the closed loop, sphere robots on ODE driven by the STSP
-// network. A summary row per preset (distance, speed, bounding box, MSD
-// exponent, weight period), optionally the time series of one run, or
-// (--compare) the isolated network next to the robot in air and on the ground.
+// network. A summary row per preset and robot (distance, speed, bounding box,
+// MSD exponent, weight period, the embodied mode with its evidence and,
+// with --lyapunov, the closed loop's largest Lyapunov exponent), optionally
+// the time series of one run and its saved state; with --starts K one row
+// per distinct mode reached from K random starts; or (--compare) the isolated
+// network next to the robot in air and on the ground.
 #include <cmath>
 #include <cstdio>
 #include <fmt/format.h>
@@ -10,6 +13,7 @@
 #include "stsp/core/error.hpp"
 #include "stsp/io/parse.hpp"
 #include "stsp/orbit/attractor.hpp"
+#include "stsp/report/robot.hpp"
 #include "stsp/robot/lyapunov.hpp"
 #include "stsp/robot/mode.hpp"
 #include "stsp/robot/starts.hpp"
@@ -74,24 +78,6 @@ std::optional<ParameterRamp> ramp_of(const RobotOptions& o) {
 
 Cell num(double v) { return std::isfinite(v) ? Cell(v) : Cell(); }
 
-// The paper's transport for its mode names: loops (tori) and circles stay
-// bounded, snakes move ballistically, chaos diffuses.
-std::string paper_transport(const std::string& mode) {
-  if (mode == "torus" || mode == "circle") return "bounded";
-  if (mode == "snake") return "ballistic";
-  if (mode == "chaos") return "diffusive";
-  return "";
-}
-
-// Classification of the fitted MSD exponent: d² ~ τ^2 ballistic, τ diffusive,
-// τ^0 bounded; the thresholds sit halfway between.
-std::string transport(const RunSummary& s) {
-  if (!(s.distance > 1e-3) || !std::isfinite(s.msd.exponent)) return "at rest";
-  if (s.msd.exponent > 1.5) return "ballistic";
-  if (s.msd.exponent > 0.5) return "diffusive";
-  return "bounded";
-}
-
 // The entry of a per-robot option for robot i: the same for all robots when
 // given once, robot i's when given once per robot.
 template <typename T>
@@ -141,6 +127,7 @@ void apply_starts(const RobotOptions& o, std::vector<RobotConfig>& robots) {
       r.heading = parse_double(*h, "--heading");
   }
 }
+
 
 WorldConfig world_config(const RobotOptions& o, const StspParameters& p, EnvironmentKind env) {
   if (o.robots < 1) throw InputError(fmt::format("--robots {} must be >= 1", o.robots));
@@ -194,43 +181,31 @@ void check_times(const RobotOptions& o, double& transient) {
                                  transient, ramp_end));
 }
 
-std::vector<std::string> series_columns() {
-  std::vector<std::string> c{"t", "robot", "x", "y", "z", "qw", "qx", "qy", "qz", "vx", "vy",
-                             "vz", "wx", "wy", "wz"};
-  for (const char* v : {"xa", "xt", "x", "u", "phi"})
-    for (int i = 1; i <= 3; ++i) c.push_back(fmt::format("{}{}", v, i));
-  return c;
+void msd_lags(const RobotOptions& o, double transient, double& tau_min, double& tau_max) {
+  const double window = o.t_end - transient;
+  tau_min = o.tau_min < 0 ? std::min(10.0, window / 40.0) : o.tau_min;
+  tau_max = o.tau_max < 0 ? 0.25 * window : o.tau_max;
+  if (!(tau_min > 0 && tau_max > tau_min && tau_max <= 0.5 * window))
+    throw InputError(fmt::format(
+        "MSD lags --msd-tau-min {} s and --msd-tau-max {} s must satisfy 0 < min < max <= "
+        "half the analysed window ({} s)",
+        tau_min, tau_max, 0.5 * window));
 }
 
-void series_rows(TableWriter& w, const World& world) {
-  std::vector<Cell> row;
-  for (int i = 0; i < world.robot_count(); ++i) {
-    const auto s = world.robot(i);
-    row.assign({world.time(), std::int64_t{i + 1}});
-    for (double v : s.position) row.emplace_back(v);
-    for (double v : s.quaternion) row.emplace_back(v);
-    for (double v : s.velocity) row.emplace_back(v);
-    for (double v : s.angular_velocity) row.emplace_back(v);
-    for (double v : s.xa) row.emplace_back(v);
-    for (double v : s.xt) row.emplace_back(v);
-    for (Eigen::Index k = 0; k < s.network.size(); ++k) row.emplace_back(s.network[k]);
-    w.row(row);
-  }
+// The options of --lyapunov, checked; none without it.
+std::optional<ClosedLoopLyapunovOptions> lyapunov_of(const RobotOptions& o) {
+  if (!o.lyapunov) return std::nullopt;
+  ClosedLoopLyapunovOptions lo;
+  lo.interval = o.lyapunov_interval;
+  lo.d0 = o.lyapunov_d0;
+  lo.validate();
+  (void)steps_in(o.lyapunov_interval, o.dt, "--lyapunov-interval");
+  return lo;
 }
 
-// The mode and its evidence, in the order of the summary's columns.
-void mode_cells(std::vector<Cell>& row, const ModeResult& m) {
-  const auto& r = m.returns;
-  for (Cell v : {Cell(mode_name(m.mode)), Cell(symmetry_name(m.symmetry)), num(m.period),
-                 Cell(std::int64_t{m.section_neuron}), Cell(std::int64_t{r.returns}),
-                 r.period_returns > 0 ? Cell(std::int64_t{r.period_returns}) : Cell(),
-                 num(r.spread), num(r.stretch), num(m.turn_per_period),
-                 num(m.displacement_per_period), num(m.total_turn), num(m.radius), num(m.inner),
-                 num(m.outer)})
-    row.push_back(v);
-  for (const auto& w : m.weights)
-    for (double v : {w.mean, w.amplitude, w.period, w.uptime}) row.push_back(num(v));
-  for (double v : m.shift) row.push_back(num(v));
+void series_rows(TableWriter& w, const World& world, const std::vector<std::string>& columns) {
+  for (int i = 0; i < world.robot_count(); ++i)
+    w.row(report::cells_in_order(report::robot_sample_record(world, i), columns));
 }
 
 void run_summary(const RobotOptions& o, std::vector<ModelCase>& cases) {
@@ -248,33 +223,21 @@ void run_summary(const RobotOptions& o, std::vector<ModelCase>& cases) {
     throw InputError("--quick-step draws on ODE's process-wide random generator, which a state "
                      "file cannot hold: use the direct solver (--quick-step 0) with "
                      "--save-state or --load-state");
+  if (o.lyapunov && o.quick > 0)
+    throw InputError("--lyapunov needs the direct solver: --quick-step reorders constraints "
+                     "with ODE's process-wide random generator, which the two copies would share");
   const auto is_stdout = [](const std::string& p) { return p.empty() || p == "-"; };
   if (o.series == "-" && is_stdout(o.output.output))
     throw InputError("--series - and the summary would both go to stdout: give --output FILE");
   if (o.save_state == "-" || (!o.save_state.empty() && o.save_state == o.output.output))
     throw InputError("--save-state needs a file of its own");
-  if (o.lyapunov && o.quick > 0)
-    throw InputError("--lyapunov needs the direct solver: --quick-step reorders constraints "
-                     "with ODE's process-wide random generator, which the two copies would share");
-  if (o.lyapunov) {
-    ClosedLoopLyapunovOptions lo;
-    lo.interval = o.lyapunov_interval;
-    lo.d0 = o.lyapunov_d0;
-    lo.validate();
-    (void)steps_in(o.lyapunov_interval, o.dt, "--lyapunov-interval");
-  }
+  const auto lyapunov_options = lyapunov_of(o);
   // Every configuration is checked before anything runs or is written.
   std::vector<WorldConfig> configs;
   for (const auto& c : cases) configs.push_back(world_config(o, c.params, env));
   (void)steps_in(o.sample, o.dt, "--sample");
-  const double window = o.t_end - transient;
-  const double tau_min = o.tau_min < 0 ? std::min(10.0, window / 40.0) : o.tau_min;
-  const double tau_max = o.tau_max < 0 ? 0.25 * window : o.tau_max;
-  if (!(tau_min > 0 && tau_max > tau_min && tau_max <= 0.5 * window))
-    throw InputError(fmt::format(
-        "MSD lags --msd-tau-min {} s and --msd-tau-max {} s must satisfy 0 < min < max <= "
-        "half the analysed window ({} s)",
-        tau_min, tau_max, 0.5 * window));
+  double tau_min, tau_max;
+  msd_lags(o, transient, tau_min, tau_max);
   // A loaded state is read before any output exists.
   std::optional<World> loaded;
   if (!o.load_state.empty()) {
@@ -286,32 +249,16 @@ void run_summary(const RobotOptions& o, std::vector<ModelCase>& cases) {
   std::unique_ptr<TableWriter> series;
   if (!o.series.empty()) {
     series_file = std::make_unique<OutputFile>(o.series);
-    series = std::make_unique<TableWriter>(series_file->stream(), f, series_columns(),
-                                           o.output.precision);
+    series = std::make_unique<TableWriter>(series_file->stream(), f,
+                                           report::robot_sample_columns(), o.output.precision);
   }
   OutputFile out(o.output.output);
-  TableWriter w(out.stream(), f,
-                {"set", "robot", "umax", "w0", "z0", "paper_mode", "paper_transport",
-                 "environment", "actuator", "status", "window_s", "distance_m", "mean_speed_m_s",
-                 "displacement_m", "xmin", "xmax", "ymin", "ymax", "msd_tau_min_s",
-                 "msd_tau_max_s", "msd_exponent", "msd_fit_rms", "transport",
-                 "weight_period_s", "weight_period_crossing_s", "period_jitter",
-                 "max_slider_error", "max_kinetic_energy_J", "ode_messages", "mode",
-                 "symmetry", "mode_period_s", "section_neuron", "returns", "return_period",
-                 "return_spread", "return_stretch", "turn_per_period_rad",
-                 "displacement_per_period_m", "total_turn_rad", "path_radius_m", "path_inner",
-                 "path_outer", "w1_mean_m", "w1_amplitude_m", "w1_period_s", "w1_uptime",
-                 "w2_mean_m", "w2_amplitude_m", "w2_period_s", "w2_uptime", "w3_mean_m",
-                 "w3_amplitude_m", "w3_period_s", "w3_uptime", "shift_12", "shift_23",
-                 "shift_13", "lyap_max", "lyap_max_se", "lyap_reduction"},
-                o.output.precision);
-  std::fprintf(stderr, "%s\n", mode_rule().c_str());
+  TableWriter w(out.stream(), f, report::robot_summary_columns(), o.output.precision);
   std::unique_ptr<OutputFile> state_file;
   for (std::size_t ci = 0; ci < cases.size(); ++ci) {
     const auto& c = cases[ci];
-    const std::string mode = c.preset ? c.preset->ground_mode : "";
-    std::vector<Cell> head{c.label, Cell(), c.params.umax, c.params.w0, c.params.z0, mode,
-                           paper_transport(mode), o.environment, o.actuator};
+    const report::RobotRunId id{c.label, c.params, c.preset ? c.preset->ground_mode : "",
+                                o.environment, o.actuator};
     World world = loaded ? std::move(*loaded) : World(configs[ci]);
     // Times count from the start of this run, which a loaded state moves.
     const double t0 = world.time();
@@ -321,14 +268,12 @@ void run_summary(const RobotOptions& o, std::vector<ModelCase>& cases) {
       RunOptions ro;
       ro.track_interval = o.sample;
       ro.sample_interval = series ? o.sample : 0.0;
+      ro.on_sample = [&](const World& wd) { series_rows(*series, wd, series->columns()); };
       ro.ramp = ramp_of(o);
       if (ro.ramp) ro.ramp->start = t0;
-      ro.on_sample = [&](const World& wd) { series_rows(*series, wd); };
       std::unique_ptr<ClosedLoopLyapunov> tracker;
-      if (o.lyapunov) {
-        ClosedLoopLyapunovOptions lo;
-        lo.interval = o.lyapunov_interval;
-        lo.d0 = o.lyapunov_d0;
+      if (lyapunov_options) {
+        auto lo = *lyapunov_options;
         lo.start = t0 + transient;
         tracker = std::make_unique<ClosedLoopLyapunov>(world, lo);
         ro.after_step = [&](const World& wd) { tracker->after_step(wd); };
@@ -337,31 +282,13 @@ void run_summary(const RobotOptions& o, std::vector<ModelCase>& cases) {
       if (tracker) lyap = tracker->result();
     } catch (const NumericalError& e) {
       if (series || stateful) throw;  // a single run: fail as a whole, nothing written
-      head.emplace_back(fmt::format("failed: {}", e.what()));
-      head.resize(w.columns().size());
-      w.row(head);
+      w.row(report::cells_in_order(report::robot_failure_record(id, e.what()), w.columns()));
       continue;
     }
     for (std::size_t r = 0; r < rec.tracks.size(); ++r) {
       const auto& tr = rec.tracks[r];
       const auto s = summarise(tr, t0 + transient, tau_min, tau_max);
-      std::vector<Cell> row = head;
-      row[1] = static_cast<std::int64_t>(r + 1);
-      for (Cell v : {Cell("ok"), Cell(s.window), Cell(s.distance), Cell(s.mean_speed),
-                     Cell(s.displacement), Cell(s.xmin), Cell(s.xmax), Cell(s.ymin),
-                     Cell(s.ymax), Cell(s.msd.tau_min), Cell(s.msd.tau_max),
-                     num(s.msd.exponent), num(s.msd.fit_rms), Cell(transport(s)),
-                     num(s.spectral_period), num(s.weight_period.period),
-                     num(s.weight_period.jitter), Cell(tr.max_slider_error),
-                     Cell(tr.max_kinetic_energy),
-                     Cell(static_cast<std::int64_t>(world.solver_messages()))})
-        row.push_back(v);
-      const auto& rc = configs[ci].robots[r];
-      ModeContext ctx;
-      ctx.radius = configs[ci].body.radius;
-      ctx.target_range = 2.0 * rc.network.p * rc.network.r;
-      ctx.noise_sigma = rc.noise_sigma;
-      ctx.ground = configs[ci].layout.ground;
+      ModeContext ctx = mode_context(configs[ci], static_cast<int>(r));
       if (lyap && std::isfinite(lyap->standard_error)) {
         ctx.lyapunov = lyap->exponent;
         ctx.lyapunov_se = lyap->standard_error;
@@ -370,14 +297,10 @@ void run_summary(const RobotOptions& o, std::vector<ModelCase>& cases) {
       if (o.explain)
         std::fprintf(stderr, "%s robot %zu: %s: %s\n", c.label.c_str(), r + 1,
                      mode_name(m.mode).c_str(), m.reason.c_str());
-      mode_cells(row, m);
-      if (lyap) {
-        row.push_back(num(lyap->exponent));
-        row.push_back(num(lyap->standard_error));
-        row.emplace_back(reduction_name(lyap->reduction));
-      }
-      row.resize(w.columns().size());
-      w.row(row);
+      w.row(report::cells_in_order(
+          report::robot_summary_record(id, static_cast<int>(r + 1), s, rec,
+                                       world.solver_messages(), m, lyap ? &*lyap : nullptr),
+          w.columns()));
     }
     if (!o.save_state.empty()) {
       state_file = std::make_unique<OutputFile>(o.save_state);
@@ -391,6 +314,8 @@ void run_summary(const RobotOptions& o, std::vector<ModelCase>& cases) {
   }
   if (state_file) state_file->commit();
   out.commit();
+  // The rule after the results: a failure stays one line.
+  std::fprintf(stderr, "%s\n", mode_rule().c_str());
 }
 
 // --starts K: one row per distinct embodied mode reached from K seeded starts.
@@ -406,24 +331,19 @@ void run_starts(const RobotOptions& o, std::vector<ModelCase>& cases) {
     throw InputError("--starts draws the network start and heading: no --x0 or --heading");
   if (o.lyapunov && o.quick > 0)
     throw InputError("--lyapunov needs the direct solver (--quick-step 0)");
+  if (o.threads < 1) throw InputError(fmt::format("--threads {} must be >= 1", o.threads));
   SurveyOptions so;
   so.t_end = o.t_end;
   so.transient = transient;
   so.sample = o.sample;
   (void)steps_in(o.sample, o.dt, "--sample");
-  const double window = o.t_end - transient;
-  so.tau_min = o.tau_min < 0 ? std::min(10.0, window / 40.0) : o.tau_min;
-  so.tau_max = o.tau_max < 0 ? 0.25 * window : o.tau_max;
+  msd_lags(o, transient, so.tau_min, so.tau_max);
   so.ramp = ramp_of(o);
-  so.lyapunov = o.lyapunov;
-  so.lyapunov_options.interval = o.lyapunov_interval;
-  so.lyapunov_options.d0 = o.lyapunov_d0;
-  if (o.lyapunov) {
-    so.lyapunov_options.validate();
-    (void)steps_in(o.lyapunov_interval, o.dt, "--lyapunov-interval");
+  if (const auto lo = lyapunov_of(o)) {
+    so.lyapunov = true;
+    so.lyapunov_options = *lo;
   }
   so.threads = o.threads;
-  if (o.threads < 1) throw InputError(fmt::format("--threads {} must be >= 1", o.threads));
   std::vector<WorldConfig> configs;
   std::vector<std::vector<RobotStart>> starts;
   for (const auto& c : cases) {
@@ -431,51 +351,32 @@ void run_starts(const RobotOptions& o, std::vector<ModelCase>& cases) {
     starts.push_back(random_robot_starts(c.params, o.starts, o.seed));
   }
   OutputFile out(o.output.output);
-  TableWriter w(out.stream(), f,
-                {"set", "umax", "w0", "z0", "paper_mode", "embodied_mode", "mode", "symmetry",
-                 "mode_period_s", "reached", "start", "start_x0", "start_heading_rad",
-                 "mean_speed_m_s", "msd_exponent", "turn_per_period_rad",
-                 "displacement_per_period_m", "return_spread", "return_stretch", "lyap_max",
-                 "lyap_max_se", "failed_starts"},
-                o.output.precision);
-  std::fprintf(stderr, "%s\n", mode_rule().c_str());
+  TableWriter w(out.stream(), f, report::robot_mode_group_columns(), o.output.precision);
   for (std::size_t ci = 0; ci < cases.size(); ++ci) {
     const auto& c = cases[ci];
+    const report::RobotRunId id{c.label, c.params, c.preset ? c.preset->ground_mode : "",
+                                o.environment, o.actuator};
     const auto runs = survey_starts(configs[ci], starts[ci], so);
     const auto groups = distinct_modes(runs);
-    const long failed = std::count_if(runs.begin(), runs.end(),
-                                      [](const SurveyRun& r) { return !r.failure.empty(); });
+    const int failed = static_cast<int>(std::count_if(
+        runs.begin(), runs.end(), [](const SurveyRun& r) { return !r.failure.empty(); }));
     for (std::size_t g = 0; g < groups.size(); ++g) {
       const auto& r = runs[groups[g].example];
-      const auto& m = r.mode;
-      std::vector<Cell> row{c.label, c.params.umax, c.params.w0, c.params.z0,
-                            c.preset ? Cell(c.preset->ground_mode) : Cell(),
-                            static_cast<std::int64_t>(g + 1), mode_name(m.mode),
-                            symmetry_name(m.symmetry), num(m.period),
-                            fmt::format("{}/{}", groups[g].count, o.starts),
-                            static_cast<std::int64_t>(groups[g].example + 1),
-                            start_text(r.start.network), r.start.heading,
-                            num(r.summary.mean_speed), num(r.summary.msd.exponent),
-                            num(m.turn_per_period), num(m.displacement_per_period),
-                            num(m.returns.spread), num(m.returns.stretch)};
-      row.push_back(r.lyapunov ? num(r.lyapunov->exponent) : Cell());
-      row.push_back(r.lyapunov ? num(r.lyapunov->standard_error) : Cell());
-      row.emplace_back(static_cast<std::int64_t>(failed));
-      w.row(row);
+      w.row(report::cells_in_order(
+          report::robot_mode_group_record(id, static_cast<int>(g + 1), r, groups[g].count,
+                                          o.starts, failed),
+          w.columns()));
       if (o.explain)
         std::fprintf(stderr, "%s mode %zu (start %zu): %s\n", c.label.c_str(), g + 1,
-                     groups[g].example + 1, m.reason.c_str());
+                     groups[g].example + 1, r.mode.reason.c_str());
     }
-    if (groups.empty()) {
-      std::vector<Cell> row{c.label, c.params.umax, c.params.w0, c.params.z0,
-                            c.preset ? Cell(c.preset->ground_mode) : Cell()};
-      row.resize(w.columns().size() - 1);
-      row.emplace_back(static_cast<std::int64_t>(failed));
-      w.row(row);
-    }
+    if (groups.empty())
+      w.row(report::cells_in_order(report::robot_survey_failure_record(id, o.starts, failed),
+                                   w.columns()));
   }
   w.finish();
   out.commit();
+  std::fprintf(stderr, "%s\n", mode_rule().c_str());
 }
 
 void run_compare(const RobotOptions& o, std::vector<ModelCase>& cases) {
@@ -495,7 +396,7 @@ void run_compare(const RobotOptions& o, std::vector<ModelCase>& cases) {
   for (const auto& c : cases) {
     const auto iso_series = isolated_targets(c.params, transient, o.t_end, o.sample);
     const Oscillation iso = oscillation(iso_series.t, iso_series.xt);
-    // The isolated cycle once more by shooting (issue 3's orbit code), with
+    // The isolated cycle once more by shooting (the orbit code), with
     // its own check: the trivial Floquet multiplier's distance from 1.
     const IsolatedNetwork net(c.params);
     const AttractorResult cycle = find_attractor(net, net.default_initial_state(), OrbitOptions{});
@@ -546,7 +447,7 @@ void run_compare(const RobotOptions& o, std::vector<ModelCase>& cases) {
 
 }  // namespace
 
-void register_robot(CLI::App& root) {
+void register_robot(CLI::App& root, const Invocation& /*inv*/) {
   auto o = std::make_shared<RobotOptions>();
   auto* sub = root.add_subcommand(
       "robot", "the closed loop: sphere robots on ODE driven by the STSP network");
@@ -558,7 +459,8 @@ void register_robot(CLI::App& root) {
                   "sampling interval of the series and of the statistics [s] (a multiple of --dt)")
       ->capture_default_str();
   sub->add_option("--transient", o->transient,
-                  "time discarded before the statistics [s] (default: a tenth of --t-end)");
+                  "time discarded before the statistics [s] (default: a tenth of --t-end; with "
+                  "a ramp, the ramp and a tenth of the rest)");
   sub->add_option("--msd-tau-min", o->tau_min,
                   "smallest lag of the MSD fit [s] (default 10, or a 40th of the window if less)");
   sub->add_option("--msd-tau-max", o->tau_max,
@@ -589,9 +491,7 @@ void register_robot(CLI::App& root) {
       ->capture_default_str();
   sub->add_option("--noise", o->noise, "relative sensor noise sigma: x^a (1 + N(0, sigma))")
       ->capture_default_str();
-  sub->add_option("--seed", o->seed,
-                  "seed of the noise, of the block positions and of the --starts")
-      ->capture_default_str();
+  add_seed_option(*sub, o->seed, "the noise, of the block positions and of the --starts");
   sub->add_option("--controller-step", o->controller_step,
                   "network step over one physics step: rk4 or euler")
       ->capture_default_str();

@@ -8,9 +8,9 @@
 
 #include "cli_common.hpp"
 #include "stsp/core/error.hpp"
-#include "stsp/io/parse.hpp"
 #include "stsp/scan/phase_scan.hpp"
 #include "stsp/scan/engine.hpp"
+#include "stsp/report/scan.hpp"
 
 namespace stsp::cli {
 
@@ -50,14 +50,10 @@ void run_scan_command(const ScanCliOptions& o) {
   base.n = o.neurons;
   base.static_synapses = o.static_synapses;
   if (o.umax) base.set("umax", *o.umax);
-  for (const auto& kv : o.set) {
-    const auto eq = kv.find('=');
-    if (eq == std::string::npos || eq == 0)
-      throw InputError(fmt::format("--set '{}' must have the form name=value", kv));
-    const std::string name = kv.substr(0, eq);
+  for (const auto& [name, v] : parse_sets(o.set)) {
     if (name == "w0" || name == "z0")
-      throw InputError(fmt::format("--set {}: {} is a scan axis, use --{}", kv, name, name));
-    base.set(name, parse_double(kv.substr(eq + 1), "--set " + name));
+      throw InputError(fmt::format("--set {}: {} is a scan axis, use --{}", name, name, name));
+    base.set(name, v);
   }
   base.validate();
   const ScanAxis w0 = ScanAxis::parse("w0", o.w0), z0 = ScanAxis::parse("z0", o.z0);
@@ -69,9 +65,10 @@ void run_scan_command(const ScanCliOptions& o) {
   po.orbit.transient.t_max = o.t_max;
   const PhaseScan scan = o.along == "z0" ? PhaseScan(base, w0, z0, po) : PhaseScan(base, z0, w0, po);
 
+  if (o.threads < 0) throw InputError(fmt::format("--threads {} must be >= 0 (0: all cores)", o.threads));
   ScanRun run;
   run.definition = scan.definition();
-  run.columns = scan.columns();
+  run.columns = report::phase_scan_columns(scan);
   run.lines = scan.lines();
   run.line_length = scan.line_length();
   run.shard = ShardSpec::parse(o.shard);
@@ -84,12 +81,17 @@ void run_scan_command(const ScanCliOptions& o) {
   else if (o.progress == "always") run.progress = true;
   else if (o.progress != "never")
     throw InputError(fmt::format("--progress '{}' must be auto, always or never", o.progress));
-  run_scan(run, [&scan](int l) { return scan.line(l); });
+  run_scan(run, [&scan, &run](int l) {
+    std::vector<std::vector<Cell>> rows;
+    for (const auto& p : scan.line(l))
+      rows.push_back(report::cells_in_order(report::phase_point_record(scan, p), run.columns));
+    return rows;
+  });
 }
 
 }  // namespace
 
-void register_scan(CLI::App& root) {
+void register_scan(CLI::App& root, const Invocation& /*inv*/) {
   auto opts = std::make_shared<ScanCliOptions>();
   auto* sub = root.add_subcommand(
       "scan", "phase diagram of the isolated network on a (w0, z0) grid (CSV rows, resumable)");
@@ -108,7 +110,7 @@ void register_scan(CLI::App& root) {
       ->capture_default_str();
   sub->add_option("--starts", opts->starts, "starts per point in independent mode")
       ->capture_default_str();
-  sub->add_option("--seed", opts->seed, "seed of the random starts and kicks")->capture_default_str();
+  add_seed_option(*sub, opts->seed, "the random starts and kicks");
   sub->add_option("--lyapunov-duration", opts->lyapunov_duration,
                   "averaging time [s] of the Lyapunov spectrum that classifies points with no "
                   "periodic return as torus or chaos (0: off)")

@@ -33,6 +33,16 @@ std::string symmetry_name(WeightSymmetry s) {
   return "none";
 }
 
+ModeContext mode_context(const WorldConfig& c, int robot) {
+  const auto& r = c.robots.at(static_cast<std::size_t>(robot));
+  ModeContext ctx;
+  ctx.radius = c.body.radius;
+  ctx.target_range = 2.0 * r.network.p * r.network.r;
+  ctx.noise_sigma = r.noise_sigma;
+  ctx.ground = c.layout.ground;
+  return ctx;
+}
+
 namespace {
 
 using C = std::complex<double>;

@@ -62,11 +62,7 @@ SurveyRun run_one(const WorldConfig& base, const RobotStart& start, const Survey
     const auto rec = run(w, t0 + o.t_end, ro);
     const auto& tr = rec.tracks.front();
     r.summary = summarise(tr, t0 + o.transient, o.tau_min, o.tau_max);
-    ModeContext ctx;
-    ctx.radius = c.body.radius;
-    ctx.target_range = 2.0 * c.robots.front().network.p * c.robots.front().network.r;
-    ctx.noise_sigma = c.robots.front().noise_sigma;
-    ctx.ground = c.layout.ground;
+    ModeContext ctx = mode_context(c, 0);
     if (lyap) {
       r.lyapunov = lyap->result();
       if (std::isfinite(r.lyapunov->standard_error)) {

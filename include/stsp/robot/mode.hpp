@@ -73,6 +73,10 @@ struct ModeContext {
   std::optional<double> lyapunov, lyapunov_se;  // closed-loop exponent [1/s], when measured
 };
 
+// The context of robot i of a world of configuration c (its size, target
+// range, noise and whether there is ground), without a Lyapunov exponent.
+ModeContext mode_context(const WorldConfig& c, int robot);
+
 struct ModeResult {
   Mode mode = Mode::Other;
   WeightSymmetry symmetry = WeightSymmetry::None;
