@@ -363,8 +363,9 @@ void run_starts(const RobotOptions& o, std::vector<ModelCase>& cases) {
     for (std::size_t g = 0; g < groups.size(); ++g) {
       const auto& r = runs[groups[g].example];
       w.row(report::cells_in_order(
-          report::robot_mode_group_record(id, static_cast<int>(g + 1), r, groups[g].count,
-                                          o.starts, failed),
+          report::robot_mode_group_record(id, static_cast<int>(g + 1),
+                                          static_cast<int>(groups[g].example + 1), r,
+                                          groups[g].count, o.starts, failed),
           w.columns()));
       if (o.explain)
         std::fprintf(stderr, "%s mode %zu (start %zu): %s\n", c.label.c_str(), g + 1,

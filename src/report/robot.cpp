@@ -108,8 +108,9 @@ Record robot_lyapunov_record(const robot::ClosedLoopLyapunovResult* l) {
   return r;
 }
 
-Record robot_mode_group_record(const RobotRunId& id, int index, const robot::SurveyRun& example,
-                               int count, int starts, int failed) {
+Record robot_mode_group_record(const RobotRunId& id, int index, int start,
+                               const robot::SurveyRun& example, int count, int starts,
+                               int failed) {
   Record r = head(id, Cell());
   const auto& m = example.mode;
   r.set("status", std::string("ok"))
@@ -118,6 +119,7 @@ Record robot_mode_group_record(const RobotRunId& id, int index, const robot::Sur
       .set("weight_symmetry", robot::symmetry_name(m.symmetry))
       .num("mode_period_s", m.period)
       .set("reached", fmt::format("{}/{}", count, starts))
+      .set("start", std::int64_t{start})
       .set("start_x0", robot::start_text(example.start.network))
       .set("start_heading_rad", example.start.heading)
       .num("mean_speed_m_s", example.summary.mean_speed)
@@ -140,7 +142,7 @@ Record robot_survey_failure_record(const RobotRunId& id, int starts, int failed)
 }
 
 std::vector<std::string> robot_mode_group_columns() {
-  return robot_mode_group_record(RobotRunId{}, 1, robot::SurveyRun{}, 0, 0, 0).names();
+  return robot_mode_group_record(RobotRunId{}, 1, 1, robot::SurveyRun{}, 0, 0, 0).names();
 }
 
 Record robot_failure_record(const RobotRunId& id, const std::string& why) {

@@ -212,6 +212,7 @@ const std::vector<ColumnInfo>& vocabulary() {
       {"embodied_mode", "1", "number of the distinct embodied mode within its set, from 1",
        "robot --starts"},
       {"reached", "", "starts that reached this mode / starts tried", "robot --starts"},
+      {"start", "1", "number of the first start that reached it, from 1", "robot --starts"},
       {"start_x0", "", "network start of the first start that reached it (for --x0)",
        "robot --starts"},
       {"start_heading_rad", "rad", "its heading (for --heading)", "robot --starts"},

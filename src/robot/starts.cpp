@@ -110,10 +110,13 @@ std::vector<SurveyRun> survey_starts(const WorldConfig& config,
 }
 
 bool same_mode(const ModeResult& a, const ModeResult& b, double tol) {
-  if (a.mode != b.mode || a.symmetry != b.symmetry) return false;
+  if (a.mode != b.mode) return false;
   const bool pa = std::isfinite(a.period), pb = std::isfinite(b.period);
   if (pa != pb) return false;
-  return !pa || std::abs(a.period - b.period) <= tol * b.period;
+  // Without a period the weights' statistics are window averages of an
+  // irregular motion, and their symmetry changes with the window.
+  if (!pa) return true;
+  return a.symmetry == b.symmetry && std::abs(a.period - b.period) <= tol * b.period;
 }
 
 std::vector<ModeGroup> distinct_modes(const std::vector<SurveyRun>& runs, double tol) {

@@ -49,10 +49,11 @@ Record robot_mode_record(const robot::ModeResult& m);
 Record robot_lyapunov_record(const robot::ClosedLoopLyapunovResult* r);
 
 // One distinct embodied mode of a `--starts` survey: how many of the starts
-// reached it, the first start that did (to repeat with --x0 and --heading),
-// its mode and transport; `index` counts from 1.
-Record robot_mode_group_record(const RobotRunId& id, int index, const robot::SurveyRun& example,
-                               int count, int starts, int failed);
+// reached it, the first start that did (number `start`, to repeat with --x0
+// and --heading), its mode and transport; `index` and `start` count from 1.
+Record robot_mode_group_record(const RobotRunId& id, int index, int start,
+                               const robot::SurveyRun& example, int count, int starts,
+                               int failed);
 // A set none of whose starts completed.
 Record robot_survey_failure_record(const RobotRunId& id, int starts, int failed);
 std::vector<std::string> robot_mode_group_columns();

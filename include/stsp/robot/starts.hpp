@@ -53,12 +53,14 @@ std::vector<SurveyRun> survey_starts(const WorldConfig& config,
                                      const std::vector<RobotStart>& starts,
                                      const SurveyOptions& options);
 
-// Two runs reach the same embodied mode when they have the same name and
-// weight symmetry (which does not depend on which weight is which) and, if
-// periodic, periods within `period_tolerance` (relative): the period of one
-// mode from different starts agrees to the section's precision, so 1 % only
-// separates genuinely different cycles. Circles in either sense, snakes in any
-// direction are one mode (the ground's symmetries).
+// Two runs reach the same embodied mode when they have the same name and, if
+// periodic, the same weight symmetry (which does not depend on which weight
+// is which) and periods within `period_tolerance` (relative): the period of
+// one mode from different starts agrees to the section's precision, so 1 %
+// only separates genuinely different cycles. Circles in either sense, snakes
+// in any direction are one mode (the ground's symmetries). Modes without a
+// period are told apart by name only: their weights' symmetry is a window
+// average of an irregular motion.
 bool same_mode(const ModeResult& a, const ModeResult& b, double period_tolerance = 0.01);
 
 struct ModeGroup {
