@@ -57,12 +57,14 @@ void BM_MonodromyC1(benchmark::State& state, stsp::Method method) {
   const auto tr = stsp::detect_oscillation(*m, m->default_initial_state(), {});
   stsp::IntegratorOptions io = stsp::ShootingOptions::default_integrator();
   io.method = method;
-  stsp::FlowMap flow(*m, io);
-  stsp::Vec end(m->dim());
-  stsp::Mat M;
+  // The flow as shooting configures it (error control by integrator family).
+  stsp::ShootingProblem shooting(*m, 1, io);
+  stsp::VariationalFlow& flow = shooting.flow();
+  const stsp::Mat identity = stsp::Mat::Identity(m->dim(), m->dim());
   for (auto _ : state) {
-    flow.evaluate(tr.x, tr.period, end, &M);
-    benchmark::DoNotOptimize(M.data());
+    flow.reset(0.0, tr.x, identity);
+    flow.advance(tr.period);
+    benchmark::DoNotOptimize(flow.tangents().data());
   }
 }
 BENCHMARK_CAPTURE(BM_MonodromyC1, dopri5, stsp::Method::Dopri5)->Unit(benchmark::kMillisecond);

@@ -14,9 +14,9 @@ add_library(stsp
   integrate/integrator.cpp
   integrate/cvode_integrator.cpp
   integrate/odeint_integrator.cpp
-  integrate/flow_map.cpp
-  integrate/tangent_flow_cvode.cpp
-  integrate/tangent_flow_odeint.cpp
+  integrate/variational_flow.cpp
+  integrate/variational_cvodes.cpp
+  integrate/variational_dopri5.cpp
   equilibria/equilibria.cpp
   equilibria/equilibrium.cpp
   orbit/shooting.cpp

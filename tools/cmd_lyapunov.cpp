@@ -42,18 +42,18 @@ FloquetCheck floquet_check(const Model& m, ConstVecRef start) {
     return c;
   }
   c.period = a.orbit.period;
-  FlowMap flow(m, ShootingOptions::default_integrator());
+  VariationalFlow flow(m, VariationalFlowOptions(ShootingOptions::default_integrator()));
   // Segments short enough that none contracts a direction by more than ~e^3
   // relative to another at the rates of the toolkit's models (|lambda| < 30).
   const int segments = std::max(8, static_cast<int>(std::ceil(c.period / 0.1)));
   std::vector<Mat> segs;
-  Vec x = a.orbit.x0(), next(m.dim());
+  Vec x = a.orbit.x0();
   try {
     for (int i = 0; i < segments; ++i) {
-      Mat A;
-      flow.evaluate(x, c.period / segments, next, &A);
-      segs.push_back(std::move(A));
-      x = next;
+      flow.reset(0.0, x, Mat::Identity(m.dim(), m.dim()));
+      flow.advance(c.period / segments);
+      segs.push_back(flow.tangents());
+      x = flow.state();
     }
     c.exponents = floquet_exponents_product_qr(segs, c.period);
   } catch (const NumericalError& e) {

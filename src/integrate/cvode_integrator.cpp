@@ -28,6 +28,7 @@ struct CvodeIntegrator::Impl {
 
   int ns = 0, pending_ns = 0;
   std::vector<std::string> sens_params, pending_sens_params;
+  bool sens_errcon = true, pending_sens_errcon = true;
   std::unique_ptr<sundials::NVectorArray> yS;
   Mat S, dS;   // scratch for the sensitivity right-hand side
   Vec fx, dfdp;
@@ -137,20 +138,23 @@ struct CvodeIntegrator::Impl {
     MutMap(N_VGetArrayPointer(y.get()), n) = x0;
     const bool events_changed = pending_events.count != events.count || !initialised;
     events = pending_events;
-    const bool sens_changed = pending_ns != ns || pending_sens_params != sens_params;
+    const bool sens_changed = pending_ns != ns || pending_sens_params != sens_params ||
+                              pending_sens_errcon != sens_errcon;
     if (!initialised || sens_changed) {
       // A fresh CVODE memory is the simplest correct way to change the
       // number of sensitivity vectors.
       create();
       ns = pending_ns;
       sens_params = pending_sens_params;
+      sens_errcon = pending_sens_errcon;
       if (ns > 0) {
         yS = std::make_unique<sundials::NVectorArray>(ns, n, ctx);
         load_sens(S0);
         check_setup(CVodeSensInit(mem.get(), ns, CV_STAGGERED, &Impl::sens_rhs, yS->get()),
                     "CVodeSensInit");
         check_setup(CVodeSensEEtolerances(mem.get()), "CVodeSensEEtolerances");
-        check_setup(CVodeSetSensErrCon(mem.get(), SUNTRUE), "CVodeSetSensErrCon");
+        check_setup(CVodeSetSensErrCon(mem.get(), sens_errcon ? SUNTRUE : SUNFALSE),
+                    "CVodeSetSensErrCon");
       }
     }
     check_setup(CVodeReInit(mem.get(), t0, y.get()), "CVodeReInit");
@@ -194,13 +198,15 @@ void CvodeIntegrator::set_events(EventSpec events) {
   impl_->pending_events = std::move(events);
 }
 
-void CvodeIntegrator::enable_sensitivities(int columns, std::vector<std::string> parameters) {
+void CvodeIntegrator::enable_sensitivities(int columns, std::vector<std::string> parameters,
+                                           bool error_control) {
   if (columns < 0 || static_cast<int>(parameters.size()) > columns)
     throw InputError(fmt::format("sensitivity columns = {} cannot hold {} parameters", columns,
                                  parameters.size()));
   for (const auto& p : parameters) (void)model_.parameter(p);  // rejects unknown names
   impl_->pending_ns = columns;
   impl_->pending_sens_params = std::move(parameters);
+  impl_->pending_sens_errcon = error_control;
 }
 
 int CvodeIntegrator::sensitivity_columns() const { return impl_->ns; }

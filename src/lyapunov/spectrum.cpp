@@ -7,8 +7,8 @@
 #include <numbers>
 #include <random>
 
-#include "../integrate/tangent_flow.hpp"
 #include "stsp/core/error.hpp"
+#include "stsp/integrate/variational_flow.hpp"
 
 namespace stsp {
 
@@ -32,10 +32,7 @@ void LyapunovOptions::validate() const {
     bad(fmt::format("running-estimate spacing {} must be >= 0 s", running_every));
   if (!(zero_tolerance > 0 && std::isfinite(zero_tolerance)))
     bad(fmt::format("zero tolerance {} must be > 0 (1/s)", zero_tolerance));
-  integrator.validate();
-  if (integrator.method == Method::Rosenbrock4)
-    bad("integrator 'rosenbrock4' cannot carry tangent vectors (its augmented Jacobian needs "
-        "second derivatives); use bdf, adams or dopri5");
+  VariationalFlowOptions(integrator).validate();
 }
 
 Mat random_orthonormal(int dim, int k, std::uint64_t seed) {
@@ -177,8 +174,13 @@ LyapunovResult lyapunov_spectrum(const Model& m, ConstVecRef x0, const LyapunovO
     add(res.stats, integ->stats());
   }
 
-  auto flow = is_cvode(o.integrator.method) ? detail::make_cvode_tangent_flow(m, k, o.integrator)
-                                            : detail::make_odeint_tangent_flow(m, k, o.integrator);
+  VariationalFlowOptions fo;
+  fo.integrator = o.integrator;
+  fo.divergence = true;
+  fo.error_control = ErrorControl::StateAndTangents;
+  fo.first_step = 1e-4;  // the controller finds its step within a few steps
+  fo.keep_step_size = true;  // every interval continues the one trajectory
+  VariationalFlow flow(m, fo);
   Mat Q = random_orthonormal(n, k, o.seed);
   const bool adaptive = o.interval == 0;
   const double log_target = std::log(o.max_contraction);
@@ -211,9 +213,9 @@ LyapunovResult lyapunov_spectrum(const Model& m, ConstVecRef x0, const LyapunovO
     const double boundary = block_end(block);
     double stop = std::min(t + h, boundary);
     if (boundary - stop < 1e-6 * h) stop = boundary;  // no sliver interval
-    flow->reset(t, x, Q);
-    flow->advance(stop);
-    auto qr = reorthonormalise(flow->tangents(), fmt::format("at t = {:.10g}", stop));
+    flow.reset(t, x, Q);
+    flow.advance(stop);
+    auto qr = reorthonormalise(flow.tangents(), fmt::format("at t = {:.10g}", stop));
     if (adaptive) {
       const double len = stop - t;
       const double lc = std::max(qr.log_contraction, 1e-3);
@@ -228,7 +230,7 @@ LyapunovResult lyapunov_spectrum(const Model& m, ConstVecRef x0, const LyapunovO
     }
     if (block >= 0) {
       block_sum.col(block) += qr.log_r;
-      div_sum += flow->divergence_integral();
+      div_sum += flow.divergence_integral();
       ++res.intervals;
       if (o.running_every > 0 && stop - t_avg0 >= next_running * (1 - 1e-12)) {
         LyapunovRunningPoint p;
@@ -239,13 +241,13 @@ LyapunovResult lyapunov_spectrum(const Model& m, ConstVecRef x0, const LyapunovO
         while (next_running <= stop - t_avg0) next_running += o.running_every;
       }
     }
-    x = flow->state();
+    x = flow.state();
     Q = std::move(qr.Q);
     t = stop;
     if (stop == boundary) ++block;
     report_progress(t);
   }
-  add(res.stats, flow->stats());
+  add(res.stats, flow.stats());
   if (o.running_every > 0 && (res.running.empty() || res.running.back().t < o.duration * (1 - 1e-12))) {
     const Vec est = block_sum.rowwise().sum() / o.duration;
     res.running.push_back({o.duration, std::vector<double>(est.data(), est.data() + k)});

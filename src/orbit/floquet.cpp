@@ -6,7 +6,7 @@
 
 #include "stsp/core/error.hpp"
 #include "stsp/orbit/floquet.hpp"
-#include "stsp/integrate/flow_map.hpp"
+#include "stsp/integrate/variational_flow.hpp"
 #include "internal.hpp"
 
 namespace stsp {

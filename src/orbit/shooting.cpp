@@ -10,10 +10,25 @@
 
 namespace stsp {
 
+namespace {
+
+// Dopri5's derivatives ride on the steps the state chooses (their accuracy
+// shows in the trivial multiplier); CVODES keeps its sensitivities in the
+// error test, so that it is the stricter reference the tests compare with.
+VariationalFlowOptions shooting_flow(const IntegratorOptions& opts, std::string parameter) {
+  VariationalFlowOptions o;
+  o.integrator = opts;
+  o.parameter = std::move(parameter);
+  o.error_control = is_cvode(opts.method) ? ErrorControl::StateAndTangents : ErrorControl::State;
+  return o;
+}
+
+}  // namespace
+
 ShootingProblem::ShootingProblem(const Model& m, int segments, const IntegratorOptions& opts,
                                  std::string parameter)
-    : model_(m), n_(m.dim()), m_(segments), flow_(m, opts, std::move(parameter)), end_(n_),
-      f_(n_), dp_(n_), seg_(n_, n_) {
+    : model_(m), n_(m.dim()), m_(segments), flow_(m, shooting_flow(opts, std::move(parameter))),
+      f_(n_), identity_(Mat::Identity(n_, n_)) {
   if (segments < 1) throw InputError(fmt::format("shooting segments = {} must be >= 1", segments));
   anchor_ = Vec::Zero(n_);
   normal_ = Vec::Unit(n_, 0);
@@ -54,21 +69,23 @@ void ShootingProblem::evaluate(ConstVecRef z, VecRef r, Mat* jac, Vec* dr_dp,
   if (segment_jacobians) segment_jacobians->assign(m, Mat());
   if (monodromy_factors) monodromy_factors->clear();
   std::vector<Mat> pieces;
+  const Mat none(n, 0);
   for (int k = 0; k < m; ++k) {
     const int next = (k + 1) % m;
-    flow_.evaluate(z.segment(k * n, n), tau, end_, want_seg ? &seg_ : nullptr,
-                   dr_dp ? &dp_ : nullptr, monodromy_factors ? &pieces : nullptr);
+    flow_.reset(0.0, z.segment(k * n, n), want_seg || dr_dp ? identity_ : none, dr_dp != nullptr);
+    flow_.advance(tau, monodromy_factors ? &pieces : nullptr);
     if (monodromy_factors)
       monodromy_factors->insert(monodromy_factors->end(), pieces.begin(), pieces.end());
-    r.segment(k * n, n) = end_ - z.segment(next * n, n);
+    const Vec& end = flow_.state();
+    r.segment(k * n, n) = end - z.segment(next * n, n);
     if (jac) {
-      jac->block(k * n, k * n, n, n) += seg_;
-      jac->block(k * n, next * n, n, n) -= Mat::Identity(n, n);
-      model_.rhs(0.0, end_, f_);
+      jac->block(k * n, k * n, n, n) += flow_.tangents();
+      jac->block(k * n, next * n, n, n) -= identity_;
+      model_.rhs(0.0, end, f_);
       jac->block(k * n, N - 1, n, 1) = f_ / m;
     }
-    if (segment_jacobians) (*segment_jacobians)[k] = seg_;
-    if (dr_dp) dr_dp->segment(k * n, n) = dp_;
+    if (segment_jacobians) (*segment_jacobians)[k] = flow_.tangents();
+    if (dr_dp) dr_dp->segment(k * n, n) = flow_.parameter_column();
   }
   r[N - 1] = normal_.dot(z.head(n) - anchor_);
   if (jac) jac->block(N - 1, 0, 1, n) = normal_.transpose();
@@ -211,7 +228,7 @@ ShootingResult shoot(const Model& m, const Mat& states, double period, ConstVecR
   res.residual_norm = std::sqrt(2.0 * summary.final_cost);
   res.evaluations = cost->evaluations();
   auto finish = [&](std::string why) {
-    res.steps = prob.flow().steps();
+    res.steps = prob.flow().stats().steps;
     res.message = std::move(why);
     return res;
   };
@@ -272,11 +289,11 @@ ShootingResult shoot(const Model& m, ConstVecRef x0, double period, const Shooti
   Mat states(m.dim(), o.segments);
   states.col(0) = x0;
   if (o.segments > 1) {
-    FlowMap flow(m, o.integrator);
-    Vec next(m.dim());
+    VariationalFlow flow(m, VariationalFlowOptions(o.integrator));
     for (int k = 1; k < o.segments; ++k) {
-      flow.evaluate(states.col(k - 1), period / o.segments, next);
-      states.col(k) = next;
+      flow.reset(0.0, states.col(k - 1), Mat());
+      flow.advance(period / o.segments);
+      states.col(k) = flow.state();
     }
   }
   Vec f(m.dim());

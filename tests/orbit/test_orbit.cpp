@@ -154,10 +154,10 @@ TEST(Orbit, ShootingJacobianMatchesFiniteDifferences) {
     p.set_phase_anchor(tr.x, f);
     Mat states(m->dim(), 2);
     states.col(0) = tr.x;
-    FlowMap flow(*m, io);
-    Vec half(m->dim());
-    flow.evaluate(tr.x, tr.period / 2, half);
-    states.col(1) = half;
+    VariationalFlow flow(*m, VariationalFlowOptions(io));
+    flow.reset(0.0, tr.x, Mat());
+    flow.advance(tr.period / 2);
+    states.col(1) = flow.state();
     Vec z = p.pack(states, tr.period);
     z.head(m->dim()).array() += 0.01;  // off the orbit: a generic point
     Vec r(p.size()), drdp;
@@ -187,10 +187,10 @@ TEST(Orbit, CvodesAndVariationalMonodromyAgree) {
   ASSERT_EQ(a.kind, AttractorKind::Cycle) << a.message;
   IntegratorOptions io = ShootingOptions::default_integrator();
   io.method = Method::Bdf;
-  FlowMap flow(*m, io);
-  Vec end(m->dim());
-  Mat M;
-  flow.evaluate(a.orbit.x0(), a.orbit.period, end, &M);
+  VariationalFlow flow(*m, VariationalFlowOptions(io, ErrorControl::StateAndTangents));
+  flow.reset(0.0, a.orbit.x0(), Mat::Identity(m->dim(), m->dim()));
+  flow.advance(a.orbit.period);
+  const Mat M = flow.tangents();
   EXPECT_LT((M - a.orbit.monodromy).cwiseAbs().maxCoeff(), 1e-6 * M.cwiseAbs().maxCoeff());
 }
 
@@ -263,13 +263,15 @@ TEST(Floquet, C1WeakExponentsAgreeWithCvodesSegments) {
   ASSERT_TRUE(a.floquet.periodic.converged);
   IntegratorOptions io = ShootingOptions::default_integrator();
   io.method = Method::Bdf;
-  FlowMap flow(*m, io);
+  VariationalFlow flow(*m, VariationalFlowOptions(io, ErrorControl::StateAndTangents));
   const int segs = 64;
   std::vector<Mat> A(segs);
-  Vec x = a.orbit.x0(), next(m->dim());
+  Vec x = a.orbit.x0();
   for (int k = 0; k < segs; ++k) {
-    flow.evaluate(x, a.orbit.period / segs, next, &A[k]);
-    x = next;
+    flow.reset(0.0, x, Mat::Identity(m->dim(), m->dim()));
+    flow.advance(a.orbit.period / segs);
+    A[k] = flow.tangents();
+    x = flow.state();
   }
   const std::vector<double> ref = floquet_exponents_product_qr(A, a.orbit.period, 5, 5);
   // The weakest exponents are far below the round-off of the monodromy.
@@ -400,7 +402,7 @@ TEST(Orbit, FailuresAreExplicit) {
   EXPECT_THROW(shoot(vdp, guess, 6.0, so), InputError);
   IntegratorOptions ro;
   ro.method = Method::Rosenbrock4;
-  EXPECT_THROW(FlowMap(vdp, ro), InputError);
+  EXPECT_THROW(VariationalFlow(vdp, VariationalFlowOptions(ro)), InputError);
 }
 
 namespace {

@@ -3,9 +3,9 @@
 // together with k tangent vectors under the variational equation V' = J V
 // (analytic Jacobian); every re-orthonormalisation interval the tangent
 // vectors are replaced by the Q of their QR factorisation and log |R_ii| is
-// accumulated. Two independent integrator families carry the tangent flow:
-// CVODES (BDF or Adams, tangent vectors as forward sensitivities) and
-// Boost.Odeint (Dopri5 on the augmented system (x, V)).
+// accumulated. The tangent vectors ride on the VariationalFlow, so either
+// integrator family carries them: CVODES (BDF or Adams, tangent vectors as
+// forward sensitivities) or Boost.Odeint (Dopri5 on the augmented system).
 //
 // Each result carries its own checks: block-average standard errors, the sum
 // of the exponents against the time-averaged divergence (Liouville: they are

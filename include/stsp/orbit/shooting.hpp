@@ -1,13 +1,13 @@
 #pragma once
 // Periodic orbits by single / multiple shooting, solved with Ceres on the
-// analytic shooting Jacobian (CVODES forward sensitivities, or the
-// variational equations with Dopri5). ShootingProblem gives the residual, its
+// analytic shooting Jacobian (the VariationalFlow: CVODES forward
+// sensitivities, or the variational equations with Dopri5). ShootingProblem gives the residual, its
 // Jacobian and its derivative with respect to a named parameter (for
 // continuation); shoot() solves from a guess.
 #include <string>
 #include <vector>
 
-#include "stsp/integrate/flow_map.hpp"
+#include "stsp/integrate/variational_flow.hpp"
 #include "stsp/integrate/integrator.hpp"
 #include "stsp/model/model.hpp"
 
@@ -39,19 +39,19 @@ class ShootingProblem {
 
   // jacobian: size x size, dr/dz; dr_dp: dr/dp for the named parameter;
   // segment_jacobians: the m matrices dφ(x_k, T/m)/dx_k; monodromy_factors:
-  // the FlowMap factors of all segments in order (their product, last
-  // leftmost, is the monodromy). Throws NumericalError.
+  // the VariationalFlow factors of all segments in order (their product,
+  // last leftmost, is the monodromy). Throws NumericalError.
   void evaluate(ConstVecRef z, VecRef residual, Mat* jacobian = nullptr, Vec* dr_dp = nullptr,
                 std::vector<Mat>* segment_jacobians = nullptr,
                 std::vector<Mat>* monodromy_factors = nullptr);
-  FlowMap& flow() { return flow_; }
+  VariationalFlow& flow() { return flow_; }
 
  private:
   const Model& model_;
   int n_, m_;
-  FlowMap flow_;
-  Vec anchor_, normal_, end_, f_, dp_;
-  Mat seg_;
+  VariationalFlow flow_;
+  Vec anchor_, normal_, f_;
+  Mat identity_;
 };
 
 struct ShootingOptions {
@@ -92,7 +92,7 @@ struct ShootingResult {
   int evaluations = 0;              // shooting-map evaluations (with or without Jacobian)
   long steps = 0;                   // integrator steps, all evaluations
   Mat monodromy;                    // n x n, at the final point
-  // The monodromy as a product of well-conditioned factors (FlowMap), for
+  // The monodromy as a product of well-conditioned factors (VariationalFlow), for
   // Floquet multipliers far below the round-off of the largest one.
   std::vector<Mat> monodromy_factors;
   // With ShootingOptions::parameter: the tangent of the orbit family at fixed
