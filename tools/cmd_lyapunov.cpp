@@ -24,10 +24,9 @@ struct LyapunovCliOptions {
   bool progress = false, floquet = false;
 };
 
-// The cross-check of item 5: the cycle found by `stsp orbit`'s machinery
-// (transient + shooting) from the same start, and its Floquet exponents by
-// product QR over short segments of it: the monodromy's own eigenvalues
-// cannot resolve multipliers like e^{-30 T} next to the trivial one.
+// The cross-check: the cycle `stsp orbit` finds from the same start
+// (transient + shooting) and its Floquet exponents ln|mu|/T, from the
+// periodic QR of its monodromy factors, as `stsp orbit --multipliers` gives them.
 struct FloquetCheck {
   std::string status;  // "cycle", or why there is no cycle to compare with
   double period = NAN;
@@ -42,24 +41,8 @@ FloquetCheck floquet_check(const Model& m, ConstVecRef start) {
     return c;
   }
   c.period = a.orbit.period;
-  VariationalFlow flow(m, VariationalFlowOptions(ShootingOptions::default_integrator()));
-  // Segments short enough that none contracts a direction by more than ~e^3
-  // relative to another at the rates of the toolkit's models (|lambda| < 30).
-  const int segments = std::max(8, static_cast<int>(std::ceil(c.period / 0.1)));
-  std::vector<Mat> segs;
-  Vec x = a.orbit.x0();
-  try {
-    for (int i = 0; i < segments; ++i) {
-      flow.reset(0.0, x, Mat::Identity(m.dim(), m.dim()));
-      flow.advance(c.period / segments);
-      segs.push_back(flow.tangents());
-      x = flow.state();
-    }
-    c.exponents = floquet_exponents_product_qr(segs, c.period);
-  } catch (const NumericalError& e) {
-    c.status = fmt::format("failed: {}", e.what());
-    return c;
-  }
+  c.exponents.assign(a.floquet.exponents.data(),
+                     a.floquet.exponents.data() + a.floquet.exponents.size());
   c.status = "cycle";
   return c;
 }

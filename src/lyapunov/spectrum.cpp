@@ -127,32 +127,6 @@ Reorthonormalised reorthonormalise(const Mat& V, const std::string& where) {
 
 }  // namespace
 
-std::vector<double> floquet_exponents_product_qr(const std::vector<Mat>& segs, double period,
-                                                 int warmup, int average) {
-  if (segs.empty()) throw InputError("Floquet exponents need at least one segment Jacobian");
-  if (!(period > 0 && std::isfinite(period)))
-    throw InputError(fmt::format("period {} must be finite and > 0", period));
-  if (warmup < 0 || average < 1)
-    throw InputError(fmt::format("passes warmup = {}, average = {} must be >= 0 and >= 1", warmup,
-                                 average));
-  const Eigen::Index n = segs.front().rows();
-  for (const auto& A : segs)
-    if (A.rows() != n || A.cols() != n || !A.allFinite())
-      throw InputError(fmt::format("segment Jacobians must be finite {} x {} matrices", n, n));
-  Mat Q = Mat::Identity(n, n);
-  Vec sum = Vec::Zero(n);
-  for (int pass = 0; pass < warmup + average; ++pass)
-    for (const auto& A : segs) {
-      auto qr = reorthonormalise(A * Q, "in a segment Jacobian");
-      if (pass >= warmup) sum += qr.log_r;
-      Q = std::move(qr.Q);
-    }
-  std::vector<double> rho(static_cast<std::size_t>(n));
-  for (Eigen::Index i = 0; i < n; ++i) rho[static_cast<std::size_t>(i)] = sum[i] / (average * period);
-  std::sort(rho.rbegin(), rho.rend());
-  return rho;
-}
-
 LyapunovResult lyapunov_spectrum(const Model& m, ConstVecRef x0, const LyapunovOptions& o) {
   o.validate();
   m.check_state(x0, "initial state");

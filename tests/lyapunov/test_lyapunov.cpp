@@ -9,6 +9,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <sstream>
 
 #include "cli_run.hpp"
@@ -19,6 +20,7 @@
 #include "stsp/io/parse.hpp"
 #include "stsp/model/presets.hpp"
 #include "stsp/model/reference_models.hpp"
+#include "stsp/orbit/periodic_qr.hpp"
 
 using namespace stsp;
 
@@ -82,7 +84,10 @@ std::vector<double> floquet_reference(const Model& m, const Cycle& c, int segmen
     segs.push_back(in.sensitivities());
     x = in.state();
   }
-  return floquet_exponents_product_qr(segs, c.period);
+  const PeriodicEigenvalues pe = periodic_eigenvalues(segs);
+  std::vector<double> rho(pe.log_modulus.data(), pe.log_modulus.data() + pe.log_modulus.size());
+  for (double& r : rho) r /= c.period;
+  return rho;
 }
 
 std::vector<double> sorted_desc(std::vector<double> v) {
@@ -237,28 +242,6 @@ TEST(Lyapunov, DerivedNumbers) {
   EXPECT_NE(v.rule.find("3 standard errors"), std::string::npos);
 }
 
-TEST(Lyapunov, ProductQrFloquetOfKnownProducts) {
-  // Diagonal pieces: exponents are the diagonal rates, whatever their spread.
-  const double T = 5.0;
-  std::vector<Mat> segs;
-  for (int i = 0; i < 10; ++i) {
-    Mat A = Mat::Zero(3, 3);
-    A.diagonal() << std::exp(0.1 * T / 10), std::exp(-1.0 * T / 10), std::exp(-40.0 * T / 10);
-    segs.push_back(A);
-  }
-  auto rho = floquet_exponents_product_qr(segs, T);
-  EXPECT_NEAR(rho[0], 0.1, 1e-12);
-  EXPECT_NEAR(rho[1], -1.0, 1e-12);
-  EXPECT_NEAR(rho[2], -40.0, 1e-10);
-  // A complex pair: rotation by 0.3 rad times e^{-2 h} in the plane.
-  Mat B(2, 2);
-  B << std::cos(0.3), -std::sin(0.3), std::sin(0.3), std::cos(0.3);
-  B *= std::exp(-2.0 * 0.5);
-  rho = floquet_exponents_product_qr({B, B}, 1.0);
-  EXPECT_NEAR(rho[0], -2.0, 1e-12);
-  EXPECT_NEAR(rho[1], -2.0, 1e-12);
-}
-
 TEST(Lyapunov, RejectsBadOptions) {
   Lorenz m;
   const Vec x0 = m.default_initial_state();
@@ -279,7 +262,7 @@ TEST(Lyapunov, RejectsBadOptions) {
   Vec nan = x0;
   nan[1] = NAN;
   EXPECT_THROW(lyapunov_spectrum(m, nan, options(Method::Dopri5, 10)), InputError);
-  EXPECT_THROW(floquet_exponents_product_qr({}, 1.0), InputError);
+  EXPECT_THROW(periodic_eigenvalues({}), InputError);
 }
 
 using stsp_test::run_cli;
@@ -324,4 +307,46 @@ TEST(LyapunovCli, BadInputWritesNothing) {
     EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << args << ": " << r.err;
     EXPECT_FALSE(fs::exists(outp)) << args;
   }
+}
+
+namespace {
+
+// The first data row of a CSV table, by column name.
+std::map<std::string, std::string> first_row(const std::string& csv) {
+  std::istringstream in(csv);
+  std::string header, row;
+  std::getline(in, header);
+  std::getline(in, row);
+  const auto h = split(header, ','), v = split(row, ',');
+  std::map<std::string, std::string> out;
+  for (std::size_t i = 0; i < h.size() && i < v.size(); ++i) out[h[i]] = v[i];
+  return out;
+}
+
+}  // namespace
+
+// chaos-U4's cycle has two complex pairs of Floquet multipliers: --floquet
+// gives each pair one exponent, ln|mu|/T, and every exponent is the one
+// `stsp orbit --multipliers` prints, digit for digit.
+TEST(LyapunovCli, FloquetColumnsAreTheOrbitMultipliers) {
+  const auto lyap = run_cli("lyapunov --preset chaos-U4 --transient 0 --align 0 --duration 5 "
+                            "--floquet --format csv");
+  ASSERT_EQ(lyap.status, 0) << lyap.err;
+  const auto orbit = run_cli("orbit --preset chaos-U4 --multipliers --format csv");
+  ASSERT_EQ(orbit.status, 0) << orbit.err;
+  auto l = first_row(lyap.out), o = first_row(orbit.out);
+  ASSERT_EQ(l["orbit"], "cycle");
+  int pairs = 0;
+  for (int k = 1; k <= 9; ++k) {
+    const std::string i = std::to_string(k);
+    EXPECT_EQ(l["floquet" + i], o["exp" + i]) << "exponent " << k;
+    if (k < 9 && std::stod(o["mu" + i + "_arg"]) > 0) {
+      ++pairs;
+      const std::string j = std::to_string(k + 1);
+      EXPECT_DOUBLE_EQ(std::stod(o["mu" + j + "_arg"]), -std::stod(o["mu" + i + "_arg"]));
+      EXPECT_EQ(l["floquet" + i], l["floquet" + j]) << "pair " << k << ", " << k + 1;
+    }
+  }
+  EXPECT_EQ(pairs, 2);
+  EXPECT_NEAR(std::stod(l["floquet3"]), -1.83040, 1e-5);
 }

@@ -14,7 +14,6 @@
 
 #include "cli_run.hpp"
 #include "stsp/core/error.hpp"
-#include "stsp/lyapunov/spectrum.hpp"
 #include "stsp/model/factory.hpp"
 #include "stsp/orbit/attractor.hpp"
 #include "stsp/io/parse.hpp"
@@ -236,6 +235,29 @@ TEST(Floquet, PeriodicQrResolvesMultipliersBelowRoundOff) {
   EXPECT_THROW(periodic_eigenvalues({}), InputError);
 }
 
+TEST(Floquet, PeriodicQrOfKnownDiagonalAndRotationProducts) {
+  // Diagonal pieces: exponents are the diagonal rates, whatever their spread.
+  const double T = 5.0;
+  std::vector<Mat> segs;
+  for (int i = 0; i < 10; ++i) {
+    Mat A = Mat::Zero(3, 3);
+    A.diagonal() << std::exp(0.1 * T / 10), std::exp(-1.0 * T / 10), std::exp(-40.0 * T / 10);
+    segs.push_back(A);
+  }
+  Vec rho = periodic_eigenvalues(segs).log_modulus / T;
+  EXPECT_NEAR(rho[0], 0.1, 1e-12);
+  EXPECT_NEAR(rho[1], -1.0, 1e-12);
+  EXPECT_NEAR(rho[2], -40.0, 1e-10);
+  // A complex pair: rotation by 0.3 rad times e^{-2 h} in the plane.
+  Mat B(2, 2);
+  B << std::cos(0.3), -std::sin(0.3), std::sin(0.3), std::cos(0.3);
+  B *= std::exp(-2.0 * 0.5);
+  rho = periodic_eigenvalues({B, B}).log_modulus / 1.0;
+  EXPECT_NEAR(rho[0], -2.0, 1e-12);
+  EXPECT_NEAR(rho[1], -2.0, 1e-12);
+}
+
+
 // Stuart-Landau with a strong radial contraction: the nontrivial multiplier
 // exp(-2 lambda T) = e^{-100.5} is far below the round-off of the monodromy,
 // and the factored Floquet analysis still gives the exponent -2 lambda.
@@ -254,8 +276,8 @@ TEST(Floquet, StuartLandauStrongContractionExactExponent) {
 }
 
 // C1's weak exponents: the periodic QR over the Dopri5 factors of the shooting
-// Jacobian against the Lyapunov module's orthogonal iteration over 64
-// segment Jacobians from CVODES BDF: two integrators, two algorithms.
+// Jacobian against the periodic QR over 64 segment Jacobians from CVODES
+// BDF: two integrators, two factorisations of the monodromy.
 TEST(Floquet, C1WeakExponentsAgreeWithCvodesSegments) {
   const auto m = preset_model("C1");
   const auto a = find_attractor(*m, m->default_initial_state(), options(Method::Dopri5));
@@ -273,7 +295,9 @@ TEST(Floquet, C1WeakExponentsAgreeWithCvodesSegments) {
     A[k] = flow.tangents();
     x = flow.state();
   }
-  const std::vector<double> ref = floquet_exponents_product_qr(A, a.orbit.period, 5, 5);
+  const PeriodicEigenvalues pe = periodic_eigenvalues(A);
+  std::vector<double> ref(pe.log_modulus.data(), pe.log_modulus.data() + pe.log_modulus.size());
+  for (double& r : ref) r /= a.orbit.period;
   // The weakest exponents are far below the round-off of the monodromy.
   EXPECT_LT(ref.back() * a.orbit.period, -100.0);
   for (int k = 0; k < m->dim(); ++k)

@@ -89,17 +89,6 @@ SpectrumVerdict classify_spectrum(const std::vector<double>& exponents,
                                   const std::vector<double>& zero_band, bool full_spectrum,
                                   int dim);
 
-// Floquet exponents ln|mu_k| / T of a periodic orbit from its segment
-// Jacobians A_1 .. A_m (A_i maps the start of segment i to its end; the
-// monodromy is A_m ... A_1), by orthogonal iteration on the cyclic product:
-// the monodromy itself is never formed, so multipliers far below the
-// round-off of the largest one (e^{-30 T} with T = 4.6 s at C1) are still
-// resolved. Moduli only, in descending order; a complex pair gives its
-// common modulus twice. `warmup` + `average` passes over the period.
-std::vector<double> floquet_exponents_product_qr(const std::vector<Mat>& segment_jacobians,
-                                                 double period, int warmup = 60,
-                                                 int average = 60);
-
 // Seeded orthonormal dim x k matrix (portable: its own normal variates from
 // std::mt19937_64, not std::normal_distribution, whose output is
 // implementation-defined).
