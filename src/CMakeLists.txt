@@ -17,8 +17,11 @@ add_library(stsp
   integrate/variational_flow.cpp
   integrate/variational_cvodes.cpp
   integrate/variational_dopri5.cpp
-  equilibria/equilibria.cpp
+  equilibria/newton.cpp
+  equilibria/spectrum.cpp
+  equilibria/symmetry.cpp
   equilibria/equilibrium.cpp
+  equilibria/search.cpp
   orbit/shooting.cpp
   orbit/periodic_qr.cpp
   orbit/floquet.cpp

@@ -128,9 +128,9 @@ void run_analyse(const AnalyseOptions& o) {
            cyc ? Cell(fl.trivial_distance) : Cell(),
            cyc && fl.leading >= 0 ? Cell(fl.modulus[fl.leading]) : Cell(),
            cyc  ? Cell(stability_name(fl.stability))
-           : eq ? Cell(stability_name(a.equilibrium.stability))
+           : eq ? Cell(stability_name(a.equilibrium.spectrum.stability))
                 : Cell(),
-           cyc ? Cell(a.character.symmetry) : eq ? Cell(a.equilibrium.symmetry) : Cell()});
+           cyc ? Cell(a.character.symmetry) : eq ? Cell(a.equilibrium.symmetry.fixed_by) : Cell()});
   }
   w.finish();
   out.commit();

@@ -8,7 +8,7 @@
 #include "stsp/continuation/equilibrium_branch.hpp"
 #include "stsp/continuation/cycle_branch.hpp"
 #include "stsp/orbit/attractor.hpp"
-#include "stsp/equilibria/equilibria.hpp"
+#include "stsp/equilibria/search.hpp"
 #include "stsp/core/error.hpp"
 
 namespace stsp::cli {
@@ -35,11 +35,11 @@ Vec equilibrium_start(const Model& m, const std::string& x0) {
   const auto res = find_equilibria(m, equilibrium_seeds(m, 200, 1));
   if (res.equilibria.empty())
     throw NumericalError("no equilibrium found from 200 seeds; give a start with --x0");
-  const Equilibrium* best = &res.equilibria.front();
+  const FoundEquilibrium* best = &res.equilibria.front();
   for (const auto& e : res.equilibria)
     if (e.spectrum.unstable < best->spectrum.unstable) best = &e;
   std::cerr << fmt::format("starting from equilibrium class {} ({}, {} unstable eigenvalues)\n",
-                           best->symmetry_class, best->spectrum.stability,
+                           best->symmetry_class, stability_name(best->spectrum.stability),
                            best->spectrum.unstable);
   return best->x;
 }
@@ -63,7 +63,7 @@ void write_equilibrium_branch(const ContinueCliOptions& o, const Model& m,
     std::vector<Cell> row{static_cast<std::int64_t>(k),
                           pt.type,
                           pt.p,
-                          pt.spectrum.stability,
+                          stability_name(pt.spectrum.stability),
                           static_cast<std::int64_t>(pt.spectrum.unstable),
                           pt.residual,
                           pt.spectrum.eigenvalues[0].real(),

@@ -5,7 +5,7 @@
 #include <iostream>
 
 #include "cli_common.hpp"
-#include "stsp/equilibria/equilibria.hpp"
+#include "stsp/equilibria/search.hpp"
 #include "stsp/core/error.hpp"
 
 namespace stsp::cli {
@@ -56,7 +56,7 @@ void run_equilibria(const EquilibriaCliOptions& o) {
                             static_cast<std::int64_t>(e.symmetry_class),
                             e.symmetry.copies,
                             e.symmetry.pattern,
-                            e.spectrum.stability,
+                            stability_name(e.spectrum.stability),
                             static_cast<std::int64_t>(e.spectrum.unstable),
                             e.residual,
                             static_cast<std::int64_t>(e.hits)};

@@ -140,11 +140,11 @@ void run_orbit(const OrbitCliOptions& o) {
     row.push_back(lead ? Cell(fl.argument[fl.leading]) : Cell());
     row.push_back(lead ? Cell(fl.leading_kind) : Cell());
     row.push_back(cycle ? Cell(stability_name(fl.stability))
-                  : eq  ? Cell(stability_name(a.equilibrium.stability))
+                  : eq  ? Cell(stability_name(a.equilibrium.spectrum.stability))
                         : Cell());
-    row.push_back(eq ? Cell(a.equilibrium.eigenvalues[0].real()) : Cell());
-    row.push_back(eq ? Cell(a.equilibrium.eigenvalues[0].imag()) : Cell());
-    row.push_back(cycle ? Cell(a.character.symmetry) : eq ? Cell(a.equilibrium.symmetry) : Cell());
+    row.push_back(eq ? Cell(a.equilibrium.spectrum.eigenvalues[0].real()) : Cell());
+    row.push_back(eq ? Cell(a.equilibrium.spectrum.eigenvalues[0].imag()) : Cell());
+    row.push_back(cycle ? Cell(a.character.symmetry) : eq ? Cell(a.equilibrium.symmetry.fixed_by) : Cell());
     row.push_back(cycle && m0.units() > 0 ? num(a.character.rotating_wave_deviation) : Cell());
     if (cycle) {
       std::string order;

@@ -111,14 +111,14 @@ class Extended {
   EquilibriumPoint point(const Vec& y, double residual, const Vec& tangent, int iterations) {
     EquilibriumPoint pt;
     pt.p = param(y);
-    pt.x = y.head(n_);
-    pt.residual = residual;
     set(pt.p);
-    Mat J(n_, n_);
-    m_->jacobian(0.0, pt.x, J);
-    pt.spectrum = analyse_spectrum(J);
+    NewtonResult corrected;
+    corrected.converged = true;
+    corrected.x = y.head(n_);
+    corrected.residual = residual;
+    corrected.iterations = iterations;
+    static_cast<Equilibrium&>(pt) = equilibrium_from(*m_, corrected);
     pt.tangent_p = tangent[n_];
-    pt.newton_iterations = iterations;
     return pt;
   }
 

@@ -124,11 +124,11 @@ void fill_cycle(std::vector<Cell>& r, const Model& m, const ShootingResult& orbi
   r[kAmplitude] = amp;
 }
 
-void fill_equilibrium(std::vector<Cell>& r, const EquilibriumResult& e) {
+void fill_equilibrium(std::vector<Cell>& r, const Equilibrium& e) {
   r[kKind] = std::string("equilibrium");
-  r[kStability] = stability_name(e.stability);
-  r[kEqSymmetry] = e.symmetry;
-  if (e.eigenvalues.size()) r[kEqMaxRe] = e.eigenvalues[0].real();
+  r[kStability] = stability_name(e.spectrum.stability);
+  r[kEqSymmetry] = e.symmetry.fixed_by;
+  if (e.spectrum.eigenvalues.size()) r[kEqMaxRe] = e.spectrum.eigenvalues[0].real();
 }
 
 // A small deterministic kick off an equilibrium or cycle that lost
@@ -180,15 +180,14 @@ std::vector<std::vector<Cell>> PhaseScan::line(int l) const {
           lost = "cycle not continued: " + s.message;
         }
       } else if (continuation && carry.kind == AttractorKind::Equilibrium) {
-        const EquilibriumResult e =
-            refine_equilibrium(m, carry.x, o_.orbit.equilibrium_tolerance);
-        if (e.converged && e.stability == Stability::Stable) {
+        const Equilibrium e = refine_equilibrium(m, carry.x, o_.orbit.equilibrium_tolerance);
+        if (e.converged && e.spectrum.stability == Stability::Stable) {
           fill_equilibrium(r, e);
           r[kSource] = std::string("continued");
           carry = {AttractorKind::Equilibrium, e.x, 0.0};
           done = true;
         } else {
-          lost = e.converged ? "continued equilibrium " + stability_name(e.stability)
+          lost = e.converged ? "continued equilibrium " + stability_name(e.spectrum.stability)
                              : "equilibrium not continued: " + e.message;
         }
       }

@@ -6,7 +6,7 @@
 #include <fmt/format.h>
 
 #include "stsp/continuation/equilibrium_branch.hpp"
-#include "stsp/equilibria/equilibria.hpp"
+#include "stsp/equilibria/search.hpp"
 #include "stsp/core/error.hpp"
 #include "stsp/model/factory.hpp"
 #include "stsp/model/presets.hpp"
@@ -62,7 +62,7 @@ TEST(Equilibria, LorenzHasItsThreeKnownEquilibria) {
   int matched = 0;
   for (const auto& e : res.equilibria) {
     EXPECT_LT(e.residual, 1e-9);
-    EXPECT_EQ(e.spectrum.stability, "unstable");
+    EXPECT_EQ(stability_name(e.spectrum.stability), "unstable");
     for (double sgn : {-1.0, 1.0})
       if ((e.x - Eigen::Vector3d(sgn * c, sgn * c, 27.0)).norm() < 1e-8) ++matched;
     if (e.x.norm() < 1e-10) {
@@ -84,7 +84,7 @@ TEST(Equilibria, StuartLandauOriginStabilityFollowsLambda) {
     const auto& s = res.equilibria[0].spectrum;
     EXPECT_NEAR(s.eigenvalues[0].real(), lambda, 1e-12);
     EXPECT_NEAR(std::abs(s.eigenvalues[0].imag()), 2.0, 1e-12);
-    EXPECT_EQ(s.stability, lambda < 0 ? "stable" : "unstable");
+    EXPECT_EQ(stability_name(s.stability), lambda < 0 ? "stable" : "unstable");
   }
 }
 
@@ -149,6 +149,43 @@ TEST(Equilibria, PermutingAnEquilibriumGivesTheSameClass) {
   EXPECT_EQ(s.copies, 3);
 }
 
+// The search, Newton refinement from a guess and the start of a branch give
+// one record of the symmetric C1 equilibrium: state, spectrum, verdict, symmetry.
+TEST(Equilibria, SearchRefinementAndBranchGiveOneRecord) {
+  StspParameters p = load_presets().front().apply();
+  for (const auto& pr : load_presets())
+    if (pr.name == "C1") p = pr.apply();
+  IsolatedNetwork m(p);
+  const auto res = find_equilibria(m, equilibrium_seeds(m, 100, 2));
+  const FoundEquilibrium* found = nullptr;
+  for (const auto& e : res.equilibria)
+    if (e.symmetry.pattern == "3") found = &e;
+  ASSERT_NE(found, nullptr);
+  Vec guess = found->x;
+  guess.array() += 1e-3;
+  const Equilibrium refined = refine_equilibrium(m, guess);
+  const auto br = continue_equilibrium(m, guess, towards("z0", p.z0 + 1.0));
+  ASSERT_FALSE(br.points.empty()) << br.status;
+  const Equilibrium& first = br.points.front();
+  for (const Equilibrium* e : {static_cast<const Equilibrium*>(found), &refined, &first}) {
+    EXPECT_TRUE(e->converged);
+    EXPECT_EQ(e->message, "converged");
+    EXPECT_LT((e->x - found->x).lpNorm<Eigen::Infinity>(), 1e-9);
+    EXPECT_LT(e->residual, 1e-9);
+    EXPECT_GE(e->iterations, 1);
+    EXPECT_EQ(e->spectrum.stability, Stability::Unstable);
+    EXPECT_EQ(e->spectrum.unstable, found->spectrum.unstable);
+    EXPECT_EQ(e->spectrum.unstable_complex, found->spectrum.unstable_complex);
+    EXPECT_LT((e->spectrum.eigenvalues - found->spectrum.eigenvalues).cwiseAbs().maxCoeff(), 1e-7);
+    EXPECT_EQ(e->symmetry.pattern, "3");
+    EXPECT_EQ(e->symmetry.copies, 1);
+    EXPECT_EQ(e->symmetry.fixed_by, "synchronous S3");
+  }
+  const Equilibrium failed = refine_equilibrium(m, guess, 1e-10, 1);
+  EXPECT_FALSE(failed.converged);
+  EXPECT_NE(failed.message, "converged");
+}
+
 TEST(Continuation, StuartLandauHopfAtLambdaZero) {
   StuartLandau m(-1.0, 1.5);
   const auto br = continue_equilibrium(m, Vec::Constant(2, 0.1), towards("lambda", 1.0));
@@ -160,8 +197,8 @@ TEST(Continuation, StuartLandauHopfAtLambdaZero) {
   EXPECT_NEAR(h[0]->omega, 1.5, 1e-6);
   EXPECT_LT(std::abs(h[0]->critical_re), 1e-9);
   EXPECT_NEAR(br.points.back().p, 1.0, 1e-14);
-  EXPECT_EQ(br.points.front().spectrum.stability, "stable");
-  EXPECT_EQ(br.points.back().spectrum.stability, "unstable");
+  EXPECT_EQ(stability_name(br.points.front().spectrum.stability), "stable");
+  EXPECT_EQ(stability_name(br.points.back().spectrum.stability), "unstable");
 }
 
 TEST(Continuation, VanDerPolHopfAtMuZeroBothDirections) {
@@ -197,7 +234,7 @@ TEST(Continuation, SaddleNodeFoldAtZero) {
   EXPECT_TRUE(of_type(br, "BP").empty());  // the zero eigenvalue belongs to the fold
   // The branch turned: it now runs on the unstable half x < 0.
   EXPECT_LT(br.points.back().x[0], 0.0);
-  EXPECT_EQ(br.points.back().spectrum.stability, "unstable");
+  EXPECT_EQ(stability_name(br.points.back().spectrum.stability), "unstable");
 }
 
 TEST(Continuation, LorenzPitchforkAtRhoOneIsABranchPoint) {

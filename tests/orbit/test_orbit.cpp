@@ -371,12 +371,12 @@ TEST(Orbit, C1OneWinnerStartsReachAStableEquilibrium) {
   const auto a = find_attractor(*m, x0, options());
   ASSERT_EQ(a.kind, AttractorKind::Equilibrium) << a.message;
   const auto& e = a.equilibrium;
-  EXPECT_EQ(e.stability, Stability::Stable);
-  EXPECT_EQ(e.symmetry, "(2 3)");
+  EXPECT_EQ(e.spectrum.stability, Stability::Stable);
+  EXPECT_EQ(e.symmetry.fixed_by, "(2 3)");
   EXPECT_GT(e.x[0], 0);
   EXPECT_LT(e.x[1], 0);
-  EXPECT_LT(e.eigenvalues[0].real(), 0);
-  EXPECT_GT(std::abs(e.eigenvalues[0].imag()), 1.0);  // a focus: the decaying oscillation
+  EXPECT_LT(e.spectrum.eigenvalues[0].real(), 0);
+  EXPECT_GT(std::abs(e.spectrum.eigenvalues[0].imag()), 1.0);  // a focus: the decaying oscillation
   const auto b = find_attractor(*m, m->default_initial_state(), options());
   EXPECT_FALSE(same_attractor(*m, a, b));
   EXPECT_TRUE(same_attractor(*m, a, a));
@@ -388,7 +388,7 @@ TEST(Orbit, StaticSynapsesGiveOnlyEquilibria) {
   for (const auto& start : random_initial_states(*m, 4, 1)) {
     const auto a = find_attractor(*m, start, options());
     ASSERT_EQ(a.kind, AttractorKind::Equilibrium) << a.message;
-    EXPECT_EQ(a.equilibrium.stability, Stability::Stable);
+    EXPECT_EQ(a.equilibrium.spectrum.stability, Stability::Stable);
     Vec f(m->dim());
     m->rhs(0, a.equilibrium.x, f);
     EXPECT_LT(f.lpNorm<Eigen::Infinity>(), 1e-8);
@@ -397,8 +397,8 @@ TEST(Orbit, StaticSynapsesGiveOnlyEquilibria) {
   // it can only reach the synchronous equilibrium, a saddle.
   const auto d = find_attractor(*m, m->default_initial_state(), options());
   ASSERT_EQ(d.kind, AttractorKind::Equilibrium) << d.message;
-  EXPECT_EQ(d.equilibrium.symmetry, "synchronous S3");
-  EXPECT_EQ(d.equilibrium.stability, Stability::Unstable);
+  EXPECT_EQ(d.equilibrium.symmetry.fixed_by, "synchronous S3");
+  EXPECT_EQ(d.equilibrium.spectrum.stability, Stability::Unstable);
 }
 
 TEST(Orbit, FailuresAreExplicit) {

@@ -6,7 +6,7 @@
 #include <string>
 #include <vector>
 
-#include "stsp/equilibria/equilibria.hpp"
+#include "stsp/equilibria/equilibrium.hpp"
 #include "stsp/model/model.hpp"
 
 namespace stsp {
@@ -31,14 +31,11 @@ struct ContinuationOptions {
   void validate() const;      // throws InputError naming the bad option
 };
 
-// One point of an equilibrium branch.
-struct EquilibriumPoint {
+// One point of an equilibrium branch: the equilibrium at parameter value p
+// (iterations: the corrector's).
+struct EquilibriumPoint : Equilibrium {
   double p = 0;
-  Vec x;
-  double residual = 0;
-  Spectrum spectrum;
   double tangent_p = 0;  // parameter component of the unit tangent
-  int newton_iterations = 0;
   std::string type;      // "" regular, "EP" end point, or a special point's type
 };
 

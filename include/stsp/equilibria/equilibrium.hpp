@@ -1,26 +1,35 @@
 #pragma once
-// One equilibrium refined by Newton, with its spectrum, stability and symmetry.
+// One equilibrium: the state Newton converged to (or why it did not), the
+// spectrum of the Jacobian there and the state's permutation symmetry. The
+// search, the attractor finder and the points of an equilibrium branch all
+// hold this record.
 #include <string>
 
-#include "stsp/core/stability.hpp"
+#include "stsp/equilibria/newton.hpp"
+#include "stsp/equilibria/spectrum.hpp"
+#include "stsp/equilibria/symmetry.hpp"
 #include "stsp/model/model.hpp"
 
 namespace stsp {
 
-struct EquilibriumResult {
+struct Equilibrium {
   bool converged = false;
-  std::string message;
+  std::string message;    // "converged", or why Newton failed
   Vec x;
-  double residual = 0;              // |f(x)|_inf
-  Eigen::VectorXcd eigenvalues;     // of the Jacobian, sorted by decreasing real part
-  Stability stability = Stability::Marginal;
-  std::string symmetry;             // permutations fixing x: "(2 3)", "synchronous S3", "none"
-  int iterations = 0;
+  double residual = 0;    // |f(x)|_inf
+  int iterations = 0;     // Newton (or corrector) iterations
+  Spectrum spectrum;      // of the Jacobian at x; empty unless converged
+  SymmetryInfo symmetry;  // empty unless converged
 };
 
-// Damped Newton on f(x) = 0 (newton_equilibrium of stsp/equilibria.hpp), its
-// spectrum and symmetry.
-EquilibriumResult refine_equilibrium(const Model& m, ConstVecRef guess, double tolerance = 1e-10,
-                                     int max_iterations = 50);
+// The record of a Newton result: when it converged, the spectrum at its x
+// and the symmetry at symmetry_tol (see SymmetryInfo).
+Equilibrium equilibrium_from(const Model& m, const NewtonResult& newton,
+                             double symmetry_tol = 1e-8);
+
+// Damped Newton from a guess to |f|_inf <= tolerance * (1 + |guess|_inf),
+// then the record. A failed Newton is a record with converged false.
+Equilibrium refine_equilibrium(const Model& m, ConstVecRef guess, double tolerance = 1e-10,
+                               int max_iterations = 50);
 
 }  // namespace stsp

@@ -37,7 +37,7 @@ struct AttractorResult {
   ShootingResult orbit;             // Cycle
   FloquetResult floquet;            // Cycle
   OrbitCharacter character;         // Cycle
-  EquilibriumResult equilibrium;    // Equilibrium
+  Equilibrium equilibrium;          // Equilibrium
 };
 
 // Transient, then shooting + Floquet + character for a cycle, or Newton +
