@@ -1,41 +1,67 @@
-// Issue 4 benchmark: the full 9-exponent Lyapunov spectrum of C1 with the
-// defaults of `stsp lyapunov` (100 s transient, 20 s alignment, 1000 s
-// averaging, rtol 1e-8, atol 1e-10), the run bench/lyapunov_scipy.py repeats
-// in SciPy.
+// The full Lyapunov spectrum of C1 with the defaults of `stsp lyapunov`
+// (100 s transient, 20 s alignment, 1000 s averaging, rtol 1e-8, atol 1e-10),
+// the run bench/lyapunov_scipy.py repeats in SciPy; the same for Lorenz, and
+// C1 with the error control on the tangent vectors too, for comparison.
 #include <benchmark/benchmark.h>
 
 #include "stsp/lyapunov/spectrum.hpp"
 #include "stsp/model/factory.hpp"
 #include "stsp/model/presets.hpp"
+#include "stsp/model/reference_models.hpp"
 
 namespace {
 
-void BM_LyapunovC1(benchmark::State& state, stsp::Method method, double duration) {
-  const auto m =
-      stsp::make_model("stsp", stsp::select_presets(stsp::load_presets(), "C1").at(0).apply());
+void run(benchmark::State& state, const stsp::Model& m, stsp::Method method, double duration,
+         stsp::ErrorControl control) {
   stsp::LyapunovOptions o;
   o.integrator.method = method;
   o.duration = duration;
+  o.error_control = control;
   stsp::LyapunovResult r;
   for (auto _ : state) {
-    r = stsp::lyapunov_spectrum(*m, m->default_initial_state(), o);
+    r = stsp::lyapunov_spectrum(m, m.default_initial_state(), o);
     benchmark::DoNotOptimize(r.exponents.data());
   }
   for (std::size_t i = 0; i < r.exponents.size(); ++i)
     state.counters["lambda" + std::to_string(i + 1)] = r.exponents[i];
   state.counters["steps"] = static_cast<double>(r.stats.steps);
   state.counters["intervals"] = static_cast<double>(r.intervals);
+  state.counters["rejected"] = static_cast<double>(r.stats.error_test_failures);
+  state.counters["rhs"] = static_cast<double>(r.stats.rhs_evals);
 }
-BENCHMARK_CAPTURE(BM_LyapunovC1, dopri5_1000s, stsp::Method::Dopri5, 1000.0)
+
+void BM_LyapunovC1(benchmark::State& state, stsp::Method method, double duration,
+                   stsp::ErrorControl control) {
+  const auto m =
+      stsp::make_model("stsp", stsp::select_presets(stsp::load_presets(), "C1").at(0).apply());
+  run(state, *m, method, duration, control);
+}
+BENCHMARK_CAPTURE(BM_LyapunovC1, dopri5_1000s, stsp::Method::Dopri5, 1000.0,
+                  stsp::ErrorControl::State)
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(3);
+BENCHMARK_CAPTURE(BM_LyapunovC1, dopri5_tangents_1000s, stsp::Method::Dopri5, 1000.0,
+                  stsp::ErrorControl::StateAndTangents)
     ->Unit(benchmark::kMillisecond)
     ->Iterations(3);
 // CVODE restarts at every QR; one short run shows its cost per model second.
-BENCHMARK_CAPTURE(BM_LyapunovC1, adams_100s, stsp::Method::Adams, 100.0)
+BENCHMARK_CAPTURE(BM_LyapunovC1, adams_100s, stsp::Method::Adams, 100.0, stsp::ErrorControl::State)
     ->Unit(benchmark::kMillisecond)
     ->Iterations(1);
-BENCHMARK_CAPTURE(BM_LyapunovC1, bdf_100s, stsp::Method::Bdf, 100.0)
+BENCHMARK_CAPTURE(BM_LyapunovC1, bdf_100s, stsp::Method::Bdf, 100.0, stsp::ErrorControl::State)
     ->Unit(benchmark::kMillisecond)
     ->Iterations(1);
+
+void BM_LyapunovLorenz(benchmark::State& state, stsp::ErrorControl control) {
+  const stsp::Lorenz m;
+  run(state, m, stsp::Method::Dopri5, 1000.0, control);
+}
+BENCHMARK_CAPTURE(BM_LyapunovLorenz, dopri5_1000s, stsp::ErrorControl::State)
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(3);
+BENCHMARK_CAPTURE(BM_LyapunovLorenz, dopri5_tangents_1000s, stsp::ErrorControl::StateAndTangents)
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(3);
 
 }  // namespace
 

@@ -20,7 +20,7 @@ struct LyapunovCliOptions {
   IntegratorCliOptions integrator;
   OutputOptions output;
   LyapunovOptions lyap;
-  std::string x0, running;
+  std::string x0, running, error_control = error_control_name(LyapunovOptions{}.error_control);
   bool progress = false, floquet = false;
 };
 
@@ -52,6 +52,7 @@ Cell num(double v) { return std::isfinite(v) ? Cell(v) : Cell(); }
 void run_lyapunov(LyapunovCliOptions& o) {
   auto cases = o.model.resolve(true);
   o.lyap.integrator = o.integrator.resolve();
+  o.lyap.error_control = parse_error_control(o.error_control);
   o.lyap.validate();
   const Format f = o.output.resolve_format();
   const int dim = cases.front().model->dim();
@@ -202,6 +203,14 @@ void register_lyapunov(CLI::App& root) {
       ->capture_default_str();
   sub->add_option("--zero-tolerance", l.zero_tolerance,
                   "exponents with |lambda| <= max(this, 3 s.e.) count as zero [1/s]")
+      ->capture_default_str();
+  sub->add_option("--error-control", o->error_control,
+                  "what the step-size control watches: state (the tangent vectors ride on its "
+                  "steps) or state+tangents")
+      ->capture_default_str();
+  sub->add_option("--tangent-tolerance", l.tangent_tolerance,
+                  "with state+tangents: the tangent vectors' tolerances as a multiple of "
+                  "--rtol and --atol (>= 1)")
       ->capture_default_str();
   sub->add_option("--x0", o->x0, "initial state, comma-separated (default: the model's)");
   sub->add_option("--running", o->running,

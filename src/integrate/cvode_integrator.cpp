@@ -29,6 +29,7 @@ struct CvodeIntegrator::Impl {
   int ns = 0, pending_ns = 0;
   std::vector<std::string> sens_params, pending_sens_params;
   bool sens_errcon = true, pending_sens_errcon = true;
+  double sens_factor = 1.0, pending_sens_factor = 1.0;
   std::unique_ptr<sundials::NVectorArray> yS;
   Mat S, dS;   // scratch for the sensitivity right-hand side
   Vec fx, dfdp;
@@ -139,7 +140,8 @@ struct CvodeIntegrator::Impl {
     const bool events_changed = pending_events.count != events.count || !initialised;
     events = pending_events;
     const bool sens_changed = pending_ns != ns || pending_sens_params != sens_params ||
-                              pending_sens_errcon != sens_errcon;
+                              pending_sens_errcon != sens_errcon ||
+                              pending_sens_factor != sens_factor;
     if (!initialised || sens_changed) {
       // A fresh CVODE memory is the simplest correct way to change the
       // number of sensitivity vectors.
@@ -147,12 +149,19 @@ struct CvodeIntegrator::Impl {
       ns = pending_ns;
       sens_params = pending_sens_params;
       sens_errcon = pending_sens_errcon;
+      sens_factor = pending_sens_factor;
       if (ns > 0) {
         yS = std::make_unique<sundials::NVectorArray>(ns, n, ctx);
         load_sens(S0);
         check_setup(CVodeSensInit(mem.get(), ns, CV_STAGGERED, &Impl::sens_rhs, yS->get()),
                     "CVodeSensInit");
-        check_setup(CVodeSensEEtolerances(mem.get()), "CVodeSensEEtolerances");
+        if (sens_factor == 1.0) {
+          check_setup(CVodeSensEEtolerances(mem.get()), "CVodeSensEEtolerances");
+        } else {
+          std::vector<realtype> abstol(static_cast<std::size_t>(ns), sens_factor * opts.atol);
+          check_setup(CVodeSensSStolerances(mem.get(), sens_factor * opts.rtol, abstol.data()),
+                      "CVodeSensSStolerances");
+        }
         check_setup(CVodeSetSensErrCon(mem.get(), sens_errcon ? SUNTRUE : SUNFALSE),
                     "CVodeSetSensErrCon");
       }
@@ -199,14 +208,17 @@ void CvodeIntegrator::set_events(EventSpec events) {
 }
 
 void CvodeIntegrator::enable_sensitivities(int columns, std::vector<std::string> parameters,
-                                           bool error_control) {
+                                           bool error_control, double tolerance_factor) {
   if (columns < 0 || static_cast<int>(parameters.size()) > columns)
     throw InputError(fmt::format("sensitivity columns = {} cannot hold {} parameters", columns,
                                  parameters.size()));
   for (const auto& p : parameters) (void)model_.parameter(p);  // rejects unknown names
+  if (!(tolerance_factor > 0 && std::isfinite(tolerance_factor)))
+    throw InputError(fmt::format("sensitivity tolerance factor {} must be > 0", tolerance_factor));
   impl_->pending_ns = columns;
   impl_->pending_sens_params = std::move(parameters);
   impl_->pending_sens_errcon = error_control;
+  impl_->pending_sens_factor = tolerance_factor;
 }
 
 int CvodeIntegrator::sensitivity_columns() const { return impl_->ns; }

@@ -20,32 +20,39 @@ namespace odeint = boost::numeric::odeint;
 using State = std::vector<double>;
 
 // odeint's default error norm, max_i |err_i| / (atol + rtol (|z_i| + |h| |z_i'|)),
-// over the first `controlled` components of z: all of them, or the state
-// alone (then the derivatives ride along on the state's steps, as CVODES
-// does with sensitivity error control off).
-class LeadingErrorChecker {
+// over the state (the first n components of z) and, unless `derivatives`
+// is 0, over the rest of z with its terms divided by `derivative_factor`.
+// Without them the derivatives ride along on the state's steps, as CVODES
+// does with sensitivity error control off.
+class StateErrorChecker {
  public:
   using value_type = double;
-  LeadingErrorChecker(double eps_abs, double eps_rel, std::size_t controlled)
-      : abs_(eps_abs), rel_(eps_rel), n_(controlled) {}
+  StateErrorChecker(double eps_abs, double eps_rel, std::size_t n, std::size_t derivatives,
+                    double derivative_factor)
+      : abs_(eps_abs), rel_(eps_rel), n_(n), end_(n + derivatives),
+        inv_factor_(1.0 / derivative_factor) {}
   template <class Algebra, class StateT, class Deriv, class Err, class Time>
   double error(Algebra&, const StateT& x_old, const Deriv& dxdt_old, Err& x_err, Time dt) const {
+    auto term = [&](std::size_t i) {
+      return std::abs(x_err[i]) /
+             (abs_ + rel_ * (std::abs(x_old[i]) + std::abs(dt) * std::abs(dxdt_old[i])));
+    };
     double e = 0;
-    for (std::size_t i = 0; i < n_; ++i)
-      e = std::max(e, std::abs(x_err[i]) /
-                          (abs_ + rel_ * (std::abs(x_old[i]) + std::abs(dt) * std::abs(dxdt_old[i]))));
+    for (std::size_t i = 0; i < n_; ++i) e = std::max(e, term(i));
+    for (std::size_t i = n_; i < end_; ++i) e = std::max(e, term(i) * inv_factor_);
     return e;
   }
 
  private:
   double abs_, rel_;
-  std::size_t n_;
+  std::size_t n_, end_;
+  double inv_factor_;
 };
 
 class Dopri5Carrier final : public VariationalFlow::Carrier {
  public:
   using Controlled =
-      odeint::controlled_runge_kutta<odeint::runge_kutta_dopri5<State>, LeadingErrorChecker,
+      odeint::controlled_runge_kutta<odeint::runge_kutta_dopri5<State>, StateErrorChecker,
                                      odeint::default_step_adjuster<double, double>>;
 
   Dopri5Carrier(const Model& m, const VariationalFlowOptions& o)
@@ -59,14 +66,14 @@ class Dopri5Carrier final : public VariationalFlow::Carrier {
     z_.assign(size, 0.0);
     Eigen::Map<Vec>(z_.data(), n_) = x0;
     if (k_ > 0) Eigen::Map<Mat>(z_.data() + n_, n_, k_) = V0;
-    const std::size_t controlled =
-        o_.error_control == ErrorControl::State ? static_cast<std::size_t>(n_) : size;
     // odeint sizes its work vectors once, on the first step: a new layout
     // needs a new stepper.
-    if (!stepper_ || controlled != controlled_ || size != size_) {
-      stepper_.emplace(LeadingErrorChecker(o_.integrator.atol, o_.integrator.rtol, controlled),
+    if (!stepper_ || size != size_) {
+      const std::size_t n = static_cast<std::size_t>(n_);
+      const std::size_t derivatives = o_.error_control == ErrorControl::State ? 0 : size - n;
+      stepper_.emplace(StateErrorChecker(o_.integrator.atol, o_.integrator.rtol, n, derivatives,
+                                         o_.tangent_tolerance),
                        odeint::default_step_adjuster<double, double>(o_.integrator.max_step));
-      controlled_ = controlled;
       size_ = size;
     }
     // The state changed under the FSAL stepper: its stored derivative is stale.
@@ -166,7 +173,7 @@ class Dopri5Carrier final : public VariationalFlow::Carrier {
   Vec dfdp_;
   State z_;
   std::optional<Controlled> stepper_;
-  std::size_t controlled_ = 0, size_ = 0;  // components in the error test, in z
+  std::size_t size_ = 0;  // of z
   double dt_ = 0;
 };
 

@@ -17,12 +17,21 @@ std::string error_control_name(ErrorControl e) {
   return "?";
 }
 
+ErrorControl parse_error_control(const std::string& name) {
+  for (ErrorControl e : {ErrorControl::State, ErrorControl::StateAndTangents})
+    if (name == error_control_name(e)) return e;
+  throw InputError(fmt::format("unknown error control '{}' (known: state, state+tangents)", name));
+}
+
 void VariationalFlowOptions::validate() const {
   integrator.validate();
   if (integrator.method == Method::Rosenbrock4)
     throw InputError(
         "integrator 'rosenbrock4' cannot carry tangent vectors (its augmented Jacobian needs "
         "second derivatives); use bdf, adams or dopri5");
+  if (!(tangent_tolerance >= 1 && std::isfinite(tangent_tolerance)))
+    throw InputError(fmt::format("tangent tolerance factor {} must be a finite number >= 1",
+                                 tangent_tolerance));
   if (!(first_step >= 0 && std::isfinite(first_step)))
     throw InputError(fmt::format("first step {} must be a finite time >= 0 s", first_step));
 }

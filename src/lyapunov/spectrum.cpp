@@ -32,7 +32,9 @@ void LyapunovOptions::validate() const {
     bad(fmt::format("running-estimate spacing {} must be >= 0 s", running_every));
   if (!(zero_tolerance > 0 && std::isfinite(zero_tolerance)))
     bad(fmt::format("zero tolerance {} must be > 0 (1/s)", zero_tolerance));
-  VariationalFlowOptions(integrator).validate();
+  VariationalFlowOptions flow(integrator, error_control);
+  flow.tangent_tolerance = tangent_tolerance;
+  flow.validate();
 }
 
 Mat random_orthonormal(int dim, int k, std::uint64_t seed) {
@@ -151,7 +153,8 @@ LyapunovResult lyapunov_spectrum(const Model& m, ConstVecRef x0, const LyapunovO
   VariationalFlowOptions fo;
   fo.integrator = o.integrator;
   fo.divergence = true;
-  fo.error_control = ErrorControl::StateAndTangents;
+  fo.error_control = o.error_control;
+  fo.tangent_tolerance = o.tangent_tolerance;
   fo.first_step = 1e-4;  // the controller finds its step within a few steps
   fo.keep_step_size = true;  // every interval continues the one trajectory
   VariationalFlow flow(m, fo);

@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <utility>
 
 #include "stsp/core/error.hpp"
 #include "stsp/integrate/variational_flow.hpp"
@@ -45,10 +46,15 @@ TEST(VariationalFlow, TangentsAndParameterColumnMatchFiniteDifferences) {
   const Vec x0 = m->default_initial_state();
   const int n = m->dim();
   const double T = 2.0;
+  const std::pair<ErrorControl, double> controls[] = {
+      {ErrorControl::State, 1.0},
+      {ErrorControl::StateAndTangents, 1.0},
+      {ErrorControl::StateAndTangents, 100.0}};
   for (Method meth : kCarriers) {
-    for (ErrorControl ec : {ErrorControl::State, ErrorControl::StateAndTangents}) {
-      SCOPED_TRACE(method_name(meth) + " " + error_control_name(ec));
+    for (auto [ec, factor] : controls) {
+      SCOPED_TRACE(method_name(meth) + " " + error_control_name(ec) + " " + std::to_string(factor));
       VariationalFlowOptions o(opts(meth), ec);
+      o.tangent_tolerance = factor;
       o.parameter = "z0";
       VariationalFlow flow(*m, o);
       flow.reset(0.0, x0, Mat::Identity(n, n), true);
@@ -119,21 +125,27 @@ TEST(VariationalFlow, FactorsMultiplyToTheTangents) {
   }
 }
 
-// Controlling the tangents' error costs steps: with nine tangent columns
-// the error test sees ten times the components, the stiffest of them
-// contracting at ~30/s.
+// Controlling the tangents' error costs steps: the tangent columns carry
+// the directions the state, on its attractor, no longer shows, the
+// stiffest of them contracting at ~30/s; a looser tolerance on them costs
+// fewer.
 TEST(VariationalFlow, ErrorControlOnTheTangentsTakesMoreSteps) {
   const auto m = preset_model("C1");
   const int n = m->dim();
   const Vec x0 = end_state(*m, m->default_initial_state(), 50.0, Method::Dopri5);
-  long steps[2] = {0, 0};
-  for (ErrorControl ec : {ErrorControl::State, ErrorControl::StateAndTangents}) {
-    VariationalFlow flow(*m, VariationalFlowOptions(opts(Method::Dopri5, 1e-8, 1e-10), ec));
+  auto steps = [&](ErrorControl ec, double factor) {
+    VariationalFlowOptions o(opts(Method::Dopri5, 1e-8, 1e-10), ec);
+    o.tangent_tolerance = factor;
+    VariationalFlow flow(*m, o);
     flow.reset(0.0, x0, Mat::Identity(n, n));
     flow.advance(10.0);
-    steps[static_cast<int>(ec)] = flow.stats().steps;
-  }
-  EXPECT_GT(steps[1], steps[0]);
+    return flow.stats().steps;
+  };
+  const long state = steps(ErrorControl::State, 1.0);
+  const long loose = steps(ErrorControl::StateAndTangents, 100.0);
+  const long strict = steps(ErrorControl::StateAndTangents, 1.0);
+  EXPECT_GT(loose, state);
+  EXPECT_GT(strict, loose);
 }
 
 TEST(VariationalFlow, RejectsBadInput) {
@@ -146,6 +158,11 @@ TEST(VariationalFlow, RejectsBadInput) {
   VariationalFlowOptions step(opts(Method::Dopri5));
   step.first_step = -1;
   EXPECT_THROW(VariationalFlow(m, step), InputError);
+  VariationalFlowOptions tight(opts(Method::Dopri5), ErrorControl::StateAndTangents);
+  tight.tangent_tolerance = 0.5;
+  EXPECT_THROW(VariationalFlow(m, tight), InputError);
+  EXPECT_EQ(parse_error_control("state+tangents"), ErrorControl::StateAndTangents);
+  EXPECT_THROW(parse_error_control("tangents"), InputError);
   for (Method meth : kCarriers) {
     SCOPED_TRACE(method_name(meth));
     VariationalFlow flow(m, VariationalFlowOptions(opts(meth)));
@@ -159,8 +176,8 @@ TEST(VariationalFlow, RejectsBadInput) {
     EXPECT_THROW(flow.advance(0.0), NumericalError);         // not later than time()
     IntegratorOptions few = opts(meth);
     few.max_steps = 5;
-    VariationalFlow tight(m, VariationalFlowOptions(few));
-    tight.reset(0.0, x0, Mat::Identity(3, 3));
-    EXPECT_THROW(tight.advance(50.0), NumericalError);
+    VariationalFlow short_of_steps(m, VariationalFlowOptions(few));
+    short_of_steps.reset(0.0, x0, Mat::Identity(3, 3));
+    EXPECT_THROW(short_of_steps.advance(50.0), NumericalError);
   }
 }

@@ -301,7 +301,8 @@ TEST(LyapunovCli, BadInputWritesNothing) {
   const fs::path outp = fs::temp_directory_path() / ("stsp_lyap_bad_" + std::to_string(::getpid()));
   for (const std::string args :
        {"--model lorenz --exponents 4", "--model lorenz --blocks 1", "--preset C1 --duration -5",
-        "--model lorenz --integrator rosenbrock4", "--preset nope", "--model lorenz --x0 1,2"}) {
+        "--model lorenz --integrator rosenbrock4", "--preset nope", "--model lorenz --x0 1,2",
+        "--model lorenz --error-control tangents", "--model lorenz --tangent-tolerance 0.5"}) {
     const auto r = run_cli("lyapunov " + args + " --output " + outp.string());
     EXPECT_EQ(r.status, 2) << args << ": " << r.err;
     EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << args << ": " << r.err;

@@ -26,9 +26,10 @@ class CvodeIntegrator final : public Integrator {
   // Tracks `columns` sensitivity vectors. The last parameters.size() columns
   // obey S' = J S + df/dp for the named model parameters, the others S' = J S.
   // error_control: the sensitivities take part in the error test (else the
-  // step size follows the state alone). Takes effect at the next reset(t0, x0, S0).
+  // step size follows the state alone), at tolerance_factor times the
+  // state's rtol and atol. Takes effect at the next reset(t0, x0, S0).
   void enable_sensitivities(int columns, std::vector<std::string> parameters = {},
-                            bool error_control = true);
+                            bool error_control = true, double tolerance_factor = 1.0);
   // Starts state and sensitivities afresh (S0 is dim x columns). Calling it at
   // the current time with new S0 is how re-orthonormalisation is done.
   void reset(double t0, ConstVecRef x0, const Mat& S0);

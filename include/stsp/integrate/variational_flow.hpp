@@ -39,10 +39,13 @@ enum class ErrorControl {
   // checked where it matters: the trivial Floquet multiplier, the Liouville
   // sum, the comparison of the two carriers in the tests.
   State,
-  // x, V, s and q together (CVODES: sensitivities in the error test).
+  // x, V, s and q together (CVODES: sensitivities in the error test), the
+  // derivatives at VariationalFlowOptions::tangent_tolerance times the
+  // state's tolerances.
   StateAndTangents,
 };
 std::string error_control_name(ErrorControl e);  // "state", "state+tangents"
+ErrorControl parse_error_control(const std::string& name);  // throws InputError
 
 struct VariationalFlowOptions {
   VariationalFlowOptions() = default;
@@ -53,6 +56,9 @@ struct VariationalFlowOptions {
   std::string parameter;         // p of the column s; "" for none
   bool divergence = false;       // carry q = ∫ tr J dt
   ErrorControl error_control = ErrorControl::State;
+  // With StateAndTangents: V, s and q pass the error test at this multiple
+  // of integrator.rtol and atol (>= 1; 1: as strictly as the state).
+  double tangent_tolerance = 1.0;
   // Dopri5: the first trial step [s]; 0: a hundredth of the span of the
   // first advance(). The controller corrects it within a few steps.
   double first_step = 0.0;

@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "stsp/integrate/integrator.hpp"
+#include "stsp/integrate/variational_flow.hpp"
 #include "stsp/model/model.hpp"
 
 namespace stsp {
@@ -42,6 +43,12 @@ struct LyapunovOptions {
   // for the verdict and the Kaplan-Yorke dimension [1/s].
   double zero_tolerance = 0.01;
   IntegratorOptions integrator;  // bdf, adams (CVODES) or dopri5 (Boost.Odeint)
+  // What the step-size control watches: the state alone (the tangent
+  // vectors ride on its steps, as in shooting), or the state, the tangent
+  // vectors and the divergence integral, these at tangent_tolerance times
+  // the integrator's tolerances (see VariationalFlowOptions).
+  ErrorControl error_control = ErrorControl::StateAndTangents;
+  double tangent_tolerance = 1.0;
   // Called with the fraction done (0..1) about a hundred times per run.
   std::function<void(double)> progress;
 
