@@ -1,7 +1,9 @@
 // The full Lyapunov spectrum of C1 with the defaults of `stsp lyapunov`
-// (100 s transient, 20 s alignment, 1000 s averaging, rtol 1e-8, atol 1e-10),
-// the run bench/lyapunov_scipy.py repeats in SciPy; the same for Lorenz, and
-// C1 with the error control on the tangent vectors too, for comparison.
+// (100 s transient, 20 s alignment, 1000 s averaging, rtol 1e-8, atol 1e-10,
+// Dopri5, tangent vectors at 20x the state's tolerances), the run
+// bench/lyapunov_scipy.py repeats in SciPy; the same for Lorenz; and, for
+// comparison, the strict (tangents as strictly controlled as the state) and
+// the state-only error control.
 #include <benchmark/benchmark.h>
 
 #include "stsp/lyapunov/spectrum.hpp"
@@ -11,12 +13,15 @@
 
 namespace {
 
+enum class Control { Default, Strict, StateOnly };
+
 void run(benchmark::State& state, const stsp::Model& m, stsp::Method method, double duration,
-         stsp::ErrorControl control) {
+         Control control) {
   stsp::LyapunovOptions o;
   o.integrator.method = method;
   o.duration = duration;
-  o.error_control = control;
+  if (control == Control::Strict) o.tangent_tolerance = 1.0;
+  if (control == Control::StateOnly) o.error_control = stsp::ErrorControl::State;
   stsp::LyapunovResult r;
   for (auto _ : state) {
     r = stsp::lyapunov_spectrum(m, m.default_initial_state(), o);
@@ -31,35 +36,38 @@ void run(benchmark::State& state, const stsp::Model& m, stsp::Method method, dou
 }
 
 void BM_LyapunovC1(benchmark::State& state, stsp::Method method, double duration,
-                   stsp::ErrorControl control) {
+                   Control control) {
   const auto m =
       stsp::make_model("stsp", stsp::select_presets(stsp::load_presets(), "C1").at(0).apply());
   run(state, *m, method, duration, control);
 }
-BENCHMARK_CAPTURE(BM_LyapunovC1, dopri5_1000s, stsp::Method::Dopri5, 1000.0,
-                  stsp::ErrorControl::State)
+BENCHMARK_CAPTURE(BM_LyapunovC1, dopri5_1000s, stsp::Method::Dopri5, 1000.0, Control::Default)
     ->Unit(benchmark::kMillisecond)
     ->Iterations(3);
-BENCHMARK_CAPTURE(BM_LyapunovC1, dopri5_tangents_1000s, stsp::Method::Dopri5, 1000.0,
-                  stsp::ErrorControl::StateAndTangents)
+BENCHMARK_CAPTURE(BM_LyapunovC1, dopri5_strict_1000s, stsp::Method::Dopri5, 1000.0,
+                  Control::Strict)
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(3);
+BENCHMARK_CAPTURE(BM_LyapunovC1, dopri5_state_only_1000s, stsp::Method::Dopri5, 1000.0,
+                  Control::StateOnly)
     ->Unit(benchmark::kMillisecond)
     ->Iterations(3);
 // CVODE restarts at every QR; one short run shows its cost per model second.
-BENCHMARK_CAPTURE(BM_LyapunovC1, adams_100s, stsp::Method::Adams, 100.0, stsp::ErrorControl::State)
+BENCHMARK_CAPTURE(BM_LyapunovC1, adams_100s, stsp::Method::Adams, 100.0, Control::Default)
     ->Unit(benchmark::kMillisecond)
     ->Iterations(1);
-BENCHMARK_CAPTURE(BM_LyapunovC1, bdf_100s, stsp::Method::Bdf, 100.0, stsp::ErrorControl::State)
+BENCHMARK_CAPTURE(BM_LyapunovC1, bdf_100s, stsp::Method::Bdf, 100.0, Control::Default)
     ->Unit(benchmark::kMillisecond)
     ->Iterations(1);
 
-void BM_LyapunovLorenz(benchmark::State& state, stsp::ErrorControl control) {
+void BM_LyapunovLorenz(benchmark::State& state, Control control) {
   const stsp::Lorenz m;
   run(state, m, stsp::Method::Dopri5, 1000.0, control);
 }
-BENCHMARK_CAPTURE(BM_LyapunovLorenz, dopri5_1000s, stsp::ErrorControl::State)
+BENCHMARK_CAPTURE(BM_LyapunovLorenz, dopri5_1000s, Control::Default)
     ->Unit(benchmark::kMillisecond)
     ->Iterations(3);
-BENCHMARK_CAPTURE(BM_LyapunovLorenz, dopri5_tangents_1000s, stsp::ErrorControl::StateAndTangents)
+BENCHMARK_CAPTURE(BM_LyapunovLorenz, dopri5_strict_1000s, Control::Strict)
     ->Unit(benchmark::kMillisecond)
     ->Iterations(3);
 

@@ -93,7 +93,7 @@ lam, se, mean_div, intervals = spectrum()
 scipy_s, scipy_cpu = time.perf_counter() - t0, time.process_time() - c0
 
 out = subprocess.run([str(build / "bench" / "bench_lyapunov"), "--benchmark_format=json",
-                      "--benchmark_filter=BM_LyapunovC1/dopri5"],
+                      "--benchmark_filter=BM_LyapunovC1/dopri5_1000s/"],
                      check=True, capture_output=True, text=True).stdout
 b = json.loads(out)["benchmarks"][0]
 ours_s = b["real_time"] / 1e3 if b["time_unit"] == "ms" else b["real_time"] / 1e9

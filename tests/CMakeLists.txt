@@ -11,7 +11,7 @@ function(stsp_test name)
   target_compile_definitions(${name} PRIVATE
     STSP_CLI_PATH="$<TARGET_FILE:stsp_tool>"
     STSP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300 ${STSP_TEST_PROPERTIES})
 endfunction()
 
 stsp_test(test_models model/test_models.cpp)
@@ -21,6 +21,9 @@ stsp_test(test_continuation continuation/test_continuation.cpp)
 stsp_test(test_scan scan/test_scan.cpp)
 add_dependencies(test_scan stsp_tool)
 stsp_test(test_lyapunov lyapunov/test_lyapunov.cpp)
+set(STSP_TEST_PROPERTIES LABELS long)
+stsp_test(test_lyapunov_long lyapunov/test_lyapunov_long.cpp)
+unset(STSP_TEST_PROPERTIES)
 stsp_test(test_cli tools/test_cli.cpp)
 stsp_test(test_robot robot/test_robot.cpp)
 stsp_test(test_signal signal/test_signal.cpp)

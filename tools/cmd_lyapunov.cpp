@@ -210,7 +210,7 @@ void register_lyapunov(CLI::App& root) {
       ->capture_default_str();
   sub->add_option("--tangent-tolerance", l.tangent_tolerance,
                   "with state+tangents: the tangent vectors' tolerances as a multiple of "
-                  "--rtol and --atol (>= 1)")
+                  "--rtol and --atol (>= 1; 0: 20 for dopri5, 1 for bdf and adams)")
       ->capture_default_str();
   sub->add_option("--x0", o->x0, "initial state, comma-separated (default: the model's)");
   sub->add_option("--running", o->running,

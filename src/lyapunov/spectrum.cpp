@@ -32,9 +32,10 @@ void LyapunovOptions::validate() const {
     bad(fmt::format("running-estimate spacing {} must be >= 0 s", running_every));
   if (!(zero_tolerance > 0 && std::isfinite(zero_tolerance)))
     bad(fmt::format("zero tolerance {} must be > 0 (1/s)", zero_tolerance));
-  VariationalFlowOptions flow(integrator, error_control);
-  flow.tangent_tolerance = tangent_tolerance;
-  flow.validate();
+  if (!(tangent_tolerance == 0 || tangent_tolerance >= 1) || !std::isfinite(tangent_tolerance))
+    bad(fmt::format("tangent tolerance factor {} must be >= 1 (0: the integrator's default)",
+                    tangent_tolerance));
+  VariationalFlowOptions(integrator, error_control).validate();
 }
 
 Mat random_orthonormal(int dim, int k, std::uint64_t seed) {
@@ -154,7 +155,9 @@ LyapunovResult lyapunov_spectrum(const Model& m, ConstVecRef x0, const LyapunovO
   fo.integrator = o.integrator;
   fo.divergence = true;
   fo.error_control = o.error_control;
-  fo.tangent_tolerance = o.tangent_tolerance;
+  fo.tangent_tolerance = o.tangent_tolerance > 0        ? o.tangent_tolerance
+                         : is_cvode(o.integrator.method) ? 1.0
+                                                         : 20.0;
   fo.first_step = 1e-4;  // the controller finds its step within a few steps
   fo.keep_step_size = true;  // every interval continues the one trajectory
   VariationalFlow flow(m, fo);

@@ -117,6 +117,19 @@ void Lorenz::jacobian(double, ConstVecRef s, MatRef J) const {
        s[1], s[0], -beta_;
 }
 
+double Lorenz::rhs_tangent(double t, ConstVecRef s, const Eigen::Ref<const Mat>& S, VecRef f,
+                           MatRef dS) const {
+  rhs(t, s, f);
+  const double a = rho_ - s[2];
+  for (Eigen::Index j = 0; j < S.cols(); ++j) {
+    const double v0 = S(0, j), v1 = S(1, j), v2 = S(2, j);
+    dS(0, j) = sigma_ * (v1 - v0);
+    dS(1, j) = a * v0 - v1 - s[0] * v2;
+    dS(2, j) = s[1] * v0 + s[0] * v1 - beta_ * v2;
+  }
+  return divergence(t, s);
+}
+
 double Lorenz::parameter(const std::string& name) const {
   if (name == "sigma") return sigma_;
   if (name == "rho") return rho_;

@@ -13,6 +13,7 @@
 #include <sstream>
 
 #include "cli_run.hpp"
+#include "lyapunov_paths.hpp"
 #include "stsp/integrate/cvode_integrator.hpp"
 #include "stsp/core/error.hpp"
 #include "stsp/lyapunov/spectrum.hpp"
@@ -189,6 +190,25 @@ TEST(Lyapunov, C1MatchesFloquetExponentsWithBothIntegrators) {
   }
   expect_agree_within_errors(a, b, "C1 dopri5 vs bdf");
   EXPECT_LT(floq.back(), -20.0);  // the strongly contracting direction is in the test
+}
+
+// C1's 1000 s spectrum with the default error control is the strict path's
+// to 1e-4 in every exponent, for a fraction of the steps.
+TEST(Lyapunov, DefaultErrorControlKeepsC1SpectrumOfTheStrictPath) {
+  stsp_test::expect_default_error_control_keeps_spectrum(*c1(), 1e-4);
+}
+
+// CVODES keeps its tangents as strictly controlled as the state by default.
+TEST(Lyapunov, CvodesDefaultIsTheStrictPath) {
+  Lorenz m;
+  auto o = options(Method::Bdf, 20);
+  o.transient = 5;
+  auto strict = o;
+  strict.tangent_tolerance = 1;
+  const auto a = lyapunov_spectrum(m, m.default_initial_state(), o);
+  const auto b = lyapunov_spectrum(m, m.default_initial_state(), strict);
+  EXPECT_EQ(a.exponents, b.exponents);
+  EXPECT_EQ(a.stats.steps, b.stats.steps);
 }
 
 TEST(Lyapunov, SeededAndReproducible) {

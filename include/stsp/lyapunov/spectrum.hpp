@@ -46,9 +46,20 @@ struct LyapunovOptions {
   // What the step-size control watches: the state alone (the tangent
   // vectors ride on its steps, as in shooting), or the state, the tangent
   // vectors and the divergence integral, these at tangent_tolerance times
-  // the integrator's tolerances (see VariationalFlowOptions).
+  // the integrator's tolerances (see VariationalFlowOptions). The tangent
+  // vectors hold the strongly contracting directions the state, on its
+  // attractor, does not show, so with Dopri5 they set the step size when
+  // they are controlled as strictly as the state. C1, 1000 s, rtol 1e-8
+  // (steps; Liouville residual |sum - mean divergence| at C1 and Lorenz):
+  //   factor 1: 387k, 1.8e-7, 1.1e-7     factor 20: 222k, 4.0e-6, 8.6e-7
+  //   factor 10: 251k, 2.0e-6, 6.5e-7    factor 100: 172k, 1.9e-5, 1.2e-6
+  //   state alone: 115k, 1.9e-4, 1.4e-6 (and C1's -29.5 moves by 1.8e-4)
+  // The exponent that moves most moves by about the residual. 20 keeps it
+  // below 1e-5 at C1 and 1e-6 at Lorenz. CVODES gains nothing from looser
+  // tangents (its cost is the restart at every interval) and they move
+  // C1's -29.5 by 4e-4. 0: 20 with Dopri5, 1 with CVODES.
   ErrorControl error_control = ErrorControl::StateAndTangents;
-  double tangent_tolerance = 1.0;
+  double tangent_tolerance = 0.0;
   // Called with the fraction done (0..1) about a hundred times per run.
   std::function<void(double)> progress;
 

@@ -64,6 +64,10 @@ class Lorenz final : public Model {
   void parameter_derivative(const std::string& name, double t, ConstVecRef x,
                             VecRef dfdp) const override;
   double divergence(double, ConstVecRef) const override { return -(sigma_ + 1.0 + beta_); }
+  // J S column by column, without the Jacobian's two zeros: the Lyapunov
+  // spectrum's inner loop.
+  double rhs_tangent(double t, ConstVecRef x, const Eigen::Ref<const Mat>& S, VecRef f,
+                     MatRef dS) const override;
   std::unique_ptr<Model> clone() const override { return std::make_unique<Lorenz>(*this); }
 
  private:
