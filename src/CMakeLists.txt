@@ -9,6 +9,7 @@ add_library(stsp
   model/factory.cpp
   model/presets.cpp
   io/parse.cpp
+  io/csv.cpp
   io/table.cpp
   integrate/sundials.cpp
   integrate/integrator.cpp

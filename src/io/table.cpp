@@ -12,6 +12,7 @@
 #include <nlohmann/json.hpp>
 
 #include "stsp/core/error.hpp"
+#include "stsp/io/csv.hpp"
 
 namespace stsp {
 
@@ -33,13 +34,6 @@ std::string format_name(Format f) {
 
 namespace {
 constexpr std::size_t kWidthSampleRows = 2000;
-
-std::string csv_quote(const std::string& s) {
-  if (s.find_first_of(",\"\n") == std::string::npos) return s;
-  std::string q = "\"";
-  for (char c : s) q += (c == '"') ? std::string("\"\"") : std::string(1, c);
-  return q + "\"";
-}
 }  // namespace
 
 TableWriter::TableWriter(std::ostream& out, Format format, std::vector<std::string> columns,
@@ -48,9 +42,7 @@ TableWriter::TableWriter(std::ostream& out, Format format, std::vector<std::stri
   widths_.resize(columns_.size());
   for (std::size_t i = 0; i < columns_.size(); ++i) widths_[i] = columns_[i].size();
   if (format_ == Format::Csv) {
-    for (std::size_t i = 0; i < columns_.size(); ++i)
-      out_ << (i ? "," : "") << csv_quote(columns_[i]);
-    out_ << '\n';
+    CsvWriter(out_).row(columns_);
   } else if (format_ == Format::Json) {
     out_ << "[";
   }
@@ -64,11 +56,11 @@ TableWriter::~TableWriter() {
   }
 }
 
-std::string TableWriter::text(const Cell& c) const {
+std::string format_cell(const Cell& c, int precision) {
   if (std::holds_alternative<std::monostate>(c)) return "";
   if (const auto* d = std::get_if<double>(&c)) {
     if (std::isnan(*d)) return "nan";
-    return fmt::format("{:.{}g}", *d, precision_);
+    return fmt::format("{:.{}g}", *d, precision);
   }
   if (const auto* i = std::get_if<std::int64_t>(&c)) return std::to_string(*i);
   return std::get<std::string>(c);
@@ -80,8 +72,10 @@ void TableWriter::row(const std::vector<Cell>& cells) {
                             columns_.size()));
   ++rows_;
   if (format_ == Format::Csv) {
-    for (std::size_t i = 0; i < cells.size(); ++i) out_ << (i ? "," : "") << csv_quote(text(cells[i]));
-    out_ << '\n';
+    std::vector<std::string> t;
+    t.reserve(cells.size());
+    for (const auto& c : cells) t.push_back(format_cell(c, precision_));
+    CsvWriter(out_).row(t);
     return;
   }
   if (format_ == Format::Json) {
@@ -98,7 +92,7 @@ void TableWriter::row(const std::vector<Cell>& cells) {
   }
   std::vector<std::string> t;
   t.reserve(cells.size());
-  for (const auto& c : cells) t.push_back(text(c));
+  for (const auto& c : cells) t.push_back(format_cell(c, precision_));
   if (!widths_fixed_) {
     for (std::size_t i = 0; i < t.size(); ++i) widths_[i] = std::max(widths_[i], t[i].size());
     buffer_.push_back(std::move(t));

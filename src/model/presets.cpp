@@ -2,10 +2,9 @@
 
 #include <cstdlib>
 #include <fmt/format.h>
-#include <fstream>
-#include <sstream>
 
 #include "stsp/core/error.hpp"
+#include "stsp/io/csv.hpp"
 #include "stsp/io/parse.hpp"
 
 #ifndef STSP_SOURCE_DATA_DIR
@@ -29,39 +28,21 @@ std::filesystem::path default_presets_path() {
 }
 
 std::vector<Preset> load_presets(const std::filesystem::path& path) {
-  std::ifstream in(path);
-  if (!in) throw InputError(fmt::format("cannot read preset table '{}'", path.string()));
+  const CsvTable table = CsvTable::parse(read_text_file(path, "preset table"), path.string());
+  for (const char* required : {"name", "umax", "w0", "z0"}) (void)table.column(required);
+  const bool has_mode = table.has_column("ground_mode");
+  const bool has_description = table.has_column("description");
   std::vector<Preset> out;
-  std::string line;
-  int lineno = 0;
-  bool header_seen = false;
-  while (std::getline(in, line)) {
-    ++lineno;
-    if (line.empty() || line[0] == '#') continue;
-    const auto fields = split(line, ',');
-    if (!header_seen) {
-      header_seen = true;
-      if (fields.size() < 4 || fields[0] != "name")
-        throw InputError(fmt::format("{}:{}: expected the header 'name,umax,w0,z0,...'",
-                                     path.string(), lineno));
-      continue;
-    }
-    if (fields.size() < 4)
-      throw InputError(fmt::format("{}:{}: expected at least 4 comma-separated fields, got {}",
-                                   path.string(), lineno, fields.size()));
+  for (const CsvRow& row : table.rows()) {
     Preset p;
-    p.name = fields[0];
-    const auto where = fmt::format("{}:{}", path.string(), lineno);
-    p.umax = parse_double(fields[1], where + ": umax");
-    p.w0 = parse_double(fields[2], where + ": w0");
-    p.z0 = parse_double(fields[3], where + ": z0");
-    if (fields.size() > 4) p.ground_mode = fields[4];
-    if (fields.size() > 5) {
-      // The description may itself contain commas.
-      std::string d = fields[5];
-      for (std::size_t i = 6; i < fields.size(); ++i) d += "," + fields[i];
-      p.description = d;
-    }
+    p.name = row.text("name");
+    p.umax = row.number("umax");
+    p.w0 = row.number("w0");
+    p.z0 = row.number("z0");
+    if (has_mode) p.ground_mode = row.text("ground_mode");
+    if (has_description) p.description = row.text("description");
+    const auto where = fmt::format("{}:{}", path.string(), row.line());
+    if (p.name.empty()) throw InputError(fmt::format("{}: the preset has no name", where));
     try {
       (void)p.apply();
     } catch (const InputError& e) {

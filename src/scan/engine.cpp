@@ -15,10 +15,10 @@
 #include <iostream>
 #include <map>
 #include <mutex>
-#include <sstream>
 #include <thread>
 
 #include "stsp/core/error.hpp"
+#include "stsp/io/csv.hpp"
 #include "stsp/io/parse.hpp"
 
 namespace stsp {
@@ -74,26 +74,16 @@ std::string ShardSpec::text() const { return fmt::format("{}/{}", index, count);
 
 namespace {
 
-std::string csv_field(const std::string& s) {
-  if (s.find_first_of(",\"\n") == std::string::npos) return s;
-  std::string q = "\"";
-  for (char c : s) q += (c == '"') ? std::string("\"\"") : std::string(1, c);
-  return q + "\"";
-}
-
 std::string header_line(const std::string& definition, const ShardSpec& shard, int lines,
                         int line_length) {
   return fmt::format("# stsp-scan v1; shard {}; grid {}x{}; {}", shard.text(), lines, line_length,
                      definition);
 }
 
-std::string columns_line(const std::vector<std::string>& columns) {
-  std::string s = "index";
-  for (const auto& c : columns) {
-    s += ',';
-    s += csv_field(c);
-  }
-  return s;
+std::vector<std::string> columns_fields(const std::vector<std::string>& columns) {
+  std::vector<std::string> f{"index"};
+  f.insert(f.end(), columns.begin(), columns.end());
+  return f;
 }
 
 // The grid indices a shard writes, in file order.
@@ -105,55 +95,46 @@ std::vector<long> shard_indices(int lines, int line_length, const ShardSpec& sha
   return idx;
 }
 
-long leading_index(const std::string& row, const std::string& where) {
-  const auto comma = row.find(',');
-  const std::string f = row.substr(0, comma);
-  try {
-    std::size_t used = 0;
-    const long v = std::stol(f, &used);
-    if (used == f.size()) return v;
-  } catch (const std::exception&) {
-  }
-  throw InputError(fmt::format("{}: row '{}' does not start with a grid index", where,
-                               row.substr(0, 40)));
-}
-
-// Reads the complete rows of a row file; `truncated_at` is set to the byte
-// offset where an unterminated last line starts (or the file size).
+// The complete rows of a row file. A last line without its line break (the
+// run was stopped while writing it) is not a row: `truncated` is set and
+// `complete_bytes` is where that line starts.
 struct RowFile {
-  std::string header, columns;
-  std::vector<std::string> rows;
+  std::string header;                // the first line
+  std::vector<std::string> columns;  // of the second line
+  std::vector<CsvRow> rows;
   std::uintmax_t complete_bytes = 0;
   bool truncated = false;
 };
 
 RowFile read_row_file(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(fmt::format("cannot read scan file '{}'", path));
-  std::stringstream ss;
-  ss << in.rdbuf();
-  const std::string text = ss.str();
+  const std::string text = read_text_file(path, "scan file");
+  CsvReader reader(text, path, CsvDialect{.comments = true, .report_comments = true,
+                                          .skip_blank_lines = false});
   RowFile f;
-  std::size_t pos = 0;
-  int line_no = 0;
-  while (pos < text.size()) {
-    const auto nl = text.find('\n', pos);
-    if (nl == std::string::npos) {
+  const auto head = reader.next();
+  const auto cols = head && head->comment && head->terminated ? reader.next() : std::nullopt;
+  if (!cols || cols->comment || !cols->terminated)
+    throw InputError(fmt::format("scan file '{}' has no complete header (2 lines expected)", path));
+  f.header = "#" + head->fields.at(0);
+  f.columns = cols->fields;
+  f.complete_bytes = cols->end;
+  const auto header = std::make_shared<const CsvHeader>(CsvHeader{path, f.columns});
+  while (auto rec = reader.next()) {
+    if (!rec->terminated) {
       f.truncated = true;
       break;
     }
-    std::string line = text.substr(pos, nl - pos);
-    if (line_no == 0) f.header = line;
-    else if (line_no == 1) f.columns = line;
-    else f.rows.push_back(std::move(line));
-    ++line_no;
-    pos = nl + 1;
-    f.complete_bytes = pos;
+    if (rec->comment)
+      throw InputError(fmt::format("{}:{}: a comment line among the rows", path, rec->line));
+    f.rows.emplace_back(header, std::move(rec->fields), rec->line);
+    f.complete_bytes = rec->end;
   }
-  if (line_no < 2)
-    throw InputError(fmt::format("scan file '{}' has no complete header (2 lines expected)", path));
   return f;
 }
+
+long row_index(const CsvRow& row) { return static_cast<long>(row.integer(0)); }
+
+std::string row_text(const CsvRow& row) { return csv_record(row.fields()); }
 
 class Progress {
  public:
@@ -185,23 +166,6 @@ class Progress {
 
 }  // namespace
 
-std::string csv_row(const std::vector<Cell>& cells, int precision) {
-  std::string s;
-  for (std::size_t i = 0; i < cells.size(); ++i) {
-    if (i) s += ',';
-    const Cell& c = cells[i];
-    if (std::holds_alternative<std::monostate>(c)) continue;
-    if (const auto* d = std::get_if<double>(&c)) {
-      s += std::isnan(*d) ? std::string("nan") : fmt::format("{:.{}g}", *d, precision);
-    } else if (const auto* n = std::get_if<std::int64_t>(&c)) {
-      s += std::to_string(*n);
-    } else {
-      s += csv_field(std::get<std::string>(c));
-    }
-  }
-  return s;
-}
-
 ScanSummary run_scan(const ScanRun& run, const ScanLineFunction& line_fn) {
   if (run.lines < 1 || run.line_length < 1)
     throw InputError(fmt::format("scan grid {} x {} is empty", run.lines, run.line_length));
@@ -212,7 +176,7 @@ ScanSummary run_scan(const ScanRun& run, const ScanLineFunction& line_fn) {
   const bool to_stdout = run.path.empty() || run.path == "-";
   if (to_stdout && run.resume) throw InputError("--resume needs an output file (-o)");
   const std::string header = header_line(run.definition, run.shard, run.lines, run.line_length);
-  const std::string cols = columns_line(run.columns);
+  const std::vector<std::string> cols = columns_fields(run.columns);
   const std::vector<long> indices = shard_indices(run.lines, run.line_length, run.shard);
 
   ScanSummary sum;
@@ -236,20 +200,20 @@ ScanSummary run_scan(const ScanRun& run, const ScanLineFunction& line_fn) {
         throw InputError(fmt::format("scan file '{}' has {} rows, more than the {} of the scan",
                                      run.path, f.rows.size(), indices.size()));
       for (std::size_t i = 0; i < f.rows.size(); ++i)
-        if (leading_index(f.rows[i], run.path) != indices[i])
-          throw InputError(fmt::format("scan file '{}': row {} has index {}, expected {}", run.path,
-                                       i + 1, leading_index(f.rows[i], run.path), indices[i]));
+        if (row_index(f.rows[i]) != indices[i])
+          throw InputError(fmt::format("{}:{}: row {} has index {}, expected {}", run.path,
+                                       f.rows[i].line(), i + 1, row_index(f.rows[i]), indices[i]));
       done_rows = f.rows.size();
       if (f.truncated) fs::resize_file(run.path, f.complete_bytes);
       file.open(run.path, std::ios::app | std::ios::binary);
     } else {
       file.open(run.path, std::ios::binary);
-      if (file) file << header << '\n' << cols << '\n' << std::flush;
+      if (file) file << header << '\n' << csv_record(cols) << '\n' << std::flush;
     }
     if (!file) throw InputError(fmt::format("cannot write scan file '{}'", run.path));
     out = &file;
   } else {
-    *out << header << '\n' << cols << '\n';
+    *out << header << '\n' << csv_record(cols) << '\n';
   }
   sum.rows_skipped = static_cast<long>(done_rows);
 
@@ -313,11 +277,12 @@ ScanSummary run_scan(const ScanRun& run, const ScanLineFunction& line_fn) {
       }
       const long base = static_cast<long>(todo[pos]) * run.line_length;
       std::string chunk;
+      std::vector<std::string> fields;
       for (std::size_t k = pos == 0 ? static_cast<std::size_t>(skip_in_first) : 0; k < rows.size();
            ++k) {
-        chunk += std::to_string(base + static_cast<long>(k));
-        chunk += ',';
-        chunk += csv_row(rows[k], run.precision);
+        fields.assign(1, std::to_string(base + static_cast<long>(k)));
+        for (const Cell& c : rows[k]) fields.push_back(format_cell(c, run.precision));
+        chunk += csv_record(fields);
         chunk += '\n';
         ++sum.rows_written;
       }
@@ -342,7 +307,8 @@ ScanSummary run_scan(const ScanRun& run, const ScanLineFunction& line_fn) {
 
 void merge_scan_files(const std::vector<std::string>& inputs, const std::string& output) {
   if (inputs.empty()) throw InputError("--merge needs the shard files");
-  std::string definition, columns;
+  std::string definition;
+  std::vector<std::string> columns;
   int count = 0;
   long total = 0;
   std::map<int, std::string> shard_file;
@@ -376,7 +342,7 @@ void merge_scan_files(const std::vector<std::string>& inputs, const std::string&
                                    shard_file[s.index], path));
     if (f.truncated)
       throw InputError(fmt::format("'{}' ends in a truncated row: finish it with --resume", path));
-    for (const auto& r : f.rows) rows.emplace_back(leading_index(r, path), r);
+    for (const auto& r : f.rows) rows.emplace_back(row_index(r), row_text(r));
   }
   for (int i = 1; i <= count; ++i)
     if (!shard_file.count(i))
@@ -395,7 +361,7 @@ void merge_scan_files(const std::vector<std::string>& inputs, const std::string&
     throw InputError(fmt::format(
         "the shards are incomplete: {} of {} rows (finish them with --resume)", rows.size(), total));
   OutputFile out(output);
-  out.stream() << "# stsp-scan v1; shard 1/1; " << definition << '\n' << columns << '\n';
+  out.stream() << "# stsp-scan v1; shard 1/1; " << definition << '\n' << csv_record(columns) << '\n';
   for (const auto& r : rows) out.stream() << r.second << '\n';
   out.commit();
 }

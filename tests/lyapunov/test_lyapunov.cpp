@@ -16,7 +16,7 @@
 #include "stsp/core/error.hpp"
 #include "stsp/lyapunov/spectrum.hpp"
 #include "stsp/model/factory.hpp"
-#include "stsp/io/parse.hpp"
+#include "stsp/io/csv.hpp"
 #include "stsp/model/presets.hpp"
 #include "stsp/model/reference_models.hpp"
 
@@ -291,25 +291,16 @@ TEST(LyapunovCli, LorenzCsvWithRunningEstimate) {
   const auto r = run_cli("lyapunov --model lorenz --transient 10 --duration 100 --format csv "
                          "--running " + (dir / "run.csv").string());
   ASSERT_EQ(r.status, 0) << r.err;
-  std::istringstream in(r.out);
-  std::string header, row;
-  std::getline(in, header);
-  std::getline(in, row);
-  const auto h = split(header, ','), v = split(row, ',');
-  ASSERT_EQ(h.size(), v.size());
-  auto col = [&](const std::string& name) {
-    return v[static_cast<std::size_t>(std::find(h.begin(), h.end(), name) - h.begin())];
-  };
-  EXPECT_EQ(col("status"), "ok");
-  EXPECT_EQ(col("verdict"), "chaos");
-  EXPECT_NEAR(std::stod(col("lambda1")), 0.9056, 0.1);
-  EXPECT_NEAR(std::stod(col("sum")), -(10.0 + 1.0 + 8.0 / 3.0), 1e-6);
+  const auto table = CsvTable::parse(r.out, "stdout");
+  ASSERT_EQ(table.size(), 1u);
+  const CsvRow& row = table[0];
+  EXPECT_EQ(row.text("status"), "ok");
+  EXPECT_EQ(row.text("verdict"), "chaos");
+  EXPECT_NEAR(row.number("lambda1"), 0.9056, 0.1);
+  EXPECT_NEAR(row.number("sum"), -(10.0 + 1.0 + 8.0 / 3.0), 1e-6);
   EXPECT_NE(r.err.find("verdict rule"), std::string::npos);
-  std::ifstream run(dir / "run.csv");
-  std::string line;
-  int lines = 0;
-  while (std::getline(run, line)) ++lines;
-  EXPECT_EQ(lines, 1 + 100);  // header + every duration / 100
+  const auto running = CsvTable::read(dir / "run.csv");
+  EXPECT_EQ(running.size(), 100u);  // every duration / 100
   fs::remove_all(dir);
 }
 

@@ -1,5 +1,9 @@
 #include <gtest/gtest.h>
 
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
 #include <random>
 
 #include "stsp/core/error.hpp"
@@ -171,4 +175,33 @@ TEST(Presets, TableHoldsThePapersSets) {
   EXPECT_EQ(u4.z0, 80);
   EXPECT_EQ(select_presets(all, "T1,S2").size(), 2u);
   EXPECT_THROW(select_presets(all, "C9"), InputError);
+}
+
+TEST(Presets, AMalformedTableNamesFileLineAndColumn) {
+  const auto path = std::filesystem::temp_directory_path() /
+                    ("stsp_presets_" + std::to_string(::getpid()) + ".csv");
+  auto message = [&](const std::string& text) {
+    std::ofstream(path) << text;
+    try {
+      (void)load_presets(path);
+    } catch (const InputError& e) {
+      return std::string(e.what());
+    }
+    return std::string("(accepted)");
+  };
+  const std::string head = "# sets\nname,umax,w0,z0,ground_mode,description\n";
+  EXPECT_EQ(message(head + "C1,1,x,600,circle,d\n"),
+            path.string() + ":3: column 3 (w0): 'x' is not a number");
+  EXPECT_EQ(message(head + "C1,1,190,600,circle,\"a, b\"\nC1,1,190,600,circle,d\n"),
+            path.string() + ":4: preset C1 is defined twice");
+  EXPECT_NE(message(head + "C1,0.5,190,600,circle,d\n").find(":3: preset C1: "),
+            std::string::npos);
+  EXPECT_EQ(message("name,umax,w0\nC1,1,190\n").rfind(path.string() + ": no column 'z0'", 0), 0u);
+  // Descriptions with commas are quoted fields; the rest of the table is read by name.
+  std::ofstream(path) << "z0,w0,umax,name,description\n600,190,1,C1,\"round, and round\"\n";
+  const auto p = load_presets(path);
+  ASSERT_EQ(p.size(), 1u);
+  EXPECT_EQ(p[0].description, "round, and round");
+  EXPECT_EQ(p[0].z0, 600);
+  std::filesystem::remove(path);
 }

@@ -17,7 +17,7 @@
 #include "stsp/lyapunov/spectrum.hpp"
 #include "stsp/model/factory.hpp"
 #include "stsp/orbit/attractor.hpp"
-#include "stsp/io/parse.hpp"
+#include "stsp/io/csv.hpp"
 #include "stsp/model/presets.hpp"
 #include "stsp/model/reference_models.hpp"
 
@@ -650,20 +650,7 @@ namespace {
 
 using stsp_test::run_cli;
 
-std::vector<std::map<std::string, std::string>> csv_rows(const std::string& csv) {
-  std::istringstream in(csv);
-  std::string line;
-  std::getline(in, line);
-  const auto names = split(line, ',');
-  std::vector<std::map<std::string, std::string>> rows;
-  while (std::getline(in, line)) {
-    const auto f = split(line, ',');
-    std::map<std::string, std::string> row;
-    for (std::size_t i = 0; i < names.size() && i < f.size(); ++i) row[names[i]] = f[i];
-    rows.push_back(row);
-  }
-  return rows;
-}
+std::vector<CsvRow> csv_rows(const std::string& csv) { return CsvTable::parse(csv, "csv").rows(); }
 
 }  // namespace
 
@@ -673,11 +660,11 @@ TEST(OrbitCli, EveryPresetHasAStableRotatingWave) {
   const auto rows = csv_rows(r.out);
   ASSERT_EQ(rows.size(), 9u);
   for (const auto& row : rows) {
-    SCOPED_TRACE(row.at("set"));
-    EXPECT_EQ(row.at("kind"), "cycle");
-    EXPECT_EQ(row.at("stability"), "stable");
-    EXPECT_EQ(row.at("symmetry"), "rotating wave Z3");
-    EXPECT_LT(std::stod(row.at("mu_trivial_err")), 1e-6);
+    SCOPED_TRACE(row.text("set"));
+    EXPECT_EQ(row.text("kind"), "cycle");
+    EXPECT_EQ(row.text("stability"), "stable");
+    EXPECT_EQ(row.text("symmetry"), "rotating wave Z3");
+    EXPECT_LT(row.number("mu_trivial_err"), 1e-6);
   }
 }
 
@@ -698,8 +685,8 @@ TEST(OrbitCli, WritesTheSampledOrbit) {
   const auto rows = csv_rows(ss.str());
   std::filesystem::remove(file);
   ASSERT_EQ(rows.size(), 121u);
-  EXPECT_NEAR(std::stod(rows.back().at("t")), 6.663286859323130, 1e-8);
-  EXPECT_NEAR(std::stod(rows.back().at("x")), std::stod(rows.front().at("x")), 1e-6);
+  EXPECT_NEAR(rows.back().number("t"), 6.663286859323130, 1e-8);
+  EXPECT_NEAR(rows.back().number("x"), rows.front().number("x"), 1e-6);
 }
 
 TEST(OrbitCli, MultipleShootingAgreesWithSingleShooting) {
@@ -713,13 +700,13 @@ TEST(OrbitCli, MultipleShootingAgreesWithSingleShooting) {
     const auto rows = csv_rows(r.out);
     ASSERT_EQ(rows.size(), 1u);
     const auto& row = rows[0];
-    EXPECT_EQ(row.at("kind"), "cycle");
-    EXPECT_EQ(row.at("segments"), std::to_string(seg));
-    EXPECT_EQ(row.at("returns"), "1");
-    EXPECT_GE(std::stoi(row.at("iterations")), 1);
-    EXPECT_LE(std::stod(row.at("residual")), std::stod(row.at("tolerance")));
-    EXPECT_LT(std::stod(row.at("mu_trivial_err")), 1e-6);
-    period.push_back(std::stod(row.at("period_s")));
+    EXPECT_EQ(row.text("kind"), "cycle");
+    EXPECT_EQ(row.text("segments"), std::to_string(seg));
+    EXPECT_EQ(row.text("returns"), "1");
+    EXPECT_GE(row.integer("iterations"), 1);
+    EXPECT_LE(row.number("residual"), row.number("tolerance"));
+    EXPECT_LT(row.number("mu_trivial_err"), 1e-6);
+    period.push_back(row.number("period_s"));
   }
   EXPECT_LT(rel(period[1], period[0]), 1e-8);
 }
@@ -763,18 +750,18 @@ TEST(OrbitCli, EveryFailureIsExplicit) {
     const auto rows = csv_rows(r.out);
     ASSERT_EQ(rows.size(), 2u);
     for (const auto& row : rows) {
-      SCOPED_TRACE(row.at("set"));
-      EXPECT_EQ(row.at("kind"), "failed");
+      SCOPED_TRACE(row.text("set"));
+      EXPECT_EQ(row.text("kind"), "failed");
       const bool ran_away = args == away;
-      EXPECT_EQ(row.at("status").find(ran_away ? "period ran away" : "no convergence"), 0u)
-          << row.at("status");
+      EXPECT_EQ(row.text("status").find(ran_away ? "period ran away" : "no convergence"), 0u)
+          << row.text("status");
       if (!ran_away) {
-        EXPECT_GT(std::stod(row.at("residual")), std::stod(row.at("tolerance")));
+        EXPECT_GT(row.number("residual"), row.number("tolerance"));
       }
-      EXPECT_TRUE(row.at("period_s").empty());
-      EXPECT_TRUE(row.at("mu_trivial_err").empty());
-      EXPECT_TRUE(row.at("stability").empty());
-      EXPECT_FALSE(row.at("residual").empty());
+      EXPECT_TRUE(row.text("period_s").empty());
+      EXPECT_TRUE(row.text("mu_trivial_err").empty());
+      EXPECT_TRUE(row.text("stability").empty());
+      EXPECT_FALSE(row.text("residual").empty());
     }
   }
 }

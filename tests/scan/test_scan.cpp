@@ -16,6 +16,7 @@
 #include <thread>
 
 #include "stsp/core/error.hpp"
+#include "stsp/io/csv.hpp"
 #include "stsp/scan/engine.hpp"
 
 using namespace stsp;
@@ -101,17 +102,13 @@ TEST(Scan, OutputIsIdenticalForAnyThreadCount) {
   EXPECT_EQ(full_scan(p, 3), one);
   EXPECT_EQ(full_scan(p, 8), one);
   // Header, columns, one row per grid point in index order.
-  std::istringstream in(one);
-  std::string line;
-  std::getline(in, line);
-  EXPECT_EQ(line.rfind("# stsp-scan v1; shard 1/1; grid 7x5; test grid", 0), 0u) << line;
-  std::getline(in, line);
-  EXPECT_EQ(line, "index,a,b,kind,value");
-  for (int i = 0; i < kLines * kLength; ++i) {
-    ASSERT_TRUE(std::getline(in, line));
-    EXPECT_EQ(line.substr(0, line.find(',')), std::to_string(i));
-  }
-  EXPECT_FALSE(std::getline(in, line));
+  EXPECT_EQ(one.rfind("# stsp-scan v1; shard 1/1; grid 7x5; test grid", 0), 0u) << one;
+  const auto table = CsvTable::parse(one, p.string());
+  EXPECT_EQ(table.header_line(), 2);
+  EXPECT_EQ(table.columns(), (std::vector<std::string>{"index", "a", "b", "kind", "value"}));
+  ASSERT_EQ(table.size(), static_cast<std::size_t>(kLines * kLength));
+  for (int i = 0; i < kLines * kLength; ++i) EXPECT_EQ(table[i].integer("index"), i);
+  EXPECT_EQ(table[3].text("kind"), "failed: no \"luck\", sorry");
   EXPECT_NE(one.find("\"failed: no \"\"luck\"\", sorry\","), std::string::npos);
   fs::remove(p);
 }

@@ -14,7 +14,8 @@
 #include <unistd.h>
 
 #include "cli_run.hpp"
-#include "stsp/io/parse.hpp"
+#include "stsp/core/error.hpp"
+#include "stsp/io/csv.hpp"
 
 namespace fs = std::filesystem;
 
@@ -25,28 +26,29 @@ CliRun run(const std::string& args) { return stsp_test::run_cli(args); }
 
 int lines(const std::string& s) { return static_cast<int>(std::count(s.begin(), s.end(), '\n')); }
 
-// Parses CSV output into columns by name, every cell as text.
+// CSV output as columns by name, every cell as text.
 std::map<std::string, std::vector<std::string>> text_columns(const std::string& csv) {
-  std::istringstream in(csv);
-  std::string line;
-  std::getline(in, line);
-  const auto names = stsp::split(line, ',');
+  const auto table = stsp::CsvTable::parse(csv, "stdout");
   std::map<std::string, std::vector<std::string>> out;
-  while (std::getline(in, line)) {
-    const auto f = stsp::split(line, ',');
-    for (std::size_t i = 0; i < names.size(); ++i) out[names[i]].push_back(i < f.size() ? f[i] : "");
-  }
+  for (const auto& name : table.columns()) out[name];
+  for (const auto& row : table.rows())
+    for (std::size_t i = 0; i < row.size(); ++i) out[table.columns()[i]].push_back(row.text(i));
   return out;
 }
 
 // The same as numbers; text cells (names, status) and empty cells become NaN.
 std::map<std::string, std::vector<double>> columns(const std::string& csv) {
+  const auto table = stsp::CsvTable::parse(csv, "stdout");
   std::map<std::string, std::vector<double>> out;
-  for (const auto& [name, cells] : text_columns(csv))
-    for (const auto& c : cells) {
-      char* end = nullptr;
-      const double v = std::strtod(c.c_str(), &end);
-      out[name].push_back(!c.empty() && *end == 0 ? v : NAN);
+  for (const auto& name : table.columns()) out[name];
+  for (const auto& row : table.rows())
+    for (std::size_t i = 0; i < row.size(); ++i) {
+      double v = NAN;
+      try {
+        v = row.any_number(i);
+      } catch (const stsp::InputError&) {
+      }
+      out[table.columns()[i]].push_back(v);
     }
   return out;
 }

@@ -20,6 +20,10 @@ std::string format_name(Format f);
 // that do not exist for a row, e.g. a period of an equilibrium.
 using Cell = std::variant<std::monostate, double, std::int64_t, std::string>;
 
+// A cell as text, the same in every format: numbers with `precision`
+// significant digits, NaN as "nan", an empty cell as "".
+std::string format_cell(const Cell& c, int precision);
+
 class TableWriter {
  public:
   TableWriter(std::ostream& out, Format format, std::vector<std::string> columns,
@@ -34,7 +38,6 @@ class TableWriter {
   const std::vector<std::string>& columns() const { return columns_; }
 
  private:
-  std::string text(const Cell& c) const;
   void flush_buffer();
   std::ostream& out_;
   Format format_;

@@ -37,10 +37,6 @@ struct ShardSpec {
   bool owns(int line) const { return line % count == index - 1; }
 };
 
-// Cells of one row, without the index column, as CSV text with `precision`
-// significant digits (quoted when needed).
-std::string csv_row(const std::vector<Cell>& cells, int precision);
-
 struct ScanRun {
   std::string definition;            // everything that determines the rows
   std::vector<std::string> columns;  // without "index"
