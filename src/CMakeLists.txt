@@ -3,6 +3,7 @@
 # continuation -> scan -> robot, with core, io and signal beside them.
 add_library(stsp
   core/stability.cpp
+  core/random.cpp
   model/model.cpp
   model/stsp_network.cpp
   model/reference_models.cpp
@@ -43,6 +44,9 @@ add_library(stsp::stsp ALIAS stsp)
 # Boost 1.74's uBLAS (the state type of odeint's Rosenbrock stepper) calls
 # std::allocator::construct, which C++20 removed; this one file is C++17.
 set_source_files_properties(integrate/odeint_integrator.cpp PROPERTIES COMPILE_OPTIONS "-std=gnu++17")
+# Random draws must not depend on whether the compiler fuses a * b + c into
+# one instruction (it does on some targets and not on others).
+set_source_files_properties(core/random.cpp PROPERTIES COMPILE_OPTIONS "-ffp-contract=off")
 target_compile_features(stsp PUBLIC cxx_std_20)
 target_include_directories(stsp PUBLIC ${PROJECT_SOURCE_DIR}/include)
 target_compile_definitions(stsp PRIVATE STSP_SOURCE_DATA_DIR="${PROJECT_SOURCE_DIR}/data")

@@ -16,6 +16,7 @@ endfunction()
 
 stsp_test(test_models model/test_models.cpp)
 stsp_test(test_integrators integrate/test_integrators.cpp)
+stsp_test(test_core core/test_core.cpp)
 stsp_test(test_io io/test_io.cpp)
 stsp_test(test_continuation continuation/test_continuation.cpp)
 stsp_test(test_scan scan/test_scan.cpp)

@@ -5,9 +5,9 @@
 #include <fmt/format.h>
 #include <map>
 #include <numeric>
-#include <random>
 
 #include "stsp/core/error.hpp"
+#include "stsp/core/random.hpp"
 #include "stsp/model/stsp_network.hpp"
 
 namespace stsp {
@@ -193,7 +193,7 @@ SymmetryInfo symmetry_of(const Model& m, ConstVecRef x, double tol) {
 std::vector<Vec> equilibrium_seeds(const Model& m, int count, std::uint64_t seed) {
   if (count < 1) throw InputError(fmt::format("seed count {} must be >= 1", count));
   std::vector<Vec> seeds;
-  std::mt19937_64 rng(seed);
+  Random rng(seed);
   const auto* net = dynamic_cast<const IsolatedNetwork*>(&m);
   if (!net) {
     seeds.push_back(m.default_initial_state());
@@ -201,11 +201,10 @@ std::vector<Vec> equilibrium_seeds(const Model& m, int count, std::uint64_t seed
     // Without a natural scale, draws cycle through three decades around the
     // size of the default start.
     const double scale = 1.0 + m.default_initial_state().lpNorm<Eigen::Infinity>();
-    std::normal_distribution<double> g(0.0, 1.0);
     for (int k = 0; static_cast<int>(seeds.size()) < count; ++k) {
       const double s = scale * std::pow(10.0, k % 3);
       Vec x(m.dim());
-      for (auto& v : x) v = s * g(rng);
+      for (auto& v : x) v = s * rng.normal();
       seeds.push_back(x);
     }
     seeds.resize(static_cast<std::size_t>(count));
@@ -240,10 +239,9 @@ std::vector<Vec> equilibrium_seeds(const Model& m, int count, std::uint64_t seed
       xs[0] = level(i);
       seeds.push_back(state_from_x(xs));
     }
-  std::uniform_real_distribution<double> u(lo, hi);
   while (static_cast<int>(seeds.size()) < count) {
     std::vector<double> xs(static_cast<std::size_t>(n));
-    for (auto& v : xs) v = u(rng);
+    for (auto& v : xs) v = rng.uniform(lo, hi);
     seeds.push_back(state_from_x(xs));
   }
   return seeds;

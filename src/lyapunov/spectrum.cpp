@@ -4,11 +4,10 @@
 #include <cmath>
 #include <fmt/format.h>
 #include <limits>
-#include <numbers>
-#include <random>
 
 #include "../integrate/tangent_flow.hpp"
 #include "stsp/core/error.hpp"
+#include "stsp/core/random.hpp"
 
 namespace stsp {
 
@@ -41,15 +40,10 @@ void LyapunovOptions::validate() const {
 Mat random_orthonormal(int dim, int k, std::uint64_t seed) {
   if (dim < 1 || k < 1 || k > dim)
     throw InputError(fmt::format("cannot draw {} orthonormal vectors in dimension {}", k, dim));
-  std::mt19937_64 gen(seed);
-  // Uniform in (0, 1], from the top 53 bits: portable across libraries.
-  auto uniform = [&] { return (static_cast<double>(gen() >> 11) + 1.0) * 0x1.0p-53; };
+  Random rng(seed);
   Mat A(dim, k);
   for (Eigen::Index j = 0; j < A.cols(); ++j)
-    for (Eigen::Index i = 0; i < A.rows(); ++i) {
-      const double r = std::sqrt(-2.0 * std::log(uniform()));
-      A(i, j) = r * std::cos(2.0 * std::numbers::pi * uniform());
-    }
+    for (Eigen::Index i = 0; i < A.rows(); ++i) A(i, j) = rng.normal();
   Eigen::HouseholderQR<Mat> qr(A);
   return qr.householderQ() * Mat::Identity(dim, k);
 }

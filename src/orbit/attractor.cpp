@@ -87,21 +87,6 @@ AttractorResult find_attractor(const Model& m, ConstVecRef start, const OrbitOpt
 
 namespace {
 
-// SplitMix64: a fixed, portable generator, so a seed means the same starts
-// on every platform and standard library.
-struct SplitMix64 {
-  std::uint64_t s;
-  std::uint64_t next() {
-    std::uint64_t z = (s += 0x9e3779b97f4a7c15ULL);
-    z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
-    z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
-    return z ^ (z >> 31);
-  }
-  double uniform(double lo, double hi) {
-    return lo + (hi - lo) * static_cast<double>(next() >> 11) * 0x1.0p-53;
-  }
-};
-
 // Scaled distance from a point to a sampled orbit: between samples the
 // orbit is the cubic Hermite interpolant through the states and their
 // velocities, which is accurate to O(h^4) where a polygon is only O(h^2).
@@ -143,8 +128,12 @@ double distance_to_orbit(const Model& m, const Trajectory& tr, const Vec& p, con
 }  // namespace
 
 std::vector<Vec> random_initial_states(const Model& m, int count, std::uint64_t seed) {
+  Random g(seed);
+  return random_initial_states(m, count, g);
+}
+
+std::vector<Vec> random_initial_states(const Model& m, int count, Random& g) {
   if (count < 0) throw InputError(fmt::format("number of starts {} must be >= 0", count));
-  SplitMix64 g{seed};
   std::vector<Vec> out;
   const auto* net = dynamic_cast<const IsolatedNetwork*>(&m);
   for (int k = 0; k < count; ++k) {

@@ -4,10 +4,10 @@
 #include <cstdlib>
 #include <fmt/format.h>
 #include <fstream>
-#include <random>
 #include <sstream>
 
 #include "stsp/core/error.hpp"
+#include "stsp/core/random.hpp"
 
 #ifndef STSP_SOURCE_DATA_DIR
 #error "STSP_SOURCE_DATA_DIR must be defined by the build"
@@ -121,13 +121,12 @@ Layout arena_layout(double width, double height, int blocks, std::uint64_t seed)
              {-hx - 0.5 * t, 0.0, t, height}};
   l.starts.push_back({0.0, 0.0});
   // Rejection sampling: blocks clear of the walls, the start and each other.
-  std::mt19937_64 rng(seed);
-  std::uniform_real_distribution<double> ux(-hx + 0.4, hx - 0.4), uy(-hy + 0.4, hy - 0.4);
+  Random rng(seed);
   for (int b = 0, tries = 0; b < blocks; ++tries) {
     if (tries > 10000)
       throw InputError(fmt::format("{} blocks do not fit into a {} x {} m arena", blocks, width,
                                    height));
-    const std::array<double, 2> p{ux(rng), uy(rng)};
+    const std::array<double, 2> p{rng.uniform(-hx + 0.4, hx - 0.4), rng.uniform(-hy + 0.4, hy - 0.4)};
     bool ok = std::hypot(p[0], p[1]) > 0.8;
     for (const auto& q : l.blocks) ok = ok && std::hypot(p[0] - q[0], p[1] - q[1]) > 0.6;
     if (!ok) continue;

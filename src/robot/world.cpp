@@ -4,10 +4,10 @@
 #include <cmath>
 #include <cstdarg>
 #include <fmt/format.h>
-#include <random>
 
 #include "ode.hpp"
 #include "stsp/core/error.hpp"
+#include "stsp/core/random.hpp"
 
 namespace stsp::robot {
 
@@ -170,19 +170,18 @@ struct RobotBody {
   std::array<double, 3> last_error{};
   bool servo_started = false;
   double noise_sigma;
-  std::mt19937_64 rng;
-  std::normal_distribution<double> normal{0.0, 1.0};
+  Random rng;  // sensor noise
   double path = 0.0;
   std::array<double, 2> last_xy{};
 
-  RobotBody(const RobotConfig& c, std::uint64_t seed)
+  RobotBody(const RobotConfig& c, std::uint64_t seed, std::uint64_t index)
       : net(c.network),
         controller(c.controller),
         fixed_targets(c.fixed_targets),
         s(c.initial_network.size() ? c.initial_network : net.default_initial_state()),
         k1(9), k2(9), k3(9), k4(9), tmp(9), xa_in(3),
         noise_sigma(c.noise_sigma),
-        rng(seed) {}
+        rng(seed, {index}) {}
 
   double target(int i) const {
     if (controller == Controller::Fixed) return fixed_targets[i];
@@ -276,7 +275,7 @@ struct World::Impl {
                             L.starts.size()));
         xy = L.starts[next_start++];
       }
-      robots.emplace_back(rc, cfg.seed + i);
+      robots.emplace_back(rc, cfg.seed, i);
       build_robot(robots.back(), rc, xy);
     }
   }
@@ -347,7 +346,7 @@ struct World::Impl {
     for (int i = 0; i < 3; ++i) {
       dJointID j = r.sliders[static_cast<std::size_t>(i)].get();
       const double xa = dJointGetSliderPosition(j);
-      r.xa_in[i] = r.noise_sigma > 0 ? xa * (1.0 + r.noise_sigma * r.normal(r.rng)) : xa;
+      r.xa_in[i] = r.noise_sigma > 0 ? xa * (1.0 + r.noise_sigma * r.rng.normal()) : xa;
     }
     if (r.controller == Controller::Network) r.net.rhs(r.s, r.xa_in, r.k1);
     for (int i = 0; i < 3; ++i) {

@@ -2,9 +2,9 @@
 
 #include <cmath>
 #include <fmt/format.h>
-#include <random>
 
 #include "stsp/core/error.hpp"
+#include "stsp/core/random.hpp"
 #include "stsp/lyapunov/spectrum.hpp"
 
 namespace stsp {
@@ -131,14 +131,16 @@ void fill_equilibrium(std::vector<Cell>& r, const EquilibriumResult& e) {
   if (e.eigenvalues.size()) r[kEqMaxRe] = e.eigenvalues[0].real();
 }
 
-// A small deterministic kick off an equilibrium or cycle that lost
-// stability, seeded by the grid index so the row does not depend on threads.
-Vec kicked(ConstVecRef x, std::uint64_t seed) {
-  std::mt19937_64 rng(seed);
+// The random streams of a grid point (stsp/core/random.hpp): keyed by what
+// they are for and by the grid index, so a row depends neither on the thread
+// that computed it nor on the other points.
+enum Stream : std::uint64_t { kKickStream = 1, kStartsStream = 2, kLyapunovStream = 3 };
+
+// A small kick off an equilibrium or cycle that lost stability.
+Vec kicked(ConstVecRef x, Random rng) {
   Vec y = x;
   for (Eigen::Index i = 0; i < y.size(); ++i)
-    y[i] += 1e-3 * (1.0 + std::abs(y[i])) *
-            (static_cast<double>(rng() >> 11) * 0x1.0p-53 - 0.5);  // portable uniform
+    y[i] += 1e-3 * (1.0 + std::abs(y[i])) * rng.uniform(-0.5, 0.5);
   return y;
 }
 
@@ -149,7 +151,8 @@ std::vector<std::vector<Cell>> PhaseScan::line(int l) const {
   Carry carry;
   const bool continuation = o_.mode == "continuation";
   for (int k = 0; k < inner_.count; ++k) {
-    const long index = static_cast<long>(l) * inner_.count + k;
+    const auto point = static_cast<std::uint64_t>(l) * static_cast<std::uint64_t>(inner_.count) +
+                       static_cast<std::uint64_t>(k);
     std::vector<Cell> r(kColumns);
     r[kOuter] = outer_.value(l);
     r[kInner] = inner_.value(k);
@@ -194,14 +197,13 @@ std::vector<std::vector<Cell>> PhaseScan::line(int l) const {
       }
       if (!done) {
         const bool from_carry = continuation && carry.x.size() == m.dim();
-        const Vec start = from_carry ? kicked(carry.x, o_.seed ^ (0x9e3779b97f4a7c15ULL * (index + 1)))
+        const Vec start = from_carry ? kicked(carry.x, Random(o_.seed, {kKickStream, point}))
                                      : m.default_initial_state();
         std::vector<AttractorClass> classes;
         if (!continuation && o_.starts > 1) {
           std::vector<Vec> starts{m.default_initial_state()};
-          for (auto& s : random_initial_states(m, o_.starts - 1,
-                                               o_.seed ^ (0x9e3779b97f4a7c15ULL * (index + 1))))
-            starts.push_back(s);
+          Random rng(o_.seed, {kStartsStream, point});
+          for (auto& s : random_initial_states(m, o_.starts - 1, rng)) starts.push_back(s);
           classes = attractor_census(m, starts, o_.orbit);
           std::int64_t real = 0;
           for (const auto& c : classes)
@@ -236,7 +238,8 @@ std::vector<std::vector<Cell>> PhaseScan::line(int l) const {
               LyapunovOptions lo;
               lo.transient = 0.0;  // the attractor search already ran one
               lo.duration = o_.lyapunov_duration;
-              lo.seed = o_.seed ^ (0x2545f4914f6cdd1dULL * (index + 1));
+              // The spectrum takes a seed: the first draw of the point's stream.
+              lo.seed = Random(o_.seed, {kLyapunovStream, point}).bits();
               lo.integrator = o_.orbit.transient.integrator;
               try {
                 const auto ly = lyapunov_spectrum(m, a->transient.x, lo);

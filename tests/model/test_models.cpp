@@ -4,9 +4,9 @@
 
 #include <filesystem>
 #include <fstream>
-#include <random>
 
 #include "stsp/core/error.hpp"
+#include "stsp/core/random.hpp"
 #include "stsp/model/factory.hpp"
 #include "stsp/model/presets.hpp"
 #include "stsp/model/reference_models.hpp"
@@ -18,8 +18,9 @@ namespace {
 
 // Random states inside the physical domain: x of the size the dynamics
 // visits, u in [1, U_max], φ in [0, 1].
-Vec random_state(const Model& m, std::mt19937& rng) {
-  std::uniform_real_distribution<double> x(-20, 20), unit(0, 1);
+Vec random_state(const Model& m, Random& rng) {
+  auto x = [](Random& r) { return r.uniform(-20, 20); };
+  auto unit = [](Random& r) { return r.uniform(); };
   Vec s = m.default_initial_state();
   if (m.name() != "stsp") {
     for (auto& v : s) v = x(rng) / 4;
@@ -54,7 +55,7 @@ std::vector<std::unique_ptr<Model>> all_models() {
 }  // namespace
 
 TEST(Models, AnalyticJacobianMatchesFiniteDifferences) {
-  std::mt19937 rng(42);
+  Random rng(42);
   for (const auto& m : all_models()) {
     Mat J(m->dim(), m->dim());
     for (int trial = 0; trial < 20; ++trial) {
@@ -72,12 +73,11 @@ TEST(Models, AnalyticJacobianMatchesFiniteDifferences) {
 // (itself checked against finite differences above); n = 40 takes the
 // network's heap path, past its stack buffer of 32 neurons.
 TEST(Models, TangentProductEqualsJacobianTimesColumns) {
-  std::mt19937 rng(11);
+  Random rng(11);
   auto models = all_models();
   StspParameters big;
   big.n = 40;
   models.push_back(make_model("stsp", big));
-  std::normal_distribution<double> g;
   for (const auto& m : models) {
     const int n = m->dim();
     Mat J(n, n);
@@ -85,7 +85,7 @@ TEST(Models, TangentProductEqualsJacobianTimesColumns) {
     for (int k : {1, 3, n + 1}) {
       const Vec x = random_state(*m, rng);
       Mat S(n, k), dS(n, k);
-      for (auto& v : S.reshaped()) v = g(rng);
+      for (auto& v : S.reshaped()) v = rng.normal();
       const double div = m->rhs_tangent(0.0, x, S, f, dS);
       m->rhs(0.0, x, f_ref);
       m->jacobian(0.0, x, J);
@@ -100,7 +100,7 @@ TEST(Models, TangentProductEqualsJacobianTimesColumns) {
 }
 
 TEST(Models, ParameterDerivativesMatchFiniteDifferences) {
-  std::mt19937 rng(7);
+  Random rng(7);
   for (const auto& m : all_models()) {
     Vec d(m->dim());
     for (const auto& p : m->parameter_names()) {
@@ -120,7 +120,7 @@ TEST(Models, IsolatedNetworkEqualsOpenNetworkFedItsTargets) {
   p.umax = 4;
   IsolatedNetwork iso(p);
   OpenNetwork open(p);
-  std::mt19937 rng(3);
+  Random rng(3);
   for (int trial = 0; trial < 10; ++trial) {
     const Vec s = random_state(iso, rng);
     Vec xt(p.n), f1(iso.dim()), f2(iso.dim());

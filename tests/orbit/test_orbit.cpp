@@ -9,11 +9,11 @@
 #include <fstream>
 #include <map>
 #include <numbers>
-#include <random>
 #include <sstream>
 
 #include "cli_run.hpp"
 #include "stsp/core/error.hpp"
+#include "stsp/core/random.hpp"
 #include "stsp/lyapunov/spectrum.hpp"
 #include "stsp/model/factory.hpp"
 #include "stsp/orbit/attractor.hpp"
@@ -199,12 +199,11 @@ TEST(Orbit, CvodesAndVariationalMonodromyAgree) {
 // split into 20 factors F_k = V_k D_k V_{k-1}^{-1} with V_20 = V_0.
 TEST(Floquet, PeriodicQrResolvesMultipliersBelowRoundOff) {
   const int n = 5, K = 20;
-  std::mt19937 rng(3);
-  std::uniform_real_distribution<double> u(-0.3, 0.3);
+  Random rng(3);
   std::vector<Mat> V(K + 1);
   for (int k = 0; k < K; ++k) {
     V[k] = Mat::Identity(n, n);
-    for (auto& v : V[k].reshaped()) v += u(rng);
+    for (auto& v : V[k].reshaped()) v += rng.uniform(-0.3, 0.3);
   }
   V[K] = V[0];
   const double theta = 0.7;

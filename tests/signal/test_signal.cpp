@@ -4,9 +4,9 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
-#include <random>
 
 #include "stsp/core/error.hpp"
+#include "stsp/core/random.hpp"
 #include "stsp/signal/msd.hpp"
 #include "stsp/signal/period.hpp"
 #include "stsp/signal/waveform.hpp"
@@ -17,15 +17,14 @@ using namespace stsp::signal;
 TEST(Msd, ExponentsOfKnownMotions) {
   const double h = 0.1;
   std::vector<std::array<double, 2>> line, circle, walk;
-  std::mt19937_64 rng(1);
-  std::normal_distribution<double> n(0.0, 1.0);
+  stsp::Random rng(1);
   double wx = 0, wy = 0;
   for (int k = 0; k < 20000; ++k) {
     const double t = k * h;
     line.push_back({0.3 * t, 0.1 * t});
     circle.push_back({std::cos(t), std::sin(t)});
-    wx += n(rng);
-    wy += n(rng);
+    wx += rng.normal();
+    wy += rng.normal();
     walk.push_back({wx, wy});
   }
   EXPECT_NEAR(fit_msd(line, h, 1, 100).exponent, 2.0, 1e-9);

@@ -100,9 +100,8 @@ std::vector<double> floquet_exponents_product_qr(const std::vector<Mat>& segment
                                                  double period, int warmup = 60,
                                                  int average = 60);
 
-// Seeded orthonormal dim x k matrix (portable: its own normal variates from
-// std::mt19937_64, not std::normal_distribution, whose output is
-// implementation-defined).
+// Seeded orthonormal dim x k matrix: the QR factor of normal variates from
+// stream {} of seed (stsp/core/random.hpp, the same on every platform).
 Mat random_orthonormal(int dim, int k, std::uint64_t seed);
 
 }  // namespace stsp

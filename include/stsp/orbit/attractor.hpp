@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "stsp/core/random.hpp"
 #include "stsp/equilibria/equilibrium.hpp"
 #include "stsp/orbit/character.hpp"
 #include "stsp/orbit/floquet.hpp"
@@ -45,11 +46,12 @@ struct AttractorResult {
 // kind Failed with the reason (InputError still propagates).
 AttractorResult find_attractor(const Model& m, ConstVecRef start, const OrbitOptions& o);
 
-// K starts drawn from seed with a fixed generator (the same on every
-// platform). STSP network: x uniform in its absorbing interval
-// [-(N-1) z0 U_max / Γ, w0 / Γ], u in [1, U_max], φ in [0, 1]. Other models:
-// each variable uniform in x_default ± max(1, |x_default|).
+// K random starts (stsp/core/random.hpp: the same on every platform). STSP
+// network: x uniform in its absorbing interval [-(N-1) z0 U_max / Γ, w0 / Γ],
+// u in [1, U_max], φ in [0, 1]. Other models: each variable uniform in
+// x_default ± max(1, |x_default|). The seed form draws from stream {} of seed.
 std::vector<Vec> random_initial_states(const Model& m, int count, std::uint64_t seed);
+std::vector<Vec> random_initial_states(const Model& m, int count, Random& rng);
 
 // Same cycle or equilibrium up to the model's permutation symmetry.
 bool same_attractor(const Model& m, const AttractorResult& a, const AttractorResult& b,

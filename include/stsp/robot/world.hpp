@@ -107,9 +107,8 @@ struct WorldConfig {
   BodyParameters body;
   Surface surface;  // every object is made of it
   ControllerStep controller_step = ControllerStep::Rk4;
-  // Each robot's noise generator is std::mt19937_64 seeded with seed + index.
-  // std::normal_distribution's algorithm is implementation-defined, so noisy
-  // runs are bit-identical on one platform and standard library only.
+  // Robot i's sensor noise is stream {i} of this seed (stsp/core/random.hpp),
+  // so a noisy run repeats bit for bit on every platform.
   std::uint64_t seed = 1;
   std::vector<RobotConfig> robots{RobotConfig{}};
   double world_limit = 1e4;  // [m]: a body farther from the origin has left the world
