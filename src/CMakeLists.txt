@@ -4,6 +4,7 @@
 add_library(stsp
   core/stability.cpp
   core/random.cpp
+  core/version.cpp
   model/model.cpp
   model/stsp_network.cpp
   model/reference_models.cpp
@@ -47,6 +48,8 @@ set_source_files_properties(integrate/odeint_integrator.cpp PROPERTIES COMPILE_O
 # Random draws must not depend on whether the compiler fuses a * b + c into
 # one instruction (it does on some targets and not on others).
 set_source_files_properties(core/random.cpp PROPERTIES COMPILE_OPTIONS "-ffp-contract=off")
+set_source_files_properties(core/version.cpp PROPERTIES
+  COMPILE_DEFINITIONS STSP_VERSION="${PROJECT_VERSION}")
 target_compile_features(stsp PUBLIC cxx_std_20)
 target_include_directories(stsp PUBLIC ${PROJECT_SOURCE_DIR}/include)
 target_compile_definitions(stsp PRIVATE STSP_SOURCE_DATA_DIR="${PROJECT_SOURCE_DIR}/data")

@@ -72,6 +72,7 @@ void run_scan_command(const ScanCliOptions& o) {
   ScanRun run;
   run.definition = scan.definition();
   run.columns = scan.columns();
+  run.text_columns = scan.text_columns();
   run.lines = scan.lines();
   run.line_length = scan.line_length();
   run.shard = ShardSpec::parse(o.shard);

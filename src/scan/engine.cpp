@@ -7,7 +7,6 @@
 #include <chrono>
 #include <cmath>
 #include <condition_variable>
-#include <cstdio>
 #include <exception>
 #include <filesystem>
 #include <fmt/format.h>
@@ -15,9 +14,11 @@
 #include <iostream>
 #include <map>
 #include <mutex>
+#include <optional>
 #include <thread>
 
 #include "stsp/core/error.hpp"
+#include "stsp/core/version.hpp"
 #include "stsp/io/csv.hpp"
 #include "stsp/io/parse.hpp"
 
@@ -74,10 +75,101 @@ std::string ShardSpec::text() const { return fmt::format("{}/{}", index, count);
 
 namespace {
 
-std::string header_line(const std::string& definition, const ShardSpec& shard, int lines,
-                        int line_length) {
-  return fmt::format("# stsp-scan v1; shard {}; grid {}x{}; {}", shard.text(), lines, line_length,
-                     definition);
+// The first line of a row file.
+struct ScanHeader {
+  ShardSpec shard;
+  int lines = 0, line_length = 0, precision = 0;
+  std::vector<int> text_columns;  // column numbers as the CSV reader counts them (index = 1)
+  std::string toolkit, definition;
+
+  static constexpr std::string_view kMagic = "# stsp-scan v2";
+
+  std::string text() const {
+    std::string text_list = text_columns.empty() ? "none" : fmt::format("{}", fmt::join(text_columns, ","));
+    return fmt::format("{}; shard {}; grid {}x{}; precision {}; text columns {}; stsp {}; {}", kMagic,
+                       shard.text(), lines, line_length, precision, text_list, toolkit, definition);
+  }
+
+  static ScanHeader parse(const std::string& line, const std::string& path) {
+    auto bad = [&](const std::string& why) {
+      return InputError(fmt::format("{}:1: {} (not a header this toolkit writes)", path, why));
+    };
+    if (line.rfind("# stsp-scan ", 0) != 0)
+      throw InputError(fmt::format("'{}' is not an stsp scan file (line 1 does not start with "
+                                   "'# stsp-scan')",
+                                   path));
+    if (line.rfind(std::string(kMagic) + ";", 0) != 0)
+      throw InputError(fmt::format("'{}' is a scan file of another format ('{}'); this toolkit "
+                                   "reads '{}': run the scan again",
+                                   path, line.substr(2, line.find(';') - 2), kMagic.substr(2)));
+    // Five items, then the definition, which may itself hold "; ".
+    std::vector<std::string> items;
+    std::size_t pos = kMagic.size() + 2;
+    for (int i = 0; i < 5; ++i) {
+      const auto semi = line.find("; ", pos);
+      if (semi == std::string::npos) throw bad("too few items");
+      items.push_back(line.substr(pos, semi - pos));
+      pos = semi + 2;
+    }
+    auto value = [&](int i, std::string_view label) {
+      const std::string& it = items[static_cast<std::size_t>(i)];
+      if (it.rfind(std::string(label) + " ", 0) != 0)
+        throw bad(fmt::format("item {} is '{}', not '{} ...'", i + 2, it, label));
+      return it.substr(label.size() + 1);
+    };
+    auto whole = [&](const std::string& text, const std::string& what, int lo) {
+      try {
+        const double v = parse_double(text, what);
+        if (v == std::floor(v) && v >= lo && v <= 1e9) return static_cast<int>(v);
+      } catch (const InputError&) {
+      }
+      throw bad(fmt::format("{} '{}' is not a whole number >= {}", what, text, lo));
+    };
+    ScanHeader h;
+    const auto shard = split(value(0, "shard"), '/');
+    if (shard.size() != 2) throw bad(fmt::format("shard '{}' is not i/n", value(0, "shard")));
+    h.shard = {whole(shard[0], "shard index", 1), whole(shard[1], "shard count", 1)};
+    if (h.shard.index > h.shard.count) throw bad(fmt::format("shard {} is not i/n", h.shard.text()));
+    const auto grid = split(value(1, "grid"), 'x');
+    if (grid.size() != 2) throw bad(fmt::format("grid '{}' is not LxM", value(1, "grid")));
+    h.lines = whole(grid[0], "grid lines", 1);
+    h.line_length = whole(grid[1], "grid line length", 1);
+    h.precision = whole(value(2, "precision"), "precision", 1);
+    const std::string texts = value(3, "text columns");
+    if (texts != "none")
+      for (const auto& c : split(texts, ',')) h.text_columns.push_back(whole(c, "text column", 2));
+    h.toolkit = value(4, "stsp");
+    h.definition = line.substr(pos);
+    return h;
+  }
+};
+
+// The first item in which two headers differ, as it reads in each of them;
+// nothing if they agree. The shard index is compared only with `shard_index`.
+std::optional<std::pair<std::string, std::string>> header_difference(const ScanHeader& a,
+                                                                      const ScanHeader& b,
+                                                                      bool shard_index) {
+  auto item = [](const ScanHeader& h, int i) -> std::string {
+    switch (i) {
+      case 0: return fmt::format("shard count {}", h.shard.count);
+      case 1: return fmt::format("shard {}", h.shard.text());
+      case 2: return fmt::format("grid {}x{}", h.lines, h.line_length);
+      case 3: return fmt::format("precision {}", h.precision);
+      case 4: return fmt::format("text columns {}", fmt::join(h.text_columns, ","));
+      default: return fmt::format("stsp {}", h.toolkit);
+    }
+  };
+  for (int i = 0; i < 6; ++i) {
+    if (i == 1 && !shard_index) continue;
+    if (item(a, i) != item(b, i)) return std::make_pair(item(a, i), item(b, i));
+  }
+  // The definition: its first word that differs.
+  const auto wa = split(a.definition, ' '), wb = split(b.definition, ' ');
+  for (std::size_t i = 0; i < std::max(wa.size(), wb.size()); ++i) {
+    const std::string x = i < wa.size() ? wa[i] : "(end)", y = i < wb.size() ? wb[i] : "(end)";
+    if (x != y) return std::make_pair(x, y);
+  }
+  return std::nullopt;
 }
 
 std::vector<std::string> columns_fields(const std::vector<std::string>& columns) {
@@ -136,6 +228,31 @@ long row_index(const CsvRow& row) { return static_cast<long>(row.integer(0)); }
 
 std::string row_text(const CsvRow& row) { return csv_record(row.fields()); }
 
+// Every row has one field per column, a whole-number index and, in each
+// column that is not text, nothing or a number (nan and inf included: the
+// scan writes them).
+void check_rows(const RowFile& f, const ScanHeader& h, const std::string& path) {
+  const std::size_t n = f.columns.size();
+  if (n == 0 || f.columns[0] != "index")
+    throw InputError(fmt::format("{}:2: the first column is '{}', not 'index'", path,
+                                 n ? f.columns[0] : std::string()));
+  std::vector<bool> text(n, false);
+  for (int c : h.text_columns) {
+    if (static_cast<std::size_t>(c) > n)
+      throw InputError(fmt::format("{}:1: text column {} is beyond the {} columns of line 2", path,
+                                   c, n));
+    text[static_cast<std::size_t>(c - 1)] = true;
+  }
+  for (const CsvRow& row : f.rows) {
+    if (row.size() != n)
+      throw InputError(fmt::format("{}:{}: {} fields, but the scan has {} columns", path,
+                                   row.line(), row.size(), n));
+    (void)row.integer(0);
+    for (std::size_t c = 1; c < n; ++c)
+      if (!text[c] && !row.text(c).empty()) (void)row.any_number(c);
+  }
+}
+
 class Progress {
  public:
   Progress(bool on, long total) : on_(on), total_(total), start_(clock::now()), last_(start_) {}
@@ -175,8 +292,17 @@ ScanSummary run_scan(const ScanRun& run, const ScanLineFunction& line_fn) {
                                  run.shard.text(), run.lines));
   const bool to_stdout = run.path.empty() || run.path == "-";
   if (to_stdout && run.resume) throw InputError("--resume needs an output file (-o)");
-  const std::string header = header_line(run.definition, run.shard, run.lines, run.line_length);
   const std::vector<std::string> cols = columns_fields(run.columns);
+  ScanHeader ours{run.shard, run.lines, run.line_length, run.precision, {},
+                  std::string(toolkit_version()), run.definition};
+  for (const auto& t : run.text_columns) {
+    const auto it = std::find(run.columns.begin(), run.columns.end(), t);
+    if (it == run.columns.end())
+      throw std::logic_error(fmt::format("scan text column '{}' is not a column", t));
+    ours.text_columns.push_back(static_cast<int>(it - run.columns.begin()) + 2);
+  }
+  std::sort(ours.text_columns.begin(), ours.text_columns.end());
+  const std::string header = ours.text();
   const std::vector<long> indices = shard_indices(run.lines, run.line_length, run.shard);
 
   ScanSummary sum;
@@ -190,12 +316,14 @@ ScanSummary run_scan(const ScanRun& run, const ScanLineFunction& line_fn) {
           "scan file '{}' exists: pass --resume to continue it, or remove it", run.path));
     if (exists) {
       const RowFile f = read_row_file(run.path);
-      if (f.header != header)
-        throw InputError(fmt::format("scan file '{}' belongs to another scan: its header is '{}', "
-                                     "this scan's is '{}'",
-                                     run.path, f.header, header));
+      const ScanHeader theirs = ScanHeader::parse(f.header, run.path);
+      if (const auto d = header_difference(theirs, ours, true))
+        throw InputError(fmt::format("scan file '{}' belongs to another scan: '{}' in the file, "
+                                     "'{}' in this run",
+                                     run.path, d->first, d->second));
       if (f.columns != cols)
         throw InputError(fmt::format("scan file '{}' has other columns than this scan", run.path));
+      check_rows(f, theirs, run.path);
       if (f.rows.size() > indices.size())
         throw InputError(fmt::format("scan file '{}' has {} rows, more than the {} of the scan",
                                      run.path, f.rows.size(), indices.size()));
@@ -307,43 +435,40 @@ ScanSummary run_scan(const ScanRun& run, const ScanLineFunction& line_fn) {
 
 void merge_scan_files(const std::vector<std::string>& inputs, const std::string& output) {
   if (inputs.empty()) throw InputError("--merge needs the shard files");
-  std::string definition;
+  std::optional<ScanHeader> first;
   std::vector<std::string> columns;
-  int count = 0;
-  long total = 0;
   std::map<int, std::string> shard_file;
   std::vector<std::pair<long, std::string>> rows;
   for (const auto& path : inputs) {
     const RowFile f = read_row_file(path);
-    const std::string prefix = "# stsp-scan v1; shard ";
-    if (f.header.rfind(prefix, 0) != 0)
-      throw InputError(fmt::format("'{}' is not an stsp scan file", path));
-    const auto semi = f.header.find("; ", prefix.size());
-    if (semi == std::string::npos) throw InputError(fmt::format("'{}' has a malformed header", path));
-    const ShardSpec s = ShardSpec::parse(f.header.substr(prefix.size(), semi - prefix.size()));
-    const std::string def = f.header.substr(semi + 2);  // "grid LxM; definition"
-    int lines = 0, length = 0;
-    if (std::sscanf(def.c_str(), "grid %dx%d;", &lines, &length) != 2 || lines < 1 || length < 1)
-      throw InputError(fmt::format("'{}' has a malformed header (no grid size)", path));
-    total = static_cast<long>(lines) * length;
-    if (shard_file.empty()) {
-      definition = def;
+    const ScanHeader h = ScanHeader::parse(f.header, path);
+    if (!first) {
+      first = h;
       columns = f.columns;
-      count = s.count;
-    } else if (def != definition || s.count != count) {
-      throw InputError(fmt::format("'{}' belongs to another scan than '{}'", path,
-                                   shard_file.begin()->second));
+    } else if (const auto d = header_difference(h, *first, false)) {
+      const std::string& ref = shard_file.begin()->second;
+      throw InputError(fmt::format("'{}' belongs to another scan than '{}': '{}' in '{}', '{}' in '{}'",
+                                   path, ref, d->first, path, d->second, ref));
     } else if (f.columns != columns) {
       throw InputError(fmt::format("'{}' has other columns than '{}'", path,
                                    shard_file.begin()->second));
     }
-    if (!shard_file.emplace(s.index, path).second)
-      throw InputError(fmt::format("shard {} is given twice: '{}' and '{}'", s.text(),
-                                   shard_file[s.index], path));
+    if (!shard_file.emplace(h.shard.index, path).second)
+      throw InputError(fmt::format("shard {} is given twice: '{}' and '{}'", h.shard.text(),
+                                   shard_file[h.shard.index], path));
     if (f.truncated)
       throw InputError(fmt::format("'{}' ends in a truncated row: finish it with --resume", path));
-    for (const auto& r : f.rows) rows.emplace_back(row_index(r), row_text(r));
+    check_rows(f, h, path);
+    const long total = static_cast<long>(h.lines) * h.line_length;
+    for (const auto& r : f.rows) {
+      const long i = row_index(r);
+      if (i < 0 || i >= total || !h.shard.owns(static_cast<int>(i / h.line_length)))
+        throw InputError(fmt::format("{}:{}: grid index {} is not one of shard {} of the {}x{} grid",
+                                     path, r.line(), i, h.shard.text(), h.lines, h.line_length));
+      rows.emplace_back(i, row_text(r));
+    }
   }
+  const int count = first->shard.count;
   for (int i = 1; i <= count; ++i)
     if (!shard_file.count(i))
       throw InputError(fmt::format("shard {}/{} is missing from the merge", i, count));
@@ -357,11 +482,14 @@ void merge_scan_files(const std::vector<std::string>& inputs, const std::string&
                                    missing ? static_cast<long>(i) : rows[i].first,
                                    missing ? "is missing" : "appears twice"));
     }
+  const long total = static_cast<long>(first->lines) * first->line_length;
   if (static_cast<long>(rows.size()) != total)
     throw InputError(fmt::format(
         "the shards are incomplete: {} of {} rows (finish them with --resume)", rows.size(), total));
+  ScanHeader whole = *first;
+  whole.shard = ShardSpec{};
   OutputFile out(output);
-  out.stream() << "# stsp-scan v1; shard 1/1; " << definition << '\n' << csv_record(columns) << '\n';
+  out.stream() << whole.text() << '\n' << csv_record(columns) << '\n';
   for (const auto& r : rows) out.stream() << r.second << '\n';
   out.commit();
 }

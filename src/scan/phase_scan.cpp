@@ -41,13 +41,18 @@ void PhaseScanOptions::validate() const {
 std::string PhaseScanOptions::describe() const {
   const auto& t = orbit.transient;
   const auto& s = orbit.shooting;
+  auto integrator = [](const IntegratorOptions& i) {
+    return fmt::format("{} rtol={:.17g} atol={:.17g} max_step={:.17g} max_steps={}",
+                       method_name(i.method), i.rtol, i.atol, i.max_step, i.max_steps);
+  };
   return fmt::format(
-      "mode={} starts={} seed={} samples={} lyapunov={:.17g} transient=({} {:.3g} {:.3g} "
-      "settle={:.17g} tmax={:.17g} ret={:.3g}) shooting=({} {:.3g} {:.3g} m={} tol={:.3g})",
-      mode, starts, seed, character_samples, lyapunov_duration, method_name(t.integrator.method),
-      t.integrator.rtol, t.integrator.atol, t.settle, t.t_max, t.return_tolerance,
-      method_name(s.integrator.method), s.integrator.rtol, s.integrator.atol, s.segments,
-      s.tolerance);
+      "mode={} starts={} seed={} samples={} lyapunov={:.17g} transient=({} settle={:.17g} "
+      "tmax={:.17g} ret={:.17g} mult={} rest={:.17g}) shooting=({} m={} tol={:.17g} iter={} "
+      "dT={:.17g} speed={:.17g}) orbit=(samples={} sym={:.17g} eq={:.17g})",
+      mode, starts, seed, character_samples, lyapunov_duration, integrator(t.integrator), t.settle,
+      t.t_max, t.return_tolerance, t.max_multiplicity, t.rest_speed, integrator(s.integrator),
+      s.segments, s.tolerance, s.max_iterations, s.max_period_change, s.min_speed, orbit.samples,
+      orbit.symmetry_tolerance, orbit.equilibrium_tolerance);
 }
 
 PhaseScan::PhaseScan(StspParameters base, ScanAxis outer, ScanAxis inner, PhaseScanOptions opts)
@@ -70,6 +75,11 @@ std::vector<std::string> PhaseScan::columns() const {
           "mult_abs",    "mult_arg",  "leading_kind",  "stability",     "trivial_dist",
           "symmetry",    "peak_order", "x_amplitude",  "eq_symmetry",   "eq_max_re",
           "attractors",  "reason"};
+}
+
+std::vector<std::string> PhaseScan::text_columns() const {
+  return {"kind", "source", "leading_kind", "stability", "symmetry", "peak_order", "eq_symmetry",
+          "reason"};
 }
 
 std::string PhaseScan::definition() const {

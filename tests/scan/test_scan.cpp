@@ -15,7 +15,11 @@
 #include <cstdlib>
 #include <thread>
 
+#include <fmt/format.h>
+
+#include "cli_run.hpp"
 #include "stsp/core/error.hpp"
+#include "stsp/core/version.hpp"
 #include "stsp/io/csv.hpp"
 #include "stsp/scan/engine.hpp"
 
@@ -41,6 +45,7 @@ ScanRun make_run(const fs::path& path, int threads, ShardSpec shard = {}) {
   ScanRun r;
   r.definition = "test grid a=0:1:7 b=0:1:5";
   r.columns = {"a", "b", "kind", "value"};
+  r.text_columns = {"kind"};
   r.lines = kLines;
   r.line_length = kLength;
   r.threads = threads;
@@ -102,7 +107,12 @@ TEST(Scan, OutputIsIdenticalForAnyThreadCount) {
   EXPECT_EQ(full_scan(p, 3), one);
   EXPECT_EQ(full_scan(p, 8), one);
   // Header, columns, one row per grid point in index order.
-  EXPECT_EQ(one.rfind("# stsp-scan v1; shard 1/1; grid 7x5; test grid", 0), 0u) << one;
+  EXPECT_EQ(one.rfind(fmt::format("# stsp-scan v2; shard 1/1; grid 7x5; precision 10; text "
+                                   "columns 4; stsp {}; test grid",
+                                   toolkit_version()),
+                       0),
+            0u)
+      << one;
   const auto table = CsvTable::parse(one, p.string());
   EXPECT_EQ(table.header_line(), 2);
   EXPECT_EQ(table.columns(), (std::vector<std::string>{"index", "a", "b", "kind", "value"}));
@@ -199,6 +209,132 @@ TEST(Scan, AnExceptionStopsTheScanLeavingAResumablePrefix) {
   fs::remove(p);
 }
 
+namespace {
+
+// The message of the InputError `f` throws, or "(accepted)".
+template <class F>
+std::string refusal(F f) {
+  try {
+    f();
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "(accepted)";
+}
+
+// `full` with its data row `row` (0-based) replaced by `text`.
+std::string with_row(const std::string& full, int row, const std::string& text) {
+  std::size_t pos = 0;
+  for (int k = 0; k < 2 + row; ++k) pos = full.find('\n', pos) + 1;
+  return full.substr(0, pos) + text + full.substr(full.find('\n', pos));
+}
+
+}  // namespace
+
+TEST(Scan, ResumeRefusesEveryCorruptRowWithItsLine) {
+  const auto p = temp("corrupt.csv");
+  const std::string full = full_scan(p, 1);
+  // Row 6 (line 9) is "6,0.1666666667,0.25,cycle,<value>".
+  const std::pair<std::string, std::string> cases[] = {
+      {"6,0.1666666667", ":9: 2 fields, but the scan has 5 columns"},
+      {"6,0,0,cycle,1,2,3,4,5,6,7,8,9,10,11,12,13,14,15,16", ":9: 20 fields"},
+      {"6,0.1666666667,0.25,cycle,1.2.3", ":9: column 5 (value): '1.2.3' is not a number"},
+      {"6,0.1666666667,zero,cycle,1", ":9: column 3 (b): 'zero' is not a number"},
+      {"six,0.1666666667,0.25,cycle,1", ":9: column 1 (index): 'six' is not a whole number"},
+      {"6,0.1666666667,0.25,cy\"cle,1", ":9: column 4: a quote inside an unquoted field"},
+      {"7,0.1666666667,0.25,cycle,1", ":9: row 7 has index 7, expected 6"},
+      {"# a comment", ":9: a comment line among the rows"},
+      {"", ":9: 1 fields"},
+  };
+  for (const auto& [row, needle] : cases) {
+    const std::string bad = with_row(full, 6, row);
+    std::ofstream(p, std::ios::binary | std::ios::trunc) << bad;
+    auto run = make_run(p, 1);
+    run.resume = true;
+    const std::string e = refusal([&] { run_scan(run, [](int l) { return line_rows(l); }); });
+    EXPECT_NE(e.find(p.string() + needle), std::string::npos) << row << ": " << e;
+    EXPECT_EQ(slurp(p), bad) << row;  // untouched
+  }
+  // nan, inf and empty cells are what the scan itself writes: accepted.
+  const std::string odd = with_row(with_row(full, 6, "6,nan,-inf,cycle,"), 7, "7,inf,1e300,x,0");
+  std::ofstream(p, std::ios::binary | std::ios::trunc) << odd;
+  auto run = make_run(p, 1);
+  run.resume = true;
+  EXPECT_EQ(refusal([&] { run_scan(run, [](int l) { return line_rows(l); }); }), "(accepted)");
+  fs::remove(p);
+}
+
+TEST(Scan, ResumeRefusesAFileOfAnotherPrecisionOptionOrVersion) {
+  const auto p = temp("other.csv");
+  const std::string full = full_scan(p, 1);
+  auto expect_refused = [&](const std::string& file, ScanRun run, const std::string& needle) {
+    std::ofstream(p, std::ios::binary | std::ios::trunc) << file;
+    run.resume = true;
+    const std::string e = refusal([&] { run_scan(run, [](int l) { return line_rows(l); }); });
+    EXPECT_NE(e.find(needle), std::string::npos) << e;
+    EXPECT_EQ(slurp(p), file);
+  };
+  auto six = make_run(p, 1);
+  six.precision = 6;
+  expect_refused(full, six, "'precision 10' in the file, 'precision 6' in this run");
+  auto other = make_run(p, 1);
+  other.definition = "test grid a=0:1:7 b=0:1:5 tol=2";
+  expect_refused(full, other, "'(end)' in the file, 'tol=2' in this run");
+  auto text = make_run(p, 1);
+  text.text_columns = {"kind", "value"};
+  expect_refused(full, text, "'text columns 4' in the file, 'text columns 4,5' in this run");
+  std::string old = full;
+  const std::string version = fmt::format("; stsp {};", toolkit_version());
+  old.replace(old.find(version), version.size(), "; stsp 0.0.0-other;");
+  expect_refused(old, make_run(p, 1),
+                 fmt::format("'stsp 0.0.0-other' in the file, 'stsp {}' in this run", toolkit_version()));
+  std::string v1 = full;
+  v1.replace(0, v1.find(';'), "# stsp-scan v1");
+  expect_refused(v1, make_run(p, 1), "of another format ('stsp-scan v1')");
+  expect_refused("index,a,b,kind,value\n" + full.substr(full.find('\n') + 1), make_run(p, 1),
+                 "no complete header");
+  fs::remove(p);
+}
+
+TEST(Scan, MergeRefusesShardsThatDifferOrHoldBadRows) {
+  std::vector<fs::path> parts;
+  std::vector<std::string> text;
+  for (int i = 1; i <= 2; ++i) {
+    parts.push_back(temp("m" + std::to_string(i) + ".csv"));
+    fs::remove(parts.back());
+    run_scan(make_run(parts.back(), 1, ShardSpec{i, 2}), [](int l) { return line_rows(l); });
+    text.push_back(slurp(parts.back()));
+  }
+  const auto merged = temp("m.csv");
+  fs::remove(merged);
+  auto merge = [&] {
+    return refusal([&] { merge_scan_files({parts[0].string(), parts[1].string()}, merged.string()); });
+  };
+  ASSERT_EQ(merge(), "(accepted)");
+  fs::remove(merged);
+  // Shard 2 again with 6 digits.
+  fs::remove(parts[1]);
+  auto six = make_run(parts[1], 1, ShardSpec{2, 2});
+  six.precision = 6;
+  run_scan(six, [](int l) { return line_rows(l); });
+  EXPECT_NE(merge().find("'precision 6' in '" + parts[1].string() + "', 'precision 10' in '" +
+                         parts[0].string() + "'"),
+            std::string::npos)
+      << merge();
+  // Shard 2 with a corrupt value, a short row, a row of shard 1.
+  const std::pair<std::string, std::string> cases[] = {
+      {"5,0.1666666667,0,cycle,0.5x", ":3: column 5 (value): '0.5x' is not a number"},
+      {"5,0.1666666667", ":3: 2 fields"},
+      {"0,0,0,cycle,1", ":3: grid index 0 is not one of shard 2/2 of the 7x5 grid"},
+  };
+  for (const auto& [row, needle] : cases) {
+    std::ofstream(parts[1], std::ios::binary | std::ios::trunc) << with_row(text[1], 0, row);
+    EXPECT_NE(merge().find(parts[1].string() + needle), std::string::npos) << row << ": " << merge();
+  }
+  EXPECT_FALSE(fs::exists(merged));
+  for (const auto& f : parts) fs::remove(f);
+}
+
 // ---------------------------------------------------------------- stsp scan
 
 namespace {
@@ -234,7 +370,22 @@ TEST(ScanCli, ShardsMergeAndResumeGiveTheUnshardedTable) {
   EXPECT_EQ(slurp(whole), full);
   // A resume with another definition is refused and leaves the file alone.
   EXPECT_EQ(run_cli("scan --w0 185:195:2 --z0 560:650:3 --resume -o " + whole.string()), 2);
+  for (const char* other : {" --t-max 250", " --precision 9", " --lyapunov-duration 100",
+                            " --seed 2", " --umax 1.5", " --along w0"})
+    EXPECT_EQ(run_cli(kGrid + other + " --resume -o " + whole.string()), 2) << other;
   EXPECT_EQ(slurp(whole), full);
+  // A shard written with other digits is refused by the merge, in one line.
+  fs::remove(b);
+  ASSERT_EQ(run_cli(kGrid + " --shard 2/2 --precision 6 -o " + b.string()), 0);
+  fs::remove(merged);
+  const auto m = stsp_test::run_cli("scan --merge " + a.string() + " " + b.string() + " -o " +
+                                    merged.string());
+  EXPECT_EQ(m.status, 2);
+  EXPECT_NE(m.err.find("'precision 6' in '" + b.string() + "', 'precision 10' in '" + a.string()),
+            std::string::npos)
+      << m.err;
+  EXPECT_EQ(std::count(m.err.begin(), m.err.end(), '\n'), 1) << m.err;
+  EXPECT_FALSE(fs::exists(merged));
   for (const auto& f : {whole, a, b, merged}) fs::remove(f);
 }
 

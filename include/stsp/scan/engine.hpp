@@ -6,9 +6,16 @@
 // shards for job arrays, and the merge of shard files.
 //
 // Row file:
-//   # stsp-scan v1; shard i/n; grid LxM; <definition>
+//   # stsp-scan v2; shard i/n; grid LxM; precision P; text columns c,d,...;
+//     stsp <version>; <definition>                        (one line)
 //   index,<columns...>
 //   <rows in increasing index, one per grid point of the shard>
+// The header holds everything that determines the rows: the grid, the
+// digits, which columns are text (the others hold a number or nothing), the
+// toolkit version and the caller's definition (parameters, axes, options).
+// Resuming and merging refuse a file whose header differs from the run's (or
+// the other shards') in anything but the shard, and check every row: its
+// field count, its index, and that each field of a number column parses.
 // Grid index = line * line_length + position; line l belongs to shard i of n
 // when l % n == i - 1. Rows are text, formatted once, so a merged file equals
 // the file of an unsharded run byte for byte.
@@ -40,6 +47,7 @@ struct ShardSpec {
 struct ScanRun {
   std::string definition;            // everything that determines the rows
   std::vector<std::string> columns;  // without "index"
+  std::vector<std::string> text_columns;  // those of `columns` that hold text
   int lines = 1, line_length = 1;
   ShardSpec shard;
   int threads = 1;
@@ -61,13 +69,15 @@ struct ScanSummary {
 };
 
 // Runs the scan. Without `resume` an existing file is an InputError; with it
-// the file's header must match, complete rows are kept, a truncated last line
-// is dropped and the scan continues after the last complete row.
+// the file's header must match and its rows be valid, complete rows are kept,
+// a truncated last line is dropped and the scan continues after the last
+// complete row.
 ScanSummary run_scan(const ScanRun& run, const ScanLineFunction& line_fn);
 
 // Merges the files of all n shards of one scan into the file an unsharded
-// run writes (shard 1/1). Throws InputError if definitions or columns differ,
-// a shard is missing, repeated or incomplete.
+// run writes (shard 1/1). Throws InputError, naming the file and line, if the
+// headers differ in anything but the shard, a row is invalid or not the
+// shard's, a shard is missing, repeated or incomplete.
 void merge_scan_files(const std::vector<std::string>& inputs, const std::string& output);
 
 }  // namespace stsp

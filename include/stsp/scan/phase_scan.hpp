@@ -46,6 +46,7 @@ class PhaseScan {
   // continuation runs along. Both name StspParameters fields.
   PhaseScan(StspParameters base, ScanAxis outer, ScanAxis inner, PhaseScanOptions opts);
   std::vector<std::string> columns() const;
+  std::vector<std::string> text_columns() const;  // the others hold numbers or nothing
   std::string definition() const;
   int lines() const { return outer_.count; }
   int line_length() const { return inner_.count; }
