@@ -13,6 +13,7 @@ add_library(stsp
   io/parse.cpp
   io/csv.cpp
   io/table.cpp
+  io/output_file.cpp
   integrate/sundials.cpp
   integrate/integrator.cpp
   integrate/cvode_integrator.cpp

@@ -10,6 +10,7 @@
 #include "stsp/integrate/integrator.hpp"
 #include "stsp/model/model.hpp"
 #include "stsp/model/presets.hpp"
+#include "stsp/io/output_file.hpp"
 #include "stsp/io/table.hpp"
 
 namespace stsp::cli {

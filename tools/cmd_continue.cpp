@@ -74,7 +74,7 @@ void write_equilibrium_branch(const ContinueCliOptions& o, const Model& m,
     w.row(row);
   }
   w.finish();
-  out.commit();
+  if (!br.failed) out.commit();  // a failed branch never replaces a file
 }
 
 void write_cycle_branch(const ContinueCliOptions& o, const Model& m, const CycleBranch& br) {
@@ -104,7 +104,7 @@ void write_cycle_branch(const ContinueCliOptions& o, const Model& m, const Cycle
     w.row(row);
   }
   w.finish();
-  out.commit();
+  if (!br.failed) out.commit();  // a failed branch never replaces a file
 }
 
 void run_cycle_continue(const ContinueCliOptions& o, const Model& m, const ContinuationOptions& co) {
@@ -144,6 +144,7 @@ void run_continue(const ContinueCliOptions& o) {
   co.max_points = o.max_points;
   co.validate();
   (void)o.output.resolve_format();
+  check_output_path(o.output.output);
   if (o.branch == "cycle") return run_cycle_continue(o, m, co);
   if (o.branch != "equilibrium")
     throw InputError(fmt::format("--branch '{}' is not one of: cycle, equilibrium", o.branch));

@@ -24,6 +24,7 @@ struct EquilibriaCliOptions {
 void run_equilibria(const EquilibriaCliOptions& o) {
   auto cases = o.model.resolve(true);
   const Format f = o.output.resolve_format();
+  check_output_path(o.output.output);
   if (o.seeds < 1) throw InputError(fmt::format("--seeds {} must be >= 1", o.seeds));
   const int dim = cases.front().model->dim();
   for (const auto& c : cases)

@@ -38,6 +38,8 @@ struct Row {
 void run_orbit(const OrbitCliOptions& o) {
   auto cases = o.model.resolve(true);
   const Format f = o.output.resolve_format();
+  check_output_path(o.output.output);
+  check_output_path(o.orbit_file);
   OrbitOptions oo;
   oo.shooting.integrator = o.integrator.resolve();
   oo.shooting.segments = o.segments;

@@ -1,15 +1,9 @@
 #include "stsp/io/table.hpp"
 
-#include <sys/stat.h>
-#include <unistd.h>
-
-#include <cerrno>
 #include <cmath>
-#include <cstdlib>
-#include <cstring>
 #include <fmt/format.h>
-#include <iostream>
 #include <nlohmann/json.hpp>
+#include <ostream>
 
 #include "stsp/core/error.hpp"
 #include "stsp/io/csv.hpp"
@@ -124,56 +118,6 @@ void TableWriter::finish() {
   if (format_ == Format::Table) flush_buffer();
   if (format_ == Format::Json) out_ << (rows_ ? "\n]\n" : "]\n");
   out_.flush();
-}
-
-OutputFile::OutputFile(const std::string& path) {
-  if (path.empty() || path == "-") {
-    to_stdout_ = true;
-    return;
-  }
-  path_ = path;
-  if (std::filesystem::is_directory(path_))
-    throw InputError(fmt::format("cannot write output file '{}': it is a directory", path));
-  const auto dir = path_.has_parent_path() ? path_.parent_path() : std::filesystem::path(".");
-  std::string templ = (dir / fmt::format(".{}.tmp-XXXXXX", path_.filename().string())).string();
-  const int fd = mkstemp(templ.data());
-  if (fd < 0)
-    throw InputError(fmt::format("cannot write output file '{}': {}", path, std::strerror(errno)));
-  ::fchmod(fd, 0644);  // mkstemp's 0600 would otherwise survive the rename
-  ::close(fd);
-  tmp_ = templ;
-  file_ = std::make_unique<std::ofstream>(tmp_, std::ios::trunc);
-  if (!*file_) {
-    std::filesystem::remove(tmp_);
-    throw InputError(fmt::format("cannot write output file '{}'", path));
-  }
-}
-
-OutputFile::~OutputFile() {
-  if (!to_stdout_ && !committed_) {
-    file_.reset();
-    std::error_code ec;
-    std::filesystem::remove(tmp_, ec);
-  }
-}
-
-std::ostream& OutputFile::stream() { return to_stdout_ ? std::cout : *file_; }
-
-void OutputFile::commit() {
-  if (to_stdout_) {
-    std::cout.flush();
-    committed_ = true;
-    return;
-  }
-  file_->flush();
-  const bool ok = file_->good();
-  file_->close();
-  if (!ok) throw InputError(fmt::format("writing output file '{}' failed", path_.string()));
-  std::error_code ec;
-  std::filesystem::rename(tmp_, path_, ec);
-  if (ec)
-    throw InputError(fmt::format("cannot write output file '{}': {}", path_.string(), ec.message()));
-  committed_ = true;
 }
 
 }  // namespace stsp

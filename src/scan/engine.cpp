@@ -10,8 +10,8 @@
 #include <exception>
 #include <filesystem>
 #include <fmt/format.h>
-#include <fstream>
 #include <iostream>
+#include <memory>
 #include <map>
 #include <mutex>
 #include <optional>
@@ -20,6 +20,7 @@
 #include "stsp/core/error.hpp"
 #include "stsp/core/version.hpp"
 #include "stsp/io/csv.hpp"
+#include "stsp/io/output_file.hpp"
 #include "stsp/io/parse.hpp"
 
 namespace stsp {
@@ -198,8 +199,7 @@ struct RowFile {
   bool truncated = false;
 };
 
-RowFile read_row_file(const std::string& path) {
-  const std::string text = read_text_file(path, "scan file");
+RowFile parse_row_file(const std::string& text, const std::string& path) {
   CsvReader reader(text, path, CsvDialect{.comments = true, .report_comments = true,
                                           .skip_blank_lines = false});
   RowFile f;
@@ -222,6 +222,10 @@ RowFile read_row_file(const std::string& path) {
     f.complete_bytes = rec->end;
   }
   return f;
+}
+
+RowFile read_row_file(const std::string& path) {
+  return parse_row_file(read_text_file(path, "scan file"), path);
 }
 
 long row_index(const CsvRow& row) { return static_cast<long>(row.integer(0)); }
@@ -307,41 +311,61 @@ ScanSummary run_scan(const ScanRun& run, const ScanLineFunction& line_fn) {
 
   ScanSummary sum;
   std::size_t done_rows = 0;  // rows of this shard already in the file
-  std::ofstream file;
-  std::ostream* out = &std::cout;
-  if (!to_stdout) {
-    const bool exists = fs::exists(run.path);
-    if (exists && !run.resume)
+  const std::string head = header + '\n' + csv_record(cols) + '\n';
+  std::unique_ptr<OutputFile> out;
+  bool write_head = true, created = false;
+  if (to_stdout) {
+    out = std::make_unique<OutputFile>(run.path);
+  } else {
+    // A device or FIFO is written through; only a regular file is resumed.
+    const bool exists = fs::exists(run.path), regular = fs::is_regular_file(run.path);
+    if (exists && regular && !run.resume)
       throw InputError(fmt::format(
           "scan file '{}' exists: pass --resume to continue it, or remove it", run.path));
-    if (exists) {
-      const RowFile f = read_row_file(run.path);
-      const ScanHeader theirs = ScanHeader::parse(f.header, run.path);
-      if (const auto d = header_difference(theirs, ours, true))
-        throw InputError(fmt::format("scan file '{}' belongs to another scan: '{}' in the file, "
-                                     "'{}' in this run",
-                                     run.path, d->first, d->second));
-      if (f.columns != cols)
-        throw InputError(fmt::format("scan file '{}' has other columns than this scan", run.path));
-      check_rows(f, theirs, run.path);
-      if (f.rows.size() > indices.size())
-        throw InputError(fmt::format("scan file '{}' has {} rows, more than the {} of the scan",
-                                     run.path, f.rows.size(), indices.size()));
-      for (std::size_t i = 0; i < f.rows.size(); ++i)
-        if (row_index(f.rows[i]) != indices[i])
-          throw InputError(fmt::format("{}:{}: row {} has index {}, expected {}", run.path,
-                                       f.rows[i].line(), i + 1, row_index(f.rows[i]), indices[i]));
-      done_rows = f.rows.size();
-      if (f.truncated) fs::resize_file(run.path, f.complete_bytes);
-      file.open(run.path, std::ios::app | std::ios::binary);
-    } else {
-      file.open(run.path, std::ios::binary);
-      if (file) file << header << '\n' << csv_record(cols) << '\n' << std::flush;
+    if (run.resume && exists && !regular)
+      throw InputError(fmt::format("--resume needs a regular file; '{}' is not one", run.path));
+    if (run.resume && exists) {
+      const std::string text = read_text_file(run.path, "scan file");
+      // A header cut short (a full disk, a kill at the start) holds no row:
+      // the file starts again.
+      if (text.size() < head.size() && head.compare(0, text.size(), text) == 0) {
+        fs::resize_file(run.path, 0);
+      } else {
+        const RowFile f = parse_row_file(text, run.path);
+        const ScanHeader theirs = ScanHeader::parse(f.header, run.path);
+        if (const auto d = header_difference(theirs, ours, true))
+          throw InputError(fmt::format("scan file '{}' belongs to another scan: '{}' in the file, "
+                                       "'{}' in this run",
+                                       run.path, d->first, d->second));
+        if (f.columns != cols)
+          throw InputError(fmt::format("scan file '{}' has other columns than this scan", run.path));
+        check_rows(f, theirs, run.path);
+        if (f.rows.size() > indices.size())
+          throw InputError(fmt::format("scan file '{}' has {} rows, more than the {} of the scan",
+                                       run.path, f.rows.size(), indices.size()));
+        for (std::size_t i = 0; i < f.rows.size(); ++i)
+          if (row_index(f.rows[i]) != indices[i])
+            throw InputError(fmt::format("{}:{}: row {} has index {}, expected {}", run.path,
+                                         f.rows[i].line(), i + 1, row_index(f.rows[i]),
+                                         indices[i]));
+        done_rows = f.rows.size();
+        write_head = false;
+        if (f.truncated) fs::resize_file(run.path, f.complete_bytes);
+      }
     }
-    if (!file) throw InputError(fmt::format("cannot write scan file '{}'", run.path));
-    out = &file;
-  } else {
-    *out << header << '\n' << csv_record(cols) << '\n';
+    created = !exists;
+    out = std::make_unique<OutputFile>(run.path, OutputFile::Mode::Append);
+  }
+  if (write_head) {
+    try {
+      out->stream() << head;
+      out->flush();
+    } catch (const InputError&) {
+      // Not even the header fits: leave no file that would block a rerun.
+      out.reset();
+      if (created) fs::remove(run.path);
+      throw;
+    }
   }
   sum.rows_skipped = static_cast<long>(done_rows);
 
@@ -414,12 +438,13 @@ ScanSummary run_scan(const ScanRun& run, const ScanLineFunction& line_fn) {
         chunk += '\n';
         ++sum.rows_written;
       }
-      *out << chunk << std::flush;
-      if (!*out) {
+      try {
+        out->stream() << chunk;
+        out->flush();
+      } catch (const InputError&) {
         stop = true;
         std::lock_guard lk(mu);
-        if (!error) error = std::make_exception_ptr(InputError(
-            fmt::format("writing the scan output '{}' failed", to_stdout ? "-" : run.path)));
+        if (!error) error = std::current_exception();
         break;
       }
       ++sum.lines_computed;
@@ -430,11 +455,13 @@ ScanSummary run_scan(const ScanRun& run, const ScanLineFunction& line_fn) {
   }  // joins the pool
   progress.finish(written_total);
   if (error) std::rethrow_exception(error);
+  out->commit();
   return sum;
 }
 
 void merge_scan_files(const std::vector<std::string>& inputs, const std::string& output) {
   if (inputs.empty()) throw InputError("--merge needs the shard files");
+  check_output_path(output);
   std::optional<ScanHeader> first;
   std::vector<std::string> columns;
   std::map<int, std::string> shard_file;

@@ -31,32 +31,6 @@ TEST(Table, WritesCsvJsonAndAlignedText) {
   EXPECT_THROW(w.row({1.0}), Error);
 }
 
-TEST(OutputFile, AppearsOnlyOnCommit) {
-  const fs::path dir = fs::temp_directory_path() / "stsp_test_io";
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  const fs::path target = dir / "out.csv";
-  {
-    OutputFile out(target.string());
-    out.stream() << "half";
-    // destroyed without commit: as if an error had been thrown
-  }
-  EXPECT_FALSE(fs::exists(target));
-  EXPECT_TRUE(fs::is_empty(dir)) << "temporary file left behind";
-  {
-    OutputFile out(target.string());
-    out.stream() << "whole\n";
-    out.commit();
-  }
-  std::ifstream in(target);
-  std::string s;
-  std::getline(in, s);
-  EXPECT_EQ(s, "whole");
-  EXPECT_THROW(OutputFile((dir / "no" / "such" / "dir.csv").string()), InputError);
-  EXPECT_THROW(OutputFile(dir.string()), InputError);
-  fs::remove_all(dir);
-}
-
 TEST(Parse, RejectsNonNumbersAndNonFinite) {
   EXPECT_EQ(parse_double("2.5", "w0"), 2.5);
   EXPECT_EQ(parse_double(" 1e3 ", "w0"), 1000.0);

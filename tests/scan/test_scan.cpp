@@ -231,6 +231,24 @@ std::string with_row(const std::string& full, int row, const std::string& text) 
 
 }  // namespace
 
+// A run stopped before its header was complete (a full disk, a kill at the
+// start) leaves a file with no row: --resume starts it again.
+TEST(Scan, ResumeStartsAgainFromAHeaderCutShort) {
+  const auto p = temp("cut_header.csv");
+  const std::string full = full_scan(p, 1);
+  for (std::size_t keep : {std::size_t{0}, std::size_t{10}, full.find('\n') + 1,
+                           full.find('\n', full.find('\n') + 1)}) {
+    std::ofstream(p, std::ios::binary | std::ios::trunc) << full.substr(0, keep);
+    EXPECT_THROW(run_scan(make_run(p, 1), [](int l) { return line_rows(l); }), InputError);
+    auto run = make_run(p, 1);
+    run.resume = true;
+    const auto sum = run_scan(run, [](int l) { return line_rows(l); });
+    EXPECT_EQ(slurp(p), full) << keep;
+    EXPECT_EQ(sum.rows_skipped, 0);
+  }
+  fs::remove(p);
+}
+
 TEST(Scan, ResumeRefusesEveryCorruptRowWithItsLine) {
   const auto p = temp("corrupt.csv");
   const std::string full = full_scan(p, 1);

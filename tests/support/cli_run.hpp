@@ -5,6 +5,8 @@
 #include <unistd.h>
 
 #include <array>
+#include <cerrno>
+#include <csignal>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -35,6 +37,27 @@ inline CliRun run_cli(const std::string& args) {
   r.err = ss.str();
   fs::remove(err_file);
   return r;
+}
+
+// Starts the binary without waiting for it (stdout and stderr to /dev/null),
+// with the default action for the signals a test sends it.
+inline pid_t spawn_cli(const std::string& args) {
+  const std::string cmd = "exec " + std::string(STSP_CLI_PATH) + " " + args + " >/dev/null 2>&1";
+  const pid_t pid = ::fork();
+  if (pid == 0) {
+    for (int sig : {SIGINT, SIGTERM, SIGHUP, SIGPIPE}) ::signal(sig, SIG_DFL);
+    ::execl("/bin/sh", "sh", "-c", cmd.c_str(), static_cast<char*>(nullptr));
+    ::_exit(127);
+  }
+  return pid;
+}
+
+// The raw wait status of a spawned run.
+inline int wait_cli(pid_t pid) {
+  int st = 0;
+  while (::waitpid(pid, &st, 0) < 0 && errno == EINTR) {
+  }
+  return st;
 }
 
 }  // namespace stsp_test

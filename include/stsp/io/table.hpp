@@ -1,11 +1,9 @@
 #pragma once
 // Tabular output shared by every command: an aligned text table for people,
-// CSV and JSON for programs, written atomically to a file or to stdout.
+// CSV and JSON for programs, written to a stream (an OutputFile's, see
+// stsp/io/output_file.hpp).
 #include <cstdint>
-#include <filesystem>
-#include <fstream>
 #include <iosfwd>
-#include <memory>
 #include <string>
 #include <variant>
 #include <vector>
@@ -48,24 +46,6 @@ class TableWriter {
   std::vector<std::size_t> widths_;
   bool widths_fixed_ = false, finished_ = false;
   std::size_t rows_ = 0;
-};
-
-// Writes to a temporary file next to `path` and renames it into place on
-// commit(), so a failure never leaves a half-written file behind. An empty
-// path or "-" means standard output.
-class OutputFile {
- public:
-  explicit OutputFile(const std::string& path);
-  ~OutputFile();
-  OutputFile(const OutputFile&) = delete;
-  OutputFile& operator=(const OutputFile&) = delete;
-  std::ostream& stream();
-  void commit();  // throws InputError if the data could not be written
-
- private:
-  std::filesystem::path path_, tmp_;
-  std::unique_ptr<std::ofstream> file_;
-  bool to_stdout_ = false, committed_ = false;
 };
 
 }  // namespace stsp
