@@ -298,7 +298,7 @@ ScanSummary run_scan(const ScanRun& run, const ScanLineFunction& line_fn) {
   if (to_stdout && run.resume) throw InputError("--resume needs an output file (-o)");
   const std::vector<std::string> cols = columns_fields(run.columns);
   ScanHeader ours{run.shard, run.lines, run.line_length, run.precision, {},
-                  std::string(toolkit_version()), run.definition};
+                  version(), run.definition};
   for (const auto& t : run.text_columns) {
     const auto it = std::find(run.columns.begin(), run.columns.end(), t);
     if (it == run.columns.end())

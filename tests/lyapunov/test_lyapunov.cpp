@@ -297,7 +297,7 @@ TEST(LyapunovCli, LorenzCsvWithRunningEstimate) {
   EXPECT_EQ(row.text("status"), "ok");
   EXPECT_EQ(row.text("verdict"), "chaos");
   EXPECT_NEAR(row.number("lambda1"), 0.9056, 0.1);
-  EXPECT_NEAR(row.number("sum"), -(10.0 + 1.0 + 8.0 / 3.0), 1e-6);
+  EXPECT_NEAR(row.number("lambda_sum"), -(10.0 + 1.0 + 8.0 / 3.0), 1e-6);
   EXPECT_NE(r.err.find("verdict rule"), std::string::npos);
   const auto running = CsvTable::read(dir / "run.csv");
   EXPECT_EQ(running.size(), 100u);  // every duration / 100

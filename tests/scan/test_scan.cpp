@@ -109,7 +109,7 @@ TEST(Scan, OutputIsIdenticalForAnyThreadCount) {
   // Header, columns, one row per grid point in index order.
   EXPECT_EQ(one.rfind(fmt::format("# stsp-scan v2; shard 1/1; grid 7x5; precision 10; text "
                                    "columns 4; stsp {}; test grid",
-                                   toolkit_version()),
+                                   stsp::version()),
                        0),
             0u)
       << one;
@@ -302,10 +302,10 @@ TEST(Scan, ResumeRefusesAFileOfAnotherPrecisionOptionOrVersion) {
   text.text_columns = {"kind", "value"};
   expect_refused(full, text, "'text columns 4' in the file, 'text columns 4,5' in this run");
   std::string old = full;
-  const std::string version = fmt::format("; stsp {};", toolkit_version());
+  const std::string version = fmt::format("; stsp {};", stsp::version());
   old.replace(old.find(version), version.size(), "; stsp 0.0.0-other;");
   expect_refused(old, make_run(p, 1),
-                 fmt::format("'stsp 0.0.0-other' in the file, 'stsp {}' in this run", toolkit_version()));
+                 fmt::format("'stsp 0.0.0-other' in the file, 'stsp {}' in this run", stsp::version()));
   std::string v1 = full;
   v1.replace(0, v1.find(';'), "# stsp-scan v1");
   expect_refused(v1, make_run(p, 1), "of another format ('stsp-scan v1')");
@@ -421,14 +421,8 @@ TEST(PhaseScan, AperiodicPointsAreClassifiedByTheirLyapunovSpectrum) {
     stsp::PhaseScanOptions o;
     o.lyapunov_duration = duration;
     const stsp::PhaseScan scan(base, w0, z0, o);
-    const auto cols = scan.columns();
-    const auto row = scan.line(0).at(0);
-    auto cell = [&](const std::string& name) {
-      const auto i = std::find(cols.begin(), cols.end(), name) - cols.begin();
-      const auto* s = std::get_if<std::string>(&row.at(static_cast<std::size_t>(i)));
-      return s ? *s : std::string();
-    };
-    return std::make_pair(cell("kind"), cell("reason"));
+    const auto point = scan.line(0).at(0);
+    return std::make_pair(point.kind, point.note);
   };
   const auto [kind, reason] = kind_and_reason(200.0);
   EXPECT_EQ(kind, "chaos") << reason;

@@ -1,10 +1,11 @@
 #pragma once
-#include <string_view>
+// The toolkit's version, and the versions of the numerical libraries it was
+// built with (for `stsp --version` and the metadata of every JSON output).
+#include <string>
 
 namespace stsp {
 
-// The toolkit's version (the project version of CMakeLists.txt), recorded in
-// files whose contents depend on the code that wrote them.
-std::string_view toolkit_version();
+std::string version();           // e.g. "0.2.0"
+std::string library_versions();  // one line per library: "SUNDIALS 6.4.1", ...
 
 }  // namespace stsp
