@@ -635,6 +635,7 @@ py::dict scan(std::string w0, std::string z0, std::string along, std::optional<d
   stsp::ScanRun run;
   run.definition = ps.definition();
   run.columns = stsp::report::phase_scan_columns(ps);
+  run.text_columns = stsp::report::phase_scan_text_columns();
   run.lines = ps.lines();
   run.line_length = ps.line_length();
   run.threads = threads > 0 ? threads

@@ -69,6 +69,7 @@ void run_scan_command(const ScanCliOptions& o) {
   ScanRun run;
   run.definition = scan.definition();
   run.columns = report::phase_scan_columns(scan);
+  run.text_columns = report::phase_scan_text_columns();
   run.lines = scan.lines();
   run.line_length = scan.line_length();
   run.shard = ShardSpec::parse(o.shard);

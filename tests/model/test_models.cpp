@@ -1,8 +1,12 @@
 #include <gtest/gtest.h>
 
-#include <random>
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
 
 #include "stsp/core/error.hpp"
+#include "stsp/core/random.hpp"
 #include "stsp/model/factory.hpp"
 #include "stsp/model/presets.hpp"
 #include "stsp/model/reference_models.hpp"
@@ -14,8 +18,9 @@ namespace {
 
 // Random states inside the physical domain: x of the size the dynamics
 // visits, u in [1, U_max], φ in [0, 1].
-Vec random_state(const Model& m, std::mt19937& rng) {
-  std::uniform_real_distribution<double> x(-20, 20), unit(0, 1);
+Vec random_state(const Model& m, Random& rng) {
+  auto x = [](Random& r) { return r.uniform(-20, 20); };
+  auto unit = [](Random& r) { return r.uniform(); };
   Vec s = m.default_initial_state();
   if (m.name() != "stsp") {
     for (auto& v : s) v = x(rng) / 4;
@@ -50,7 +55,7 @@ std::vector<std::unique_ptr<Model>> all_models() {
 }  // namespace
 
 TEST(Models, AnalyticJacobianMatchesFiniteDifferences) {
-  std::mt19937 rng(42);
+  Random rng(42);
   for (const auto& m : all_models()) {
     Mat J(m->dim(), m->dim());
     for (int trial = 0; trial < 20; ++trial) {
@@ -68,12 +73,11 @@ TEST(Models, AnalyticJacobianMatchesFiniteDifferences) {
 // (itself checked against finite differences above); n = 40 takes the
 // network's heap path, past its stack buffer of 32 neurons.
 TEST(Models, TangentProductEqualsJacobianTimesColumns) {
-  std::mt19937 rng(11);
+  Random rng(11);
   auto models = all_models();
   StspParameters big;
   big.n = 40;
   models.push_back(make_model("stsp", big));
-  std::normal_distribution<double> g;
   for (const auto& m : models) {
     const int n = m->dim();
     Mat J(n, n);
@@ -81,7 +85,7 @@ TEST(Models, TangentProductEqualsJacobianTimesColumns) {
     for (int k : {1, 3, n + 1}) {
       const Vec x = random_state(*m, rng);
       Mat S(n, k), dS(n, k);
-      for (auto& v : S.reshaped()) v = g(rng);
+      for (auto& v : S.reshaped()) v = rng.normal();
       const double div = m->rhs_tangent(0.0, x, S, f, dS);
       m->rhs(0.0, x, f_ref);
       m->jacobian(0.0, x, J);
@@ -96,7 +100,7 @@ TEST(Models, TangentProductEqualsJacobianTimesColumns) {
 }
 
 TEST(Models, ParameterDerivativesMatchFiniteDifferences) {
-  std::mt19937 rng(7);
+  Random rng(7);
   for (const auto& m : all_models()) {
     Vec d(m->dim());
     for (const auto& p : m->parameter_names()) {
@@ -116,7 +120,7 @@ TEST(Models, IsolatedNetworkEqualsOpenNetworkFedItsTargets) {
   p.umax = 4;
   IsolatedNetwork iso(p);
   OpenNetwork open(p);
-  std::mt19937 rng(3);
+  Random rng(3);
   for (int trial = 0; trial < 10; ++trial) {
     const Vec s = random_state(iso, rng);
     Vec xt(p.n), f1(iso.dim()), f2(iso.dim());
@@ -171,4 +175,33 @@ TEST(Presets, TableHoldsThePapersSets) {
   EXPECT_EQ(u4.z0, 80);
   EXPECT_EQ(select_presets(all, "T1,S2").size(), 2u);
   EXPECT_THROW(select_presets(all, "C9"), InputError);
+}
+
+TEST(Presets, AMalformedTableNamesFileLineAndColumn) {
+  const auto path = std::filesystem::temp_directory_path() /
+                    ("stsp_presets_" + std::to_string(::getpid()) + ".csv");
+  auto message = [&](const std::string& text) {
+    std::ofstream(path) << text;
+    try {
+      (void)load_presets(path);
+    } catch (const InputError& e) {
+      return std::string(e.what());
+    }
+    return std::string("(accepted)");
+  };
+  const std::string head = "# sets\nname,umax,w0,z0,ground_mode,description\n";
+  EXPECT_EQ(message(head + "C1,1,x,600,circle,d\n"),
+            path.string() + ":3: column 3 (w0): 'x' is not a number");
+  EXPECT_EQ(message(head + "C1,1,190,600,circle,\"a, b\"\nC1,1,190,600,circle,d\n"),
+            path.string() + ":4: preset C1 is defined twice");
+  EXPECT_NE(message(head + "C1,0.5,190,600,circle,d\n").find(":3: preset C1: "),
+            std::string::npos);
+  EXPECT_EQ(message("name,umax,w0\nC1,1,190\n").rfind(path.string() + ": no column 'z0'", 0), 0u);
+  // Descriptions with commas are quoted fields; the rest of the table is read by name.
+  std::ofstream(path) << "z0,w0,umax,name,description\n600,190,1,C1,\"round, and round\"\n";
+  const auto p = load_presets(path);
+  ASSERT_EQ(p.size(), 1u);
+  EXPECT_EQ(p[0].description, "round, and round");
+  EXPECT_EQ(p[0].z0, 600);
+  std::filesystem::remove(path);
 }
