@@ -1,12 +1,10 @@
 // `stsp scan`: the phase diagram of the isolated network on a (w0, z0) grid,
 // threaded, resumable, shardable; `stsp scan --merge` joins shard files.
 #include <fmt/format.h>
-#include <unistd.h>
 
 #include <iostream>
-#include <thread>
 
-#include "cli_common.hpp"
+#include "cli_scan.hpp"
 #include "stsp/core/error.hpp"
 #include "stsp/scan/phase_scan.hpp"
 #include "stsp/scan/engine.hpp"
@@ -24,28 +22,17 @@ struct ScanCliOptions {
   int neurons = 3;
   bool static_synapses = false;
   std::string mode = "continuation";
-  int threads = 0;
-  std::string shard = "1/1";
-  bool resume = false;
-  std::vector<std::string> merge;
-  std::string output;
-  int precision = 10;
   int starts = 1;
   double lyapunov_duration = 200.0;
   std::uint64_t seed = 1;
   double t_max = 300.0;
-  std::string progress = "auto";
+  ScanFileOptions file;
 };
 
-void run_scan_command(const ScanCliOptions& o) {
-  if (!o.merge.empty()) {
-    merge_scan_files(o.merge, o.output);
-    return;
-  }
+void run_scan_command(const ScanCliOptions& o, const Invocation& inv) {
+  if (merge_if_asked(o.file)) return;
   if (o.along != "z0" && o.along != "w0")
     throw InputError(fmt::format("--along '{}' must be w0 or z0", o.along));
-  if (o.precision < 1 || o.precision > 17)
-    throw InputError(fmt::format("--precision {} must lie in 1..17", o.precision));
   StspParameters base;
   base.n = o.neurons;
   base.static_synapses = o.static_synapses;
@@ -65,34 +52,25 @@ void run_scan_command(const ScanCliOptions& o) {
   po.orbit.transient.t_max = o.t_max;
   const PhaseScan scan = o.along == "z0" ? PhaseScan(base, w0, z0, po) : PhaseScan(base, z0, w0, po);
 
-  if (o.threads < 0) throw InputError(fmt::format("--threads {} must be >= 0 (0: all cores)", o.threads));
   ScanRun run;
   run.definition = scan.definition();
   run.columns = report::phase_scan_columns(scan);
   run.text_columns = report::phase_scan_text_columns();
   run.lines = scan.lines();
   run.line_length = scan.line_length();
-  run.shard = ShardSpec::parse(o.shard);
-  run.threads = o.threads > 0 ? o.threads
-                              : std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
-  run.precision = o.precision;
-  run.path = o.output;
-  run.resume = o.resume;
-  if (o.progress == "auto") run.progress = ::isatty(STDERR_FILENO) != 0;
-  else if (o.progress == "always") run.progress = true;
-  else if (o.progress != "never")
-    throw InputError(fmt::format("--progress '{}' must be auto, always or never", o.progress));
-  run_scan(run, [&scan, &run](int l) {
+  report::Metadata meta{inv.command_line, {}};
+  const auto columns = run.columns;
+  run_scan_file(o.file, std::move(run), [&scan, &columns](int l) {
     std::vector<std::vector<Cell>> rows;
     for (const auto& p : scan.line(l))
-      rows.push_back(report::cells_in_order(report::phase_point_record(scan, p), run.columns));
+      rows.push_back(report::cells_in_order(report::phase_point_record(scan, p), columns));
     return rows;
-  });
+  }, meta);
 }
 
 }  // namespace
 
-void register_scan(CLI::App& root, const Invocation& /*inv*/) {
+void register_scan(CLI::App& root, const Invocation& inv) {
   auto opts = std::make_shared<ScanCliOptions>();
   auto* sub = root.add_subcommand(
       "scan", "phase diagram of the isolated network on a (w0, z0) grid (CSV rows, resumable)");
@@ -117,19 +95,8 @@ void register_scan(CLI::App& root, const Invocation& /*inv*/) {
                   "periodic return as torus or chaos (0: off)")
       ->capture_default_str();
   sub->add_option("--t-max", opts->t_max, "longest transient per point [s]")->capture_default_str();
-  sub->add_option("--threads", opts->threads, "worker threads (0: all cores)")
-      ->capture_default_str();
-  sub->add_option("--shard", opts->shard, "compute shard i of n (grid lines l with l % n == i-1)")
-      ->capture_default_str();
-  sub->add_flag("--resume", opts->resume, "continue an interrupted scan in the --output file");
-  sub->add_option("--merge", opts->merge, "merge these shard files into --output and exit")
-      ->expected(1, -1);
-  sub->add_option("--output,-o", opts->output, "row file (default: standard output)");
-  sub->add_option("--precision", opts->precision, "significant digits")->capture_default_str();
-  sub->add_option("--progress", opts->progress, "progress bar on stderr: auto (if a terminal), "
-                                                "always, never")
-      ->capture_default_str();
-  sub->callback([opts] { run_scan_command(*opts); });
+  opts->file.add_to(*sub);
+  sub->callback([opts, &inv] { run_scan_command(*opts, inv); });
 }
 
 }  // namespace stsp::cli

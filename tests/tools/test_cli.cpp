@@ -284,3 +284,23 @@ TEST(Cli, ColumnVocabularyDocumentIsCurrent) {
   EXPECT_EQ(doc.str(), r.out) << "regenerate: stsp columns --format md > docs/columns.md";
   EXPECT_NE(r.out.find("| `mu_trivial_err` |"), std::string::npos);
 }
+
+// The scan's row file is CSV; --format table or json renders the same rows.
+TEST(Cli, ScanRendersItsRowsAsJsonAndTable) {
+  const std::string grid = "scan --w0 150:300:2 --z0 300:400:2 --lyapunov-duration 0 --threads 1";
+  const CliRun csv = run(grid);
+  const CliRun json = run(grid + " --format json");
+  const CliRun table = run(grid + " --format table");
+  ASSERT_EQ(csv.status, 0) << csv.err;
+  ASSERT_EQ(json.status, 0) << json.err;
+  ASSERT_EQ(table.status, 0) << table.err;
+  const auto rows = nlohmann::json::parse(json.out)["rows"];
+  const auto t = stsp::CsvTable::parse(csv.out, "scan");
+  ASSERT_EQ(rows.size(), t.size());
+  for (std::size_t i = 0; i < t.size(); ++i) {
+    EXPECT_EQ(rows[i]["kind"], t[i].text("kind"));
+    EXPECT_EQ(rows[i]["z0"].get<double>(), t[i].number("z0"));
+  }
+  EXPECT_EQ(lines(table.out), 1 + static_cast<int>(t.size()));
+  EXPECT_EQ(run(grid + " --format json --shard 1/2").status, 2);
+}
