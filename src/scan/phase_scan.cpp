@@ -2,9 +2,9 @@
 
 #include <cmath>
 #include <fmt/format.h>
-#include <random>
 
 #include "stsp/core/error.hpp"
+#include "stsp/core/random.hpp"
 #include "stsp/lyapunov/spectrum.hpp"
 
 namespace stsp {
@@ -41,13 +41,18 @@ void PhaseScanOptions::validate() const {
 std::string PhaseScanOptions::describe() const {
   const auto& t = orbit.transient;
   const auto& s = orbit.shooting;
+  auto integrator = [](const IntegratorOptions& i) {
+    return fmt::format("{} rtol={:.17g} atol={:.17g} max_step={:.17g} max_steps={}",
+                       method_name(i.method), i.rtol, i.atol, i.max_step, i.max_steps);
+  };
   return fmt::format(
-      "mode={} starts={} seed={} samples={} lyapunov={:.17g} transient=({} {:.3g} {:.3g} "
-      "settle={:.17g} tmax={:.17g} ret={:.3g}) shooting=({} {:.3g} {:.3g} m={} tol={:.3g})",
-      mode, starts, seed, character_samples, lyapunov_duration, method_name(t.integrator.method),
-      t.integrator.rtol, t.integrator.atol, t.settle, t.t_max, t.return_tolerance,
-      method_name(s.integrator.method), s.integrator.rtol, s.integrator.atol, s.segments,
-      s.tolerance);
+      "mode={} starts={} seed={} samples={} lyapunov={:.17g} transient=({} settle={:.17g} "
+      "tmax={:.17g} ret={:.17g} mult={} rest={:.17g}) shooting=({} m={} tol={:.17g} iter={} "
+      "dT={:.17g} speed={:.17g}) orbit=(samples={} sym={:.17g} eq={:.17g})",
+      mode, starts, seed, character_samples, lyapunov_duration, integrator(t.integrator), t.settle,
+      t.t_max, t.return_tolerance, t.max_multiplicity, t.rest_speed, integrator(s.integrator),
+      s.segments, s.tolerance, s.max_iterations, s.max_period_change, s.min_speed, orbit.samples,
+      orbit.symmetry_tolerance, orbit.equilibrium_tolerance);
 }
 
 PhaseScan::PhaseScan(StspParameters base, ScanAxis outer, ScanAxis inner, PhaseScanOptions opts)
@@ -65,13 +70,6 @@ PhaseScan::PhaseScan(StspParameters base, ScanAxis outer, ScanAxis inner, PhaseS
     }
 }
 
-std::vector<std::string> PhaseScan::columns() const {
-  return {outer_.name,   inner_.name, "kind",          "source",        "period",
-          "mult_abs",    "mult_arg",  "leading_kind",  "stability",     "trivial_dist",
-          "symmetry",    "peak_order", "x_amplitude",  "eq_symmetry",   "eq_max_re",
-          "attractors",  "reason"};
-}
-
 std::string PhaseScan::definition() const {
   const StspParameters& p = base_;
   return fmt::format(
@@ -83,11 +81,6 @@ std::string PhaseScan::definition() const {
 
 namespace {
 
-enum Col {
-  kOuter, kInner, kKind, kSource, kPeriod, kMultAbs, kMultArg, kLeadingKind, kStability,
-  kTrivial, kSymmetry, kPeakOrder, kAmplitude, kEqSymmetry, kEqMaxRe, kAttractors, kReason, kColumns
-};
-
 // What the next point of a line starts from.
 struct Carry {
   AttractorKind kind = AttractorKind::Failed;
@@ -95,64 +88,58 @@ struct Carry {
   double period = 0;
 };
 
-std::string peak_order_text(const std::vector<int>& order) {
-  std::string s;
-  for (int i : order) {
-    if (!s.empty()) s += '-';
-    s += std::to_string(i + 1);
-  }
-  return s;
-}
-
-void fill_cycle(std::vector<Cell>& r, const Model& m, const ShootingResult& orbit,
+void fill_cycle(PhasePoint& r, const Model& m, const ShootingResult& orbit,
                 const FloquetResult& fl, const OrbitCharacter& ch) {
-  r[kKind] = std::string("cycle");
-  r[kPeriod] = orbit.period;
+  r.kind = "cycle";
+  r.period = orbit.period;
   if (fl.leading >= 0) {
     const auto mu = fl.multipliers[fl.leading];
-    r[kMultAbs] = std::abs(mu);
-    r[kMultArg] = std::arg(mu);
-    r[kLeadingKind] = fl.leading_kind;
+    r.lead_abs = std::abs(mu);
+    r.lead_arg = std::arg(mu);
+    r.lead_kind = fl.leading_kind;
   }
-  r[kStability] = stability_name(fl.stability);
-  r[kTrivial] = fl.trivial_distance;
-  r[kSymmetry] = ch.symmetry;
-  r[kPeakOrder] = peak_order_text(ch.peak_order);
+  r.stability = fl.stability;
+  r.trivial_distance = fl.trivial_distance;
+  r.symmetry = ch.symmetry;
+  r.peak_order = peak_order_text(ch.peak_order);
   const int units = m.units() > 0 ? m.units() : m.dim();
   double amp = 0;
   for (int i = 0; i < units && i < ch.amplitude.size(); ++i) amp = std::max(amp, ch.amplitude[i]);
-  r[kAmplitude] = amp;
+  r.amplitude = amp;
 }
 
-void fill_equilibrium(std::vector<Cell>& r, const Equilibrium& e) {
-  r[kKind] = std::string("equilibrium");
-  r[kStability] = stability_name(e.spectrum.stability);
-  r[kEqSymmetry] = e.symmetry.fixed_by;
-  if (e.spectrum.eigenvalues.size()) r[kEqMaxRe] = e.spectrum.eigenvalues[0].real();
+void fill_equilibrium(PhasePoint& r, const Equilibrium& e) {
+  r.kind = "equilibrium";
+  r.stability = e.spectrum.stability;
+  r.eq_symmetry = e.symmetry.fixed_by;
+  if (e.spectrum.eigenvalues.size()) r.eq_max_re = e.spectrum.eigenvalues[0].real();
 }
 
-// A small deterministic kick off an equilibrium or cycle that lost
-// stability, seeded by the grid index so the row does not depend on threads.
-Vec kicked(ConstVecRef x, std::uint64_t seed) {
-  std::mt19937_64 rng(seed);
+// The random streams of a grid point (stsp/core/random.hpp): keyed by what
+// they are for and by the grid index, so a row depends neither on the thread
+// that computed it nor on the other points.
+enum Stream : std::uint64_t { kKickStream = 1, kStartsStream = 2, kLyapunovStream = 3 };
+
+// A small kick off an equilibrium or cycle that lost stability.
+Vec kicked(ConstVecRef x, Random rng) {
   Vec y = x;
   for (Eigen::Index i = 0; i < y.size(); ++i)
-    y[i] += 1e-3 * (1.0 + std::abs(y[i])) *
-            (static_cast<double>(rng() >> 11) * 0x1.0p-53 - 0.5);  // portable uniform
+    y[i] += 1e-3 * (1.0 + std::abs(y[i])) * rng.uniform(-0.5, 0.5);
   return y;
 }
 
 }  // namespace
 
-std::vector<std::vector<Cell>> PhaseScan::line(int l) const {
-  std::vector<std::vector<Cell>> rows;
+std::vector<PhasePoint> PhaseScan::line(int l) const {
+  std::vector<PhasePoint> rows;
   Carry carry;
   const bool continuation = o_.mode == "continuation";
   for (int k = 0; k < inner_.count; ++k) {
-    const long index = static_cast<long>(l) * inner_.count + k;
-    std::vector<Cell> r(kColumns);
-    r[kOuter] = outer_.value(l);
-    r[kInner] = inner_.value(k);
+    const auto point = static_cast<std::uint64_t>(l) * static_cast<std::uint64_t>(inner_.count) +
+                       static_cast<std::uint64_t>(k);
+    PhasePoint r;
+    r.outer = outer_.value(l);
+    r.inner = inner_.value(k);
     try {
       StspParameters q = base_;
       q.set(outer_.name, outer_.value(l));
@@ -169,7 +156,7 @@ std::vector<std::vector<Cell>> PhaseScan::line(int l) const {
                 characterise_orbit(m, s.x0(), s.period, o_.orbit.shooting.integrator,
                                    o_.character_samples, o_.orbit.symmetry_tolerance);
             fill_cycle(r, m, s, fl, ch);
-            r[kSource] = std::string("continued");
+            r.source = "continued";
             carry = {AttractorKind::Cycle, s.x0(), s.period};
             done = true;
           } else {
@@ -183,7 +170,7 @@ std::vector<std::vector<Cell>> PhaseScan::line(int l) const {
         const Equilibrium e = refine_equilibrium(m, carry.x, o_.orbit.equilibrium_tolerance);
         if (e.converged && e.spectrum.stability == Stability::Stable) {
           fill_equilibrium(r, e);
-          r[kSource] = std::string("continued");
+          r.source = "continued";
           carry = {AttractorKind::Equilibrium, e.x, 0.0};
           done = true;
         } else {
@@ -193,21 +180,20 @@ std::vector<std::vector<Cell>> PhaseScan::line(int l) const {
       }
       if (!done) {
         const bool from_carry = continuation && carry.x.size() == m.dim();
-        const Vec start = from_carry ? kicked(carry.x, o_.seed ^ (0x9e3779b97f4a7c15ULL * (index + 1)))
+        const Vec start = from_carry ? kicked(carry.x, Random(o_.seed, {kKickStream, point}))
                                      : m.default_initial_state();
         std::vector<AttractorClass> classes;
         if (!continuation && o_.starts > 1) {
           std::vector<Vec> starts{m.default_initial_state()};
-          for (auto& s : random_initial_states(m, o_.starts - 1,
-                                               o_.seed ^ (0x9e3779b97f4a7c15ULL * (index + 1))))
-            starts.push_back(s);
+          Random rng(o_.seed, {kStartsStream, point});
+          for (auto& s : random_initial_states(m, o_.starts - 1, rng)) starts.push_back(s);
           classes = attractor_census(m, starts, o_.orbit);
           std::int64_t real = 0;
           for (const auto& c : classes)
             if (c.representative.kind == AttractorKind::Cycle ||
                 c.representative.kind == AttractorKind::Equilibrium)
               ++real;
-          r[kAttractors] = real;
+          r.attractors = static_cast<int>(real);
         } else {
           classes.push_back({find_attractor(m, start, o_.orbit), {0}});
         }
@@ -215,7 +201,7 @@ std::vector<std::vector<Cell>> PhaseScan::line(int l) const {
         const AttractorResult* a = &classes.front().representative;
         for (const auto& c : classes)
           if (!c.starts.empty() && c.starts.front() == 0) a = &c.representative;
-        r[kSource] = std::string("transient");
+        r.source = "transient";
         std::string lyapunov_note;
         switch (a->kind) {
           case AttractorKind::Cycle:
@@ -227,7 +213,7 @@ std::vector<std::vector<Cell>> PhaseScan::line(int l) const {
             carry = {AttractorKind::Equilibrium, a->equilibrium.x, 0.0};
             break;
           case AttractorKind::Unresolved: {
-            r[kKind] = std::string("unresolved");
+            r.kind = "unresolved";
             carry = {AttractorKind::Unresolved, a->transient.x, 0.0};
             if (o_.lyapunov_duration > 0) {
               // No periodic return: let the spectrum decide between torus and
@@ -235,7 +221,8 @@ std::vector<std::vector<Cell>> PhaseScan::line(int l) const {
               LyapunovOptions lo;
               lo.transient = 0.0;  // the attractor search already ran one
               lo.duration = o_.lyapunov_duration;
-              lo.seed = o_.seed ^ (0x2545f4914f6cdd1dULL * (index + 1));
+              // The spectrum takes a seed: the first draw of the point's stream.
+              lo.seed = Random(o_.seed, {kLyapunovStream, point}).bits();
               lo.integrator = o_.orbit.transient.integrator;
               try {
                 const auto ly = lyapunov_spectrum(m, a->transient.x, lo);
@@ -243,7 +230,7 @@ std::vector<std::vector<Cell>> PhaseScan::line(int l) const {
                     "lyapunov {}: l1 = {:.4g} +- {:.2g}, l2 = {:.4g} +- {:.2g}", ly.verdict,
                     ly.exponents.at(0), ly.standard_errors.at(0), ly.exponents.at(1),
                     ly.standard_errors.at(1));
-                if (ly.verdict == "torus" || ly.verdict == "chaos") r[kKind] = ly.verdict;
+                if (ly.verdict == "torus" || ly.verdict == "chaos") r.kind = ly.verdict;
                 lyapunov_note = spectrum;
               } catch (const Error& e) {
                 lyapunov_note = std::string("lyapunov failed: ") + e.what();
@@ -252,7 +239,7 @@ std::vector<std::vector<Cell>> PhaseScan::line(int l) const {
             break;
           }
           case AttractorKind::Failed:
-            r[kKind] = std::string("failed");
+            r.kind = "failed";
             carry = {};
             break;
         }
@@ -261,11 +248,11 @@ std::vector<std::vector<Cell>> PhaseScan::line(int l) const {
                                  : a->message;
         if (!lyapunov_note.empty()) reason = reason.empty() ? lyapunov_note : reason + "; " + lyapunov_note;
         if (!lost.empty()) reason = reason.empty() ? lost : lost + "; " + reason;
-        if (!reason.empty()) r[kReason] = reason;
+        r.note = reason;
       }
     } catch (const NumericalError& e) {
-      r[kKind] = std::string("failed");
-      r[kReason] = std::string(e.what());
+      r.kind = "failed";
+      r.note = e.what();
       carry = {};
     }
     rows.push_back(std::move(r));

@@ -18,7 +18,7 @@
 #include "stsp/core/error.hpp"
 #include "stsp/lyapunov/spectrum.hpp"
 #include "stsp/model/factory.hpp"
-#include "stsp/io/parse.hpp"
+#include "stsp/io/csv.hpp"
 #include "stsp/model/presets.hpp"
 #include "stsp/model/reference_models.hpp"
 #include "stsp/orbit/periodic_qr.hpp"
@@ -118,7 +118,8 @@ TEST(Lyapunov, LorenzPublishedSpectrumAndExactSum) {
   EXPECT_NEAR(r.exponents[1], 0.0, 0.01);
   EXPECT_EQ(r.nearest_zero, 1);
   EXPECT_NEAR(r.sum, -(10.0 + 1.0 + 8.0 / 3.0), 1e-6);
-  EXPECT_NEAR(r.mean_divergence, -(10.0 + 1.0 + 8.0 / 3.0), 1e-12);
+  // A constant's integral: exact but for the rounding of ~1e5 steps' sums.
+  EXPECT_NEAR(r.mean_divergence, -(10.0 + 1.0 + 8.0 / 3.0), 1e-11);
   EXPECT_EQ(r.verdict, "chaos");
   EXPECT_NEAR(r.kaplan_yorke, 2.0 + r.exponents[0] / std::abs(r.exponents[2]), 1e-12);
 }
@@ -294,25 +295,16 @@ TEST(LyapunovCli, LorenzCsvWithRunningEstimate) {
   const auto r = run_cli("lyapunov --model lorenz --transient 10 --duration 100 --format csv "
                          "--running " + (dir / "run.csv").string());
   ASSERT_EQ(r.status, 0) << r.err;
-  std::istringstream in(r.out);
-  std::string header, row;
-  std::getline(in, header);
-  std::getline(in, row);
-  const auto h = split(header, ','), v = split(row, ',');
-  ASSERT_EQ(h.size(), v.size());
-  auto col = [&](const std::string& name) {
-    return v[static_cast<std::size_t>(std::find(h.begin(), h.end(), name) - h.begin())];
-  };
-  EXPECT_EQ(col("status"), "ok");
-  EXPECT_EQ(col("verdict"), "chaos");
-  EXPECT_NEAR(std::stod(col("lambda1")), 0.9056, 0.1);
-  EXPECT_NEAR(std::stod(col("sum")), -(10.0 + 1.0 + 8.0 / 3.0), 1e-6);
+  const auto table = CsvTable::parse(r.out, "stdout");
+  ASSERT_EQ(table.size(), 1u);
+  const CsvRow& row = table[0];
+  EXPECT_EQ(row.text("status"), "ok");
+  EXPECT_EQ(row.text("verdict"), "chaos");
+  EXPECT_NEAR(row.number("lambda1"), 0.9056, 0.1);
+  EXPECT_NEAR(row.number("lambda_sum"), -(10.0 + 1.0 + 8.0 / 3.0), 1e-6);
   EXPECT_NE(r.err.find("verdict rule"), std::string::npos);
-  std::ifstream run(dir / "run.csv");
-  std::string line;
-  int lines = 0;
-  while (std::getline(run, line)) ++lines;
-  EXPECT_EQ(lines, 1 + 100);  // header + every duration / 100
+  const auto running = CsvTable::read(dir / "run.csv");
+  EXPECT_EQ(running.size(), 100u);  // every duration / 100
   fs::remove_all(dir);
 }
 
@@ -330,22 +322,6 @@ TEST(LyapunovCli, BadInputWritesNothing) {
   }
 }
 
-namespace {
-
-// The first data row of a CSV table, by column name.
-std::map<std::string, std::string> first_row(const std::string& csv) {
-  std::istringstream in(csv);
-  std::string header, row;
-  std::getline(in, header);
-  std::getline(in, row);
-  const auto h = split(header, ','), v = split(row, ',');
-  std::map<std::string, std::string> out;
-  for (std::size_t i = 0; i < h.size() && i < v.size(); ++i) out[h[i]] = v[i];
-  return out;
-}
-
-}  // namespace
-
 // chaos-U4's cycle has two complex pairs of Floquet multipliers: --floquet
 // gives each pair one exponent, ln|mu|/T, and every exponent is the one
 // `stsp orbit --multipliers` prints, digit for digit.
@@ -355,19 +331,20 @@ TEST(LyapunovCli, FloquetColumnsAreTheOrbitMultipliers) {
   ASSERT_EQ(lyap.status, 0) << lyap.err;
   const auto orbit = run_cli("orbit --preset chaos-U4 --multipliers --format csv");
   ASSERT_EQ(orbit.status, 0) << orbit.err;
-  auto l = first_row(lyap.out), o = first_row(orbit.out);
-  ASSERT_EQ(l["orbit"], "cycle");
+  const auto lt = CsvTable::parse(lyap.out, "lyapunov"), ot = CsvTable::parse(orbit.out, "orbit");
+  const auto &l = lt[0], &o = ot[0];
+  ASSERT_EQ(l.text("floquet_status"), "cycle");
   int pairs = 0;
   for (int k = 1; k <= 9; ++k) {
     const std::string i = std::to_string(k);
-    EXPECT_EQ(l["floquet" + i], o["exp" + i]) << "exponent " << k;
-    if (k < 9 && std::stod(o["mu" + i + "_arg"]) > 0) {
+    EXPECT_EQ(l.text("floquet" + i), o.text("floquet" + i)) << "exponent " << k;
+    if (k < 9 && o.number("mu" + i + "_arg") > 0) {
       ++pairs;
       const std::string j = std::to_string(k + 1);
-      EXPECT_DOUBLE_EQ(std::stod(o["mu" + j + "_arg"]), -std::stod(o["mu" + i + "_arg"]));
-      EXPECT_EQ(l["floquet" + i], l["floquet" + j]) << "pair " << k << ", " << k + 1;
+      EXPECT_DOUBLE_EQ(o.number("mu" + j + "_arg"), -o.number("mu" + i + "_arg"));
+      EXPECT_EQ(l.text("floquet" + i), l.text("floquet" + j)) << "pair " << k << ", " << k + 1;
     }
   }
   EXPECT_EQ(pairs, 2);
-  EXPECT_NEAR(std::stod(l["floquet3"]), -1.83040, 1e-5);
+  EXPECT_NEAR(l.number("floquet3"), -1.83040, 1e-5);
 }

@@ -107,9 +107,8 @@ SpectrumVerdict classify_spectrum(const std::vector<double>& exponents,
                                   const std::vector<double>& zero_band, bool full_spectrum,
                                   int dim);
 
-// Seeded orthonormal dim x k matrix (portable: its own normal variates from
-// std::mt19937_64, not std::normal_distribution, whose output is
-// implementation-defined).
+// Seeded orthonormal dim x k matrix: the QR factor of normal variates from
+// stream {} of seed (stsp/core/random.hpp, the same on every platform).
 Mat random_orthonormal(int dim, int k, std::uint64_t seed);
 
 }  // namespace stsp
