@@ -31,7 +31,7 @@
 #include "stsp/core/data.hpp"
 #include "stsp/core/error.hpp"
 #include "stsp/core/version.hpp"
-#include "stsp/equilibria/equilibria.hpp"
+#include "stsp/equilibria/search.hpp"
 #include "stsp/lyapunov/spectrum.hpp"
 #include "stsp/model/factory.hpp"
 #include "stsp/model/presets.hpp"
@@ -422,7 +422,7 @@ py::dict attractor_dict(const stsp::Model& m, const stsp::report::AttractorRowId
   const bool cycle = a.kind == stsp::AttractorKind::Cycle;
   const bool eq = a.kind == stsp::AttractorKind::Equilibrium;
   d["multipliers"] = cycle ? py::object(array(a.floquet.multipliers)) : py::none();
-  d["eigenvalues"] = eq ? py::object(array(a.equilibrium.eigenvalues)) : py::none();
+  d["eigenvalues"] = eq ? py::object(array(a.equilibrium.spectrum.eigenvalues)) : py::none();
   d["orbit"] = table(stsp::report::orbit_sample_records(m, id, a));
   return d;
 }
@@ -635,6 +635,7 @@ py::dict scan(std::string w0, std::string z0, std::string along, std::optional<d
   stsp::ScanRun run;
   run.definition = ps.definition();
   run.columns = stsp::report::phase_scan_columns(ps);
+  run.text_columns = stsp::report::phase_scan_text_columns();
   run.lines = ps.lines();
   run.line_length = ps.line_length();
   run.threads = threads > 0 ? threads

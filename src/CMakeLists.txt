@@ -7,6 +7,7 @@
 add_library(stsp SHARED
   core/data.cpp
   core/stability.cpp
+  core/random.cpp
   core/version.cpp
   model/model.cpp
   model/stsp_network.cpp
@@ -14,16 +15,21 @@ add_library(stsp SHARED
   model/factory.cpp
   model/presets.cpp
   io/parse.cpp
+  io/csv.cpp
   io/table.cpp
+  io/output_file.cpp
   integrate/sundials.cpp
   integrate/integrator.cpp
   integrate/cvode_integrator.cpp
   integrate/odeint_integrator.cpp
-  integrate/flow_map.cpp
-  integrate/tangent_flow_cvode.cpp
-  integrate/tangent_flow_odeint.cpp
-  equilibria/equilibria.cpp
+  integrate/variational_flow.cpp
+  integrate/variational_cvodes.cpp
+  integrate/variational_dopri5.cpp
+  equilibria/newton.cpp
+  equilibria/spectrum.cpp
+  equilibria/symmetry.cpp
   equilibria/equilibrium.cpp
+  equilibria/search.cpp
   orbit/shooting.cpp
   orbit/periodic_qr.cpp
   orbit/floquet.cpp
@@ -61,6 +67,9 @@ add_library(stsp::stsp ALIAS stsp)
 # Boost 1.74's uBLAS (the state type of odeint's Rosenbrock stepper) calls
 # std::allocator::construct, which C++20 removed; this one file is C++17.
 set_source_files_properties(integrate/odeint_integrator.cpp PROPERTIES COMPILE_OPTIONS "-std=gnu++17")
+# Random draws must not depend on whether the compiler fuses a * b + c into
+# one instruction (it does on some targets and not on others).
+set_source_files_properties(core/random.cpp PROPERTIES COMPILE_OPTIONS "-ffp-contract=off")
 target_compile_features(stsp PUBLIC cxx_std_20)
 set_target_properties(stsp PROPERTIES
   VERSION ${PROJECT_VERSION}

@@ -15,6 +15,7 @@
 #include "stsp/io/table.hpp"
 #include "stsp/model/model.hpp"
 #include "stsp/model/presets.hpp"
+#include "stsp/io/output_file.hpp"
 #include "stsp/report/record.hpp"
 
 namespace stsp::cli {

@@ -20,6 +20,7 @@ void run_analyse(AnalyseOptions& o, const Invocation& inv) {
   o.set.integrator = o.integrator.resolve();
   o.set.validate();
   (void)o.output.resolve_format();
+  check_output_path(o.output.output);
   std::vector<report::Record> rows;
   ProgressLine progress(o.progress.enabled(), "analyse");
   for (std::size_t ci = 0; ci < cases.size(); ++ci) {

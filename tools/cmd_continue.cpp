@@ -8,7 +8,7 @@
 #include "stsp/continuation/equilibrium_branch.hpp"
 #include "stsp/continuation/cycle_branch.hpp"
 #include "stsp/orbit/attractor.hpp"
-#include "stsp/equilibria/equilibria.hpp"
+#include "stsp/equilibria/search.hpp"
 #include "stsp/core/error.hpp"
 #include "stsp/report/continuation.hpp"
 
@@ -36,11 +36,11 @@ Vec equilibrium_start(const Model& m, const std::string& x0) {
   const auto res = find_equilibria(m, equilibrium_seeds(m, 200, 1));
   if (res.equilibria.empty())
     throw NumericalError("no equilibrium found from 200 seeds; give a start with --x0");
-  const Equilibrium* best = &res.equilibria.front();
+  const FoundEquilibrium* best = &res.equilibria.front();
   for (const auto& e : res.equilibria)
     if (e.spectrum.unstable < best->spectrum.unstable) best = &e;
   std::cerr << fmt::format("starting from equilibrium class {} ({}, {} unstable eigenvalues)\n",
-                           best->symmetry_class, best->spectrum.stability,
+                           best->symmetry_class, stability_name(best->spectrum.stability),
                            best->spectrum.unstable);
   return best->x;
 }
@@ -61,8 +61,9 @@ void run_cycle_continue(const ContinueCliOptions& o, const Model& m, const Conti
   cc.segments = o.segments;
   const CycleBranch br = continue_cycle(m, a.orbit.x0(), a.orbit.period, cc);
   if (br.points.empty()) throw NumericalError(br.status);
-  write_records(o.output, o.output.output, report::cycle_branch_records(m, br, o.special_only),
-                meta);
+  if (!br.failed)  // a failed branch never replaces a file
+    write_records(o.output, o.output.output, report::cycle_branch_records(m, br, o.special_only),
+                  meta);
   std::cerr << report::cycle_branch_summary(br);
   if (br.failed) throw NumericalError("branch incomplete: " + br.status);
 }
@@ -79,14 +80,16 @@ void run_continue(const ContinueCliOptions& o, const Invocation& inv) {
   co.max_points = o.max_points;
   co.validate();
   (void)o.output.resolve_format();
+  check_output_path(o.output.output);
   const auto meta = metadata(inv, cases);
   if (o.branch == "cycle") return run_cycle_continue(o, m, co, meta);
   if (o.branch != "equilibrium")
     throw InputError(fmt::format("--branch '{}' is not one of: cycle, equilibrium", o.branch));
   const auto br = continue_equilibrium(m, equilibrium_start(m, o.x0), co);
   if (br.points.empty()) throw NumericalError(br.status);
-  write_records(o.output, o.output.output,
-                report::equilibrium_branch_records(m, br, o.special_only), meta);
+  if (!br.failed)
+    write_records(o.output, o.output.output,
+                  report::equilibrium_branch_records(m, br, o.special_only), meta);
   std::cerr << report::equilibrium_branch_summary(br);
   if (br.failed) throw NumericalError("branch incomplete: " + br.status);
 }

@@ -5,6 +5,7 @@
 #include <iostream>
 
 #include "cli_common.hpp"
+#include "stsp/equilibria/search.hpp"
 #include "stsp/report/tables.hpp"
 #include "stsp/core/error.hpp"
 
@@ -25,6 +26,7 @@ struct EquilibriaCliOptions {
 void run_equilibria(const EquilibriaCliOptions& o, const Invocation& inv) {
   auto cases = o.model.resolve(true);
   (void)o.output.resolve_format();
+  check_output_path(o.output.output);
   if (o.seeds < 1) throw InputError(fmt::format("--seeds {} must be >= 1", o.seeds));
   for (const auto& c : cases)
     if (c.model->dim() != cases.front().model->dim())

@@ -4,11 +4,10 @@
 #include <cmath>
 #include <fmt/format.h>
 #include <limits>
-#include <numbers>
-#include <random>
 
-#include "../integrate/tangent_flow.hpp"
 #include "stsp/core/error.hpp"
+#include "stsp/integrate/variational_flow.hpp"
+#include "stsp/core/random.hpp"
 
 namespace stsp {
 
@@ -32,24 +31,19 @@ void LyapunovOptions::validate() const {
     bad(fmt::format("running-estimate spacing {} must be >= 0 s", running_every));
   if (!(zero_tolerance > 0 && std::isfinite(zero_tolerance)))
     bad(fmt::format("zero tolerance {} must be > 0 (1/s)", zero_tolerance));
-  integrator.validate();
-  if (integrator.method == Method::Rosenbrock4)
-    bad("integrator 'rosenbrock4' cannot carry tangent vectors (its augmented Jacobian needs "
-        "second derivatives); use bdf, adams or dopri5");
+  if (!(tangent_tolerance == 0 || tangent_tolerance >= 1) || !std::isfinite(tangent_tolerance))
+    bad(fmt::format("tangent tolerance factor {} must be >= 1 (0: the integrator's default)",
+                    tangent_tolerance));
+  VariationalFlowOptions(integrator, error_control).validate();
 }
 
 Mat random_orthonormal(int dim, int k, std::uint64_t seed) {
   if (dim < 1 || k < 1 || k > dim)
     throw InputError(fmt::format("cannot draw {} orthonormal vectors in dimension {}", k, dim));
-  std::mt19937_64 gen(seed);
-  // Uniform in (0, 1], from the top 53 bits: portable across libraries.
-  auto uniform = [&] { return (static_cast<double>(gen() >> 11) + 1.0) * 0x1.0p-53; };
+  Random rng(seed);
   Mat A(dim, k);
   for (Eigen::Index j = 0; j < A.cols(); ++j)
-    for (Eigen::Index i = 0; i < A.rows(); ++i) {
-      const double r = std::sqrt(-2.0 * std::log(uniform()));
-      A(i, j) = r * std::cos(2.0 * std::numbers::pi * uniform());
-    }
+    for (Eigen::Index i = 0; i < A.rows(); ++i) A(i, j) = rng.normal();
   Eigen::HouseholderQR<Mat> qr(A);
   return qr.householderQ() * Mat::Identity(dim, k);
 }
@@ -130,32 +124,6 @@ Reorthonormalised reorthonormalise(const Mat& V, const std::string& where) {
 
 }  // namespace
 
-std::vector<double> floquet_exponents_product_qr(const std::vector<Mat>& segs, double period,
-                                                 int warmup, int average) {
-  if (segs.empty()) throw InputError("Floquet exponents need at least one segment Jacobian");
-  if (!(period > 0 && std::isfinite(period)))
-    throw InputError(fmt::format("period {} must be finite and > 0", period));
-  if (warmup < 0 || average < 1)
-    throw InputError(fmt::format("passes warmup = {}, average = {} must be >= 0 and >= 1", warmup,
-                                 average));
-  const Eigen::Index n = segs.front().rows();
-  for (const auto& A : segs)
-    if (A.rows() != n || A.cols() != n || !A.allFinite())
-      throw InputError(fmt::format("segment Jacobians must be finite {} x {} matrices", n, n));
-  Mat Q = Mat::Identity(n, n);
-  Vec sum = Vec::Zero(n);
-  for (int pass = 0; pass < warmup + average; ++pass)
-    for (const auto& A : segs) {
-      auto qr = reorthonormalise(A * Q, "in a segment Jacobian");
-      if (pass >= warmup) sum += qr.log_r;
-      Q = std::move(qr.Q);
-    }
-  std::vector<double> rho(static_cast<std::size_t>(n));
-  for (Eigen::Index i = 0; i < n; ++i) rho[static_cast<std::size_t>(i)] = sum[i] / (average * period);
-  std::sort(rho.rbegin(), rho.rend());
-  return rho;
-}
-
 LyapunovResult lyapunov_spectrum(const Model& m, ConstVecRef x0, const LyapunovOptions& o) {
   o.validate();
   m.check_state(x0, "initial state");
@@ -177,8 +145,16 @@ LyapunovResult lyapunov_spectrum(const Model& m, ConstVecRef x0, const LyapunovO
     add(res.stats, integ->stats());
   }
 
-  auto flow = is_cvode(o.integrator.method) ? detail::make_cvode_tangent_flow(m, k, o.integrator)
-                                            : detail::make_odeint_tangent_flow(m, k, o.integrator);
+  VariationalFlowOptions fo;
+  fo.integrator = o.integrator;
+  fo.divergence = true;
+  fo.error_control = o.error_control;
+  fo.tangent_tolerance = o.tangent_tolerance > 0        ? o.tangent_tolerance
+                         : is_cvode(o.integrator.method) ? 1.0
+                                                         : 20.0;
+  fo.first_step = 1e-4;  // the controller finds its step within a few steps
+  fo.keep_step_size = true;  // every interval continues the one trajectory
+  VariationalFlow flow(m, fo);
   Mat Q = random_orthonormal(n, k, o.seed);
   const bool adaptive = o.interval == 0;
   const double log_target = std::log(o.max_contraction);
@@ -211,9 +187,9 @@ LyapunovResult lyapunov_spectrum(const Model& m, ConstVecRef x0, const LyapunovO
     const double boundary = block_end(block);
     double stop = std::min(t + h, boundary);
     if (boundary - stop < 1e-6 * h) stop = boundary;  // no sliver interval
-    flow->reset(t, x, Q);
-    flow->advance(stop);
-    auto qr = reorthonormalise(flow->tangents(), fmt::format("at t = {:.10g}", stop));
+    flow.reset(t, x, Q);
+    flow.advance(stop);
+    auto qr = reorthonormalise(flow.tangents(), fmt::format("at t = {:.10g}", stop));
     if (adaptive) {
       const double len = stop - t;
       const double lc = std::max(qr.log_contraction, 1e-3);
@@ -228,7 +204,7 @@ LyapunovResult lyapunov_spectrum(const Model& m, ConstVecRef x0, const LyapunovO
     }
     if (block >= 0) {
       block_sum.col(block) += qr.log_r;
-      div_sum += flow->divergence_integral();
+      div_sum += flow.divergence_integral();
       ++res.intervals;
       if (o.running_every > 0 && stop - t_avg0 >= next_running * (1 - 1e-12)) {
         LyapunovRunningPoint p;
@@ -239,13 +215,13 @@ LyapunovResult lyapunov_spectrum(const Model& m, ConstVecRef x0, const LyapunovO
         while (next_running <= stop - t_avg0) next_running += o.running_every;
       }
     }
-    x = flow->state();
+    x = flow.state();
     Q = std::move(qr.Q);
     t = stop;
     if (stop == boundary) ++block;
     report_progress(t);
   }
-  add(res.stats, flow->stats());
+  add(res.stats, flow.stats());
   if (o.running_every > 0 && (res.running.empty() || res.running.back().t < o.duration * (1 - 1e-12))) {
     const Vec est = block_sum.rowwise().sum() / o.duration;
     res.running.push_back({o.duration, std::vector<double>(est.data(), est.data() + k)});

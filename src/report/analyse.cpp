@@ -29,9 +29,9 @@ Record set_analysis_record(const std::string& set, const StspParameters* p,
       .set("mu_trivial_err", cyc ? Cell(fl.trivial_distance) : Cell())
       .set("mu_lead_abs", cyc && fl.leading >= 0 ? Cell(fl.modulus[fl.leading]) : Cell())
       .set("stability", cyc  ? Cell(stability_name(fl.stability))
-                        : eq ? Cell(stability_name(at.equilibrium.stability))
+                        : eq ? Cell(stability_name(at.equilibrium.spectrum.stability))
                              : Cell())
-      .set("symmetry", cyc ? Cell(at.character.symmetry) : eq ? Cell(at.equilibrium.symmetry) : Cell());
+      .set("symmetry", cyc ? Cell(at.character.symmetry) : eq ? Cell(at.equilibrium.symmetry.fixed_by) : Cell());
   // The robot beside it.
   const auto& e = a.robot;
   const auto& m = e.ground.mode;

@@ -28,6 +28,11 @@ Record phase_point_record(const PhaseScan& scan, const PhasePoint& p) {
   return r;
 }
 
+std::vector<std::string> phase_scan_text_columns() {
+  return {"kind", "source", "mu_lead_kind", "stability", "symmetry", "peak_order", "eq_symmetry",
+          "note"};
+}
+
 std::vector<std::string> phase_scan_columns(const PhaseScan& scan) {
   return phase_point_record(scan, PhasePoint{}).names();
 }

@@ -36,7 +36,7 @@ std::vector<Record> equilibria_records(const Model& m, const std::string& set,
         .set("class", std::int64_t{e.symmetry_class})
         .set("copies", e.symmetry.copies)
         .set("pattern", e.symmetry.pattern)
-        .set("stability", e.spectrum.stability)
+        .set("stability", stability_name(e.spectrum.stability))
         .set("unstable", std::int64_t{e.spectrum.unstable})
         .set("residual", e.residual)
         .set("hits", std::int64_t{e.hits});

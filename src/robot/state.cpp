@@ -9,6 +9,7 @@
 #include <sstream>
 
 #include "stsp/core/error.hpp"
+#include "stsp/io/output_file.hpp"
 #include "stsp/io/table.hpp"
 
 namespace stsp::robot {

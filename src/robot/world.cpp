@@ -4,11 +4,11 @@
 #include <cmath>
 #include <cstdarg>
 #include <fmt/format.h>
-#include <random>
 #include <sstream>
 
 #include "ode.hpp"
 #include "stsp/core/error.hpp"
+#include "stsp/core/random.hpp"
 
 namespace stsp::robot {
 
@@ -174,35 +174,6 @@ double dot(const V3& a, const V3& b) { return a[0] * b[0] + a[1] * b[1] + a[2] *
 
 using Quaternion = std::array<double, 4>;
 
-// The sensor noise of one robot: standard normal draws. Its whole state (the
-// engine's words and the distribution's cached second value) round-trips
-// through the standard's textual stream format.
-class NormalSource {
- public:
-  explicit NormalSource(std::uint64_t seed) : engine_(seed) {}
-  double draw() { return normal_(engine_); }
-  std::string state() const {
-    std::ostringstream os;
-    os << engine_ << ' ' << normal_;
-    return os.str();
-  }
-  void set_state(const std::string& text) {
-    std::istringstream is(text);
-    std::mt19937_64 e;
-    std::normal_distribution<double> n;
-    is >> e >> n;
-    if (is.fail() || !(is >> std::ws).eof())
-      throw InputError(fmt::format("noise generator state is not a state of {}", name()));
-    engine_ = e;
-    normal_ = n;
-  }
-  static std::string name() { return "mt19937_64+std::normal_distribution"; }
-
- private:
-  std::mt19937_64 engine_;
-  std::normal_distribution<double> normal_{0.0, 1.0};
-};
-
 // ODE normalises a quaternion whenever one is set, and normalising is not
 // idempotent in floating point, so an orientation read back and set again
 // may move by an ulp. Renormalising once after each step, and remembering
@@ -229,18 +200,18 @@ struct RobotBody {
   std::array<double, 3> last_error{};
   bool servo_started = false;
   double noise_sigma;
-  NormalSource noise;
+  Random rng;  // sensor noise
   double path = 0.0;
   std::array<double, 2> last_xy{};
 
-  RobotBody(const RobotConfig& c, std::uint64_t seed)
+  RobotBody(const RobotConfig& c, std::uint64_t seed, std::uint64_t index)
       : net(c.network),
         controller(c.controller),
         fixed_targets(c.fixed_targets),
         s(c.initial_network.size() ? c.initial_network : net.default_initial_state()),
         k1(9), k2(9), k3(9), k4(9), tmp(9), xa_in(3),
         noise_sigma(c.noise_sigma),
-        noise(seed) {}
+        rng(seed, {index}) {}
 
   double target(int i) const {
     if (controller == Controller::Fixed) return fixed_targets[i];
@@ -341,7 +312,7 @@ struct World::Impl {
                             L.starts.size()));
         xy = L.starts[next_start++];
       }
-      robots.emplace_back(rc, cfg.seed + i);
+      robots.emplace_back(rc, cfg.seed, i);
       build_robot(robots.back(), rc, xy);
     }
   }
@@ -423,7 +394,7 @@ struct World::Impl {
     for (int i = 0; i < 3; ++i) {
       dJointID j = r.sliders[static_cast<std::size_t>(i)].get();
       const double xa = dJointGetSliderPosition(j);
-      r.xa_in[i] = r.noise_sigma > 0 ? xa * (1.0 + r.noise_sigma * r.noise.draw()) : xa;
+      r.xa_in[i] = r.noise_sigma > 0 ? xa * (1.0 + r.noise_sigma * r.rng.normal()) : xa;
     }
     if (r.controller == Controller::Network) r.net.rhs(r.s, r.xa_in, r.k1);
     for (int i = 0; i < 3; ++i) {
@@ -613,7 +584,7 @@ const StspParameters& World::network_parameters(int i) const {
   return impl_->robots.at(static_cast<std::size_t>(i)).net.params();
 }
 
-std::string World::noise_generator() { return NormalSource::name(); }
+std::string World::noise_generator() { return Random::generator_name(); }
 
 namespace {
 
@@ -666,7 +637,7 @@ WorldSnapshot World::snapshot() const {
     rs.servo_started = r.servo_started;
     rs.path = r.path;
     rs.last_xy = r.last_xy;
-    rs.noise_state = r.noise.state();
+    rs.noise_state = r.rng.state();
     s.robots.push_back(std::move(rs));
   }
   for (const auto& b : I.blocks)
@@ -712,7 +683,12 @@ void World::restore(const WorldSnapshot& s) {
     r.servo_started = rs.servo_started;
     r.path = rs.path;
     r.last_xy = rs.last_xy;
-    r.noise.set_state(rs.noise_state);
+    try {
+      r.rng.set_state(rs.noise_state);
+    } catch (const std::invalid_argument&) {
+      throw InputError(fmt::format("noise generator state is not a state of {}",
+                                   Random::generator_name()));
+    }
     for (std::size_t j = 0; j < 3; ++j) {
       const double x = dJointGetSliderPosition(r.sliders[j].get());
       const double v = dJointGetSliderPositionRate(r.sliders[j].get());

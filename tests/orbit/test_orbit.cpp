@@ -9,15 +9,15 @@
 #include <fstream>
 #include <map>
 #include <numbers>
-#include <random>
 #include <sstream>
 
 #include "cli_run.hpp"
 #include "stsp/core/error.hpp"
+#include "stsp/core/random.hpp"
 #include "stsp/lyapunov/spectrum.hpp"
 #include "stsp/model/factory.hpp"
 #include "stsp/orbit/attractor.hpp"
-#include "stsp/io/parse.hpp"
+#include "stsp/io/csv.hpp"
 #include "stsp/model/presets.hpp"
 #include "stsp/model/reference_models.hpp"
 
@@ -154,10 +154,10 @@ TEST(Orbit, ShootingJacobianMatchesFiniteDifferences) {
     p.set_phase_anchor(tr.x, f);
     Mat states(m->dim(), 2);
     states.col(0) = tr.x;
-    FlowMap flow(*m, io);
-    Vec half(m->dim());
-    flow.evaluate(tr.x, tr.period / 2, half);
-    states.col(1) = half;
+    VariationalFlow flow(*m, VariationalFlowOptions(io));
+    flow.reset(0.0, tr.x, Mat());
+    flow.advance(tr.period / 2);
+    states.col(1) = flow.state();
     Vec z = p.pack(states, tr.period);
     z.head(m->dim()).array() += 0.01;  // off the orbit: a generic point
     Vec r(p.size()), drdp;
@@ -187,10 +187,10 @@ TEST(Orbit, CvodesAndVariationalMonodromyAgree) {
   ASSERT_EQ(a.kind, AttractorKind::Cycle) << a.message;
   IntegratorOptions io = ShootingOptions::default_integrator();
   io.method = Method::Bdf;
-  FlowMap flow(*m, io);
-  Vec end(m->dim());
-  Mat M;
-  flow.evaluate(a.orbit.x0(), a.orbit.period, end, &M);
+  VariationalFlow flow(*m, VariationalFlowOptions(io, ErrorControl::StateAndTangents));
+  flow.reset(0.0, a.orbit.x0(), Mat::Identity(m->dim(), m->dim()));
+  flow.advance(a.orbit.period);
+  const Mat M = flow.tangents();
   EXPECT_LT((M - a.orbit.monodromy).cwiseAbs().maxCoeff(), 1e-6 * M.cwiseAbs().maxCoeff());
 }
 
@@ -199,12 +199,11 @@ TEST(Orbit, CvodesAndVariationalMonodromyAgree) {
 // split into 20 factors F_k = V_k D_k V_{k-1}^{-1} with V_20 = V_0.
 TEST(Floquet, PeriodicQrResolvesMultipliersBelowRoundOff) {
   const int n = 5, K = 20;
-  std::mt19937 rng(3);
-  std::uniform_real_distribution<double> u(-0.3, 0.3);
+  Random rng(3);
   std::vector<Mat> V(K + 1);
   for (int k = 0; k < K; ++k) {
     V[k] = Mat::Identity(n, n);
-    for (auto& v : V[k].reshaped()) v += u(rng);
+    for (auto& v : V[k].reshaped()) v += rng.uniform(-0.3, 0.3);
   }
   V[K] = V[0];
   const double theta = 0.7;
@@ -236,6 +235,29 @@ TEST(Floquet, PeriodicQrResolvesMultipliersBelowRoundOff) {
   EXPECT_THROW(periodic_eigenvalues({}), InputError);
 }
 
+TEST(Floquet, PeriodicQrOfKnownDiagonalAndRotationProducts) {
+  // Diagonal pieces: exponents are the diagonal rates, whatever their spread.
+  const double T = 5.0;
+  std::vector<Mat> segs;
+  for (int i = 0; i < 10; ++i) {
+    Mat A = Mat::Zero(3, 3);
+    A.diagonal() << std::exp(0.1 * T / 10), std::exp(-1.0 * T / 10), std::exp(-40.0 * T / 10);
+    segs.push_back(A);
+  }
+  Vec rho = periodic_eigenvalues(segs).log_modulus / T;
+  EXPECT_NEAR(rho[0], 0.1, 1e-12);
+  EXPECT_NEAR(rho[1], -1.0, 1e-12);
+  EXPECT_NEAR(rho[2], -40.0, 1e-10);
+  // A complex pair: rotation by 0.3 rad times e^{-2 h} in the plane.
+  Mat B(2, 2);
+  B << std::cos(0.3), -std::sin(0.3), std::sin(0.3), std::cos(0.3);
+  B *= std::exp(-2.0 * 0.5);
+  rho = periodic_eigenvalues({B, B}).log_modulus / 1.0;
+  EXPECT_NEAR(rho[0], -2.0, 1e-12);
+  EXPECT_NEAR(rho[1], -2.0, 1e-12);
+}
+
+
 // Stuart-Landau with a strong radial contraction: the nontrivial multiplier
 // exp(-2 lambda T) = e^{-100.5} is far below the round-off of the monodromy,
 // and the factored Floquet analysis still gives the exponent -2 lambda.
@@ -254,8 +276,8 @@ TEST(Floquet, StuartLandauStrongContractionExactExponent) {
 }
 
 // C1's weak exponents: the periodic QR over the Dopri5 factors of the shooting
-// Jacobian against the Lyapunov module's orthogonal iteration over 64
-// segment Jacobians from CVODES BDF: two integrators, two algorithms.
+// Jacobian against the periodic QR over 64 segment Jacobians from CVODES
+// BDF: two integrators, two factorisations of the monodromy.
 TEST(Floquet, C1WeakExponentsAgreeWithCvodesSegments) {
   const auto m = preset_model("C1");
   const auto a = find_attractor(*m, m->default_initial_state(), options(Method::Dopri5));
@@ -263,15 +285,19 @@ TEST(Floquet, C1WeakExponentsAgreeWithCvodesSegments) {
   ASSERT_TRUE(a.floquet.periodic.converged);
   IntegratorOptions io = ShootingOptions::default_integrator();
   io.method = Method::Bdf;
-  FlowMap flow(*m, io);
+  VariationalFlow flow(*m, VariationalFlowOptions(io, ErrorControl::StateAndTangents));
   const int segs = 64;
   std::vector<Mat> A(segs);
-  Vec x = a.orbit.x0(), next(m->dim());
+  Vec x = a.orbit.x0();
   for (int k = 0; k < segs; ++k) {
-    flow.evaluate(x, a.orbit.period / segs, next, &A[k]);
-    x = next;
+    flow.reset(0.0, x, Mat::Identity(m->dim(), m->dim()));
+    flow.advance(a.orbit.period / segs);
+    A[k] = flow.tangents();
+    x = flow.state();
   }
-  const std::vector<double> ref = floquet_exponents_product_qr(A, a.orbit.period, 5, 5);
+  const PeriodicEigenvalues pe = periodic_eigenvalues(A);
+  std::vector<double> ref(pe.log_modulus.data(), pe.log_modulus.data() + pe.log_modulus.size());
+  for (double& r : ref) r /= a.orbit.period;
   // The weakest exponents are far below the round-off of the monodromy.
   EXPECT_LT(ref.back() * a.orbit.period, -100.0);
   for (int k = 0; k < m->dim(); ++k)
@@ -345,12 +371,12 @@ TEST(Orbit, C1OneWinnerStartsReachAStableEquilibrium) {
   const auto a = find_attractor(*m, x0, options());
   ASSERT_EQ(a.kind, AttractorKind::Equilibrium) << a.message;
   const auto& e = a.equilibrium;
-  EXPECT_EQ(e.stability, Stability::Stable);
-  EXPECT_EQ(e.symmetry, "(2 3)");
+  EXPECT_EQ(e.spectrum.stability, Stability::Stable);
+  EXPECT_EQ(e.symmetry.fixed_by, "(2 3)");
   EXPECT_GT(e.x[0], 0);
   EXPECT_LT(e.x[1], 0);
-  EXPECT_LT(e.eigenvalues[0].real(), 0);
-  EXPECT_GT(std::abs(e.eigenvalues[0].imag()), 1.0);  // a focus: the decaying oscillation
+  EXPECT_LT(e.spectrum.eigenvalues[0].real(), 0);
+  EXPECT_GT(std::abs(e.spectrum.eigenvalues[0].imag()), 1.0);  // a focus: the decaying oscillation
   const auto b = find_attractor(*m, m->default_initial_state(), options());
   EXPECT_FALSE(same_attractor(*m, a, b));
   EXPECT_TRUE(same_attractor(*m, a, a));
@@ -362,7 +388,7 @@ TEST(Orbit, StaticSynapsesGiveOnlyEquilibria) {
   for (const auto& start : random_initial_states(*m, 4, 1)) {
     const auto a = find_attractor(*m, start, options());
     ASSERT_EQ(a.kind, AttractorKind::Equilibrium) << a.message;
-    EXPECT_EQ(a.equilibrium.stability, Stability::Stable);
+    EXPECT_EQ(a.equilibrium.spectrum.stability, Stability::Stable);
     Vec f(m->dim());
     m->rhs(0, a.equilibrium.x, f);
     EXPECT_LT(f.lpNorm<Eigen::Infinity>(), 1e-8);
@@ -371,8 +397,8 @@ TEST(Orbit, StaticSynapsesGiveOnlyEquilibria) {
   // it can only reach the synchronous equilibrium, a saddle.
   const auto d = find_attractor(*m, m->default_initial_state(), options());
   ASSERT_EQ(d.kind, AttractorKind::Equilibrium) << d.message;
-  EXPECT_EQ(d.equilibrium.symmetry, "synchronous S3");
-  EXPECT_EQ(d.equilibrium.stability, Stability::Unstable);
+  EXPECT_EQ(d.equilibrium.symmetry.fixed_by, "synchronous S3");
+  EXPECT_EQ(d.equilibrium.spectrum.stability, Stability::Unstable);
 }
 
 TEST(Orbit, FailuresAreExplicit) {
@@ -400,7 +426,7 @@ TEST(Orbit, FailuresAreExplicit) {
   EXPECT_THROW(shoot(vdp, guess, 6.0, so), InputError);
   IntegratorOptions ro;
   ro.method = Method::Rosenbrock4;
-  EXPECT_THROW(FlowMap(vdp, ro), InputError);
+  EXPECT_THROW(VariationalFlow(vdp, VariationalFlowOptions(ro)), InputError);
 }
 
 namespace {
@@ -650,20 +676,7 @@ namespace {
 
 using stsp_test::run_cli;
 
-std::vector<std::map<std::string, std::string>> csv_rows(const std::string& csv) {
-  std::istringstream in(csv);
-  std::string line;
-  std::getline(in, line);
-  const auto names = split(line, ',');
-  std::vector<std::map<std::string, std::string>> rows;
-  while (std::getline(in, line)) {
-    const auto f = split(line, ',');
-    std::map<std::string, std::string> row;
-    for (std::size_t i = 0; i < names.size() && i < f.size(); ++i) row[names[i]] = f[i];
-    rows.push_back(row);
-  }
-  return rows;
-}
+std::vector<CsvRow> csv_rows(const std::string& csv) { return CsvTable::parse(csv, "csv").rows(); }
 
 }  // namespace
 
@@ -673,11 +686,11 @@ TEST(OrbitCli, EveryPresetHasAStableRotatingWave) {
   const auto rows = csv_rows(r.out);
   ASSERT_EQ(rows.size(), 9u);
   for (const auto& row : rows) {
-    SCOPED_TRACE(row.at("set"));
-    EXPECT_EQ(row.at("kind"), "cycle");
-    EXPECT_EQ(row.at("stability"), "stable");
-    EXPECT_EQ(row.at("symmetry"), "rotating wave Z3");
-    EXPECT_LT(std::stod(row.at("mu_trivial_err")), 1e-6);
+    SCOPED_TRACE(row.text("set"));
+    EXPECT_EQ(row.text("kind"), "cycle");
+    EXPECT_EQ(row.text("stability"), "stable");
+    EXPECT_EQ(row.text("symmetry"), "rotating wave Z3");
+    EXPECT_LT(row.number("mu_trivial_err"), 1e-6);
   }
 }
 
@@ -698,8 +711,8 @@ TEST(OrbitCli, WritesTheSampledOrbit) {
   const auto rows = csv_rows(ss.str());
   std::filesystem::remove(file);
   ASSERT_EQ(rows.size(), 121u);
-  EXPECT_NEAR(std::stod(rows.back().at("t")), 6.663286859323130, 1e-8);
-  EXPECT_NEAR(std::stod(rows.back().at("x")), std::stod(rows.front().at("x")), 1e-6);
+  EXPECT_NEAR(rows.back().number("t"), 6.663286859323130, 1e-8);
+  EXPECT_NEAR(rows.back().number("x"), rows.front().number("x"), 1e-6);
 }
 
 TEST(OrbitCli, MultipleShootingAgreesWithSingleShooting) {
@@ -713,13 +726,13 @@ TEST(OrbitCli, MultipleShootingAgreesWithSingleShooting) {
     const auto rows = csv_rows(r.out);
     ASSERT_EQ(rows.size(), 1u);
     const auto& row = rows[0];
-    EXPECT_EQ(row.at("kind"), "cycle");
-    EXPECT_EQ(row.at("segments"), std::to_string(seg));
-    EXPECT_EQ(row.at("returns"), "1");
-    EXPECT_GE(std::stoi(row.at("iterations")), 1);
-    EXPECT_LE(std::stod(row.at("residual")), std::stod(row.at("tolerance")));
-    EXPECT_LT(std::stod(row.at("mu_trivial_err")), 1e-6);
-    period.push_back(std::stod(row.at("period_s")));
+    EXPECT_EQ(row.text("kind"), "cycle");
+    EXPECT_EQ(row.text("segments"), std::to_string(seg));
+    EXPECT_EQ(row.text("returns"), "1");
+    EXPECT_GE(row.integer("iterations"), 1);
+    EXPECT_LE(row.number("residual"), row.number("tolerance"));
+    EXPECT_LT(row.number("mu_trivial_err"), 1e-6);
+    period.push_back(row.number("period_s"));
   }
   EXPECT_LT(rel(period[1], period[0]), 1e-8);
 }
@@ -763,18 +776,18 @@ TEST(OrbitCli, EveryFailureIsExplicit) {
     const auto rows = csv_rows(r.out);
     ASSERT_EQ(rows.size(), 2u);
     for (const auto& row : rows) {
-      SCOPED_TRACE(row.at("set"));
-      EXPECT_EQ(row.at("kind"), "failed");
+      SCOPED_TRACE(row.text("set"));
+      EXPECT_EQ(row.text("kind"), "failed");
       const bool ran_away = args == away;
-      EXPECT_EQ(row.at("status").find(ran_away ? "period ran away" : "no convergence"), 0u)
-          << row.at("status");
+      EXPECT_EQ(row.text("status").find(ran_away ? "period ran away" : "no convergence"), 0u)
+          << row.text("status");
       if (!ran_away) {
-        EXPECT_GT(std::stod(row.at("residual")), std::stod(row.at("tolerance")));
+        EXPECT_GT(row.number("residual"), row.number("tolerance"));
       }
-      EXPECT_TRUE(row.at("period_s").empty());
-      EXPECT_TRUE(row.at("mu_trivial_err").empty());
-      EXPECT_TRUE(row.at("stability").empty());
-      EXPECT_FALSE(row.at("residual").empty());
+      EXPECT_TRUE(row.text("period_s").empty());
+      EXPECT_TRUE(row.text("mu_trivial_err").empty());
+      EXPECT_TRUE(row.text("stability").empty());
+      EXPECT_FALSE(row.text("residual").empty());
     }
   }
 }

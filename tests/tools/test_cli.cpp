@@ -16,8 +16,9 @@
 #include <unistd.h>
 
 #include "cli_run.hpp"
+#include "stsp/core/error.hpp"
 #include "stsp/core/version.hpp"
-#include "stsp/io/parse.hpp"
+#include "stsp/io/csv.hpp"
 
 namespace fs = std::filesystem;
 
@@ -28,28 +29,29 @@ CliRun run(const std::string& args) { return stsp_test::run_cli(args); }
 
 int lines(const std::string& s) { return static_cast<int>(std::count(s.begin(), s.end(), '\n')); }
 
-// Parses CSV output into columns by name, every cell as text.
+// CSV output as columns by name, every cell as text.
 std::map<std::string, std::vector<std::string>> text_columns(const std::string& csv) {
-  std::istringstream in(csv);
-  std::string line;
-  std::getline(in, line);
-  const auto names = stsp::split(line, ',');
+  const auto table = stsp::CsvTable::parse(csv, "stdout");
   std::map<std::string, std::vector<std::string>> out;
-  while (std::getline(in, line)) {
-    const auto f = stsp::split(line, ',');
-    for (std::size_t i = 0; i < names.size(); ++i) out[names[i]].push_back(i < f.size() ? f[i] : "");
-  }
+  for (const auto& name : table.columns()) out[name];
+  for (const auto& row : table.rows())
+    for (std::size_t i = 0; i < row.size(); ++i) out[table.columns()[i]].push_back(row.text(i));
   return out;
 }
 
 // The same as numbers; text cells (names, status) and empty cells become NaN.
 std::map<std::string, std::vector<double>> columns(const std::string& csv) {
+  const auto table = stsp::CsvTable::parse(csv, "stdout");
   std::map<std::string, std::vector<double>> out;
-  for (const auto& [name, cells] : text_columns(csv))
-    for (const auto& c : cells) {
-      char* end = nullptr;
-      const double v = std::strtod(c.c_str(), &end);
-      out[name].push_back(!c.empty() && *end == 0 ? v : NAN);
+  for (const auto& name : table.columns()) out[name];
+  for (const auto& row : table.rows())
+    for (std::size_t i = 0; i < row.size(); ++i) {
+      double v = NAN;
+      try {
+        v = row.any_number(i);
+      } catch (const stsp::InputError&) {
+      }
+      out[table.columns()[i]].push_back(v);
     }
   return out;
 }
@@ -420,7 +422,9 @@ TEST(CliRobot, RampsAndStarts) {
   ASSERT_EQ(s.status, 0) << s.err;
   const auto st = text_columns(s.out);
   ASSERT_FALSE(st.at("reached").empty());
-  EXPECT_EQ(st.at("start_x0")[0].front(), '"');  // one cell, commas quoted
+  // One cell (its commas quoted in the CSV): the whole network state.
+  const auto& x0 = st.at("start_x0")[0];
+  EXPECT_EQ(std::count(x0.begin(), x0.end(), ','), 8) << x0;
   const TempDir d("stsp_cli_ramp_bad");
   const std::pair<std::string, std::string> cases[] = {
       {"robot --preset S1 --ramp-from 240,380 --ramp-time -5", "--ramp-time -5 s must be > 0"},
@@ -452,4 +456,24 @@ TEST(Cli, ColumnVocabularyDocumentIsCurrent) {
   doc << in.rdbuf();
   EXPECT_EQ(doc.str(), r.out) << "regenerate: stsp columns --format md > docs/columns.md";
   EXPECT_NE(r.out.find("| `mu_trivial_err` |"), std::string::npos);
+}
+
+// The scan's row file is CSV; --format table or json renders the same rows.
+TEST(Cli, ScanRendersItsRowsAsJsonAndTable) {
+  const std::string grid = "scan --w0 150:300:2 --z0 300:400:2 --lyapunov-duration 0 --threads 1";
+  const CliRun csv = run(grid);
+  const CliRun json = run(grid + " --format json");
+  const CliRun table = run(grid + " --format table");
+  ASSERT_EQ(csv.status, 0) << csv.err;
+  ASSERT_EQ(json.status, 0) << json.err;
+  ASSERT_EQ(table.status, 0) << table.err;
+  const auto rows = nlohmann::json::parse(json.out)["rows"];
+  const auto t = stsp::CsvTable::parse(csv.out, "scan");
+  ASSERT_EQ(rows.size(), t.size());
+  for (std::size_t i = 0; i < t.size(); ++i) {
+    EXPECT_EQ(rows[i]["kind"], t[i].text("kind"));
+    EXPECT_EQ(rows[i]["z0"].get<double>(), t[i].number("z0"));
+  }
+  EXPECT_EQ(lines(table.out), 1 + static_cast<int>(t.size()));
+  EXPECT_EQ(run(grid + " --format json --shard 1/2").status, 2);
 }

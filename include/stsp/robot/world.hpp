@@ -110,9 +110,8 @@ struct WorldConfig {
   BodyParameters body;
   Surface surface;  // every object is made of it
   ControllerStep controller_step = ControllerStep::Rk4;
-  // Each robot's noise generator is std::mt19937_64 seeded with seed + index.
-  // std::normal_distribution's algorithm is implementation-defined, so noisy
-  // runs are bit-identical on one platform and standard library only.
+  // Robot i's sensor noise is stream {i} of this seed (stsp/core/random.hpp),
+  // so a noisy run repeats bit for bit on every platform.
   std::uint64_t seed = 1;
   // Blocks at rest leave the solver until something touches them: a block
   // whose squared speed and squared angular speed stay at or below these
