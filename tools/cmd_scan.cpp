@@ -1,16 +1,14 @@
 // `stsp scan`: the phase diagram of the isolated network on a (w0, z0) grid,
 // threaded, resumable, shardable; `stsp scan --merge` joins shard files.
 #include <fmt/format.h>
-#include <unistd.h>
 
 #include <iostream>
-#include <thread>
 
-#include "cli_common.hpp"
+#include "cli_scan.hpp"
 #include "stsp/core/error.hpp"
-#include "stsp/io/parse.hpp"
 #include "stsp/scan/phase_scan.hpp"
 #include "stsp/scan/engine.hpp"
+#include "stsp/report/scan.hpp"
 
 namespace stsp::cli {
 
@@ -24,40 +22,25 @@ struct ScanCliOptions {
   int neurons = 3;
   bool static_synapses = false;
   std::string mode = "continuation";
-  int threads = 0;
-  std::string shard = "1/1";
-  bool resume = false;
-  std::vector<std::string> merge;
-  std::string output;
-  int precision = 10;
   int starts = 1;
   double lyapunov_duration = 200.0;
   std::uint64_t seed = 1;
   double t_max = 300.0;
-  std::string progress = "auto";
+  ScanFileOptions file;
 };
 
-void run_scan_command(const ScanCliOptions& o) {
-  if (!o.merge.empty()) {
-    merge_scan_files(o.merge, o.output);
-    return;
-  }
+void run_scan_command(const ScanCliOptions& o, const Invocation& inv) {
+  if (merge_if_asked(o.file)) return;
   if (o.along != "z0" && o.along != "w0")
     throw InputError(fmt::format("--along '{}' must be w0 or z0", o.along));
-  if (o.precision < 1 || o.precision > 17)
-    throw InputError(fmt::format("--precision {} must lie in 1..17", o.precision));
   StspParameters base;
   base.n = o.neurons;
   base.static_synapses = o.static_synapses;
   if (o.umax) base.set("umax", *o.umax);
-  for (const auto& kv : o.set) {
-    const auto eq = kv.find('=');
-    if (eq == std::string::npos || eq == 0)
-      throw InputError(fmt::format("--set '{}' must have the form name=value", kv));
-    const std::string name = kv.substr(0, eq);
+  for (const auto& [name, v] : parse_sets(o.set)) {
     if (name == "w0" || name == "z0")
-      throw InputError(fmt::format("--set {}: {} is a scan axis, use --{}", kv, name, name));
-    base.set(name, parse_double(kv.substr(eq + 1), "--set " + name));
+      throw InputError(fmt::format("--set {}: {} is a scan axis, use --{}", name, name, name));
+    base.set(name, v);
   }
   base.validate();
   const ScanAxis w0 = ScanAxis::parse("w0", o.w0), z0 = ScanAxis::parse("z0", o.z0);
@@ -71,25 +54,23 @@ void run_scan_command(const ScanCliOptions& o) {
 
   ScanRun run;
   run.definition = scan.definition();
-  run.columns = scan.columns();
+  run.columns = report::phase_scan_columns(scan);
+  run.text_columns = report::phase_scan_text_columns();
   run.lines = scan.lines();
   run.line_length = scan.line_length();
-  run.shard = ShardSpec::parse(o.shard);
-  run.threads = o.threads > 0 ? o.threads
-                              : std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
-  run.precision = o.precision;
-  run.path = o.output;
-  run.resume = o.resume;
-  if (o.progress == "auto") run.progress = ::isatty(STDERR_FILENO) != 0;
-  else if (o.progress == "always") run.progress = true;
-  else if (o.progress != "never")
-    throw InputError(fmt::format("--progress '{}' must be auto, always or never", o.progress));
-  run_scan(run, [&scan](int l) { return scan.line(l); });
+  report::Metadata meta{inv.command_line, {}};
+  const auto columns = run.columns;
+  run_scan_file(o.file, std::move(run), [&scan, &columns](int l) {
+    std::vector<std::vector<Cell>> rows;
+    for (const auto& p : scan.line(l))
+      rows.push_back(report::cells_in_order(report::phase_point_record(scan, p), columns));
+    return rows;
+  }, meta);
 }
 
 }  // namespace
 
-void register_scan(CLI::App& root) {
+void register_scan(CLI::App& root, const Invocation& inv) {
   auto opts = std::make_shared<ScanCliOptions>();
   auto* sub = root.add_subcommand(
       "scan", "phase diagram of the isolated network on a (w0, z0) grid (CSV rows, resumable)");
@@ -108,25 +89,14 @@ void register_scan(CLI::App& root) {
       ->capture_default_str();
   sub->add_option("--starts", opts->starts, "starts per point in independent mode")
       ->capture_default_str();
-  sub->add_option("--seed", opts->seed, "seed of the random starts and kicks")->capture_default_str();
+  add_seed_option(*sub, opts->seed, "the random starts and kicks");
   sub->add_option("--lyapunov-duration", opts->lyapunov_duration,
                   "averaging time [s] of the Lyapunov spectrum that classifies points with no "
                   "periodic return as torus or chaos (0: off)")
       ->capture_default_str();
   sub->add_option("--t-max", opts->t_max, "longest transient per point [s]")->capture_default_str();
-  sub->add_option("--threads", opts->threads, "worker threads (0: all cores)")
-      ->capture_default_str();
-  sub->add_option("--shard", opts->shard, "compute shard i of n (grid lines l with l % n == i-1)")
-      ->capture_default_str();
-  sub->add_flag("--resume", opts->resume, "continue an interrupted scan in the --output file");
-  sub->add_option("--merge", opts->merge, "merge these shard files into --output and exit")
-      ->expected(1, -1);
-  sub->add_option("--output,-o", opts->output, "row file (default: standard output)");
-  sub->add_option("--precision", opts->precision, "significant digits")->capture_default_str();
-  sub->add_option("--progress", opts->progress, "progress bar on stderr: auto (if a terminal), "
-                                                "always, never")
-      ->capture_default_str();
-  sub->callback([opts] { run_scan_command(*opts); });
+  opts->file.add_to(*sub);
+  sub->callback([opts, &inv] { run_scan_command(*opts, inv); });
 }
 
 }  // namespace stsp::cli

@@ -10,7 +10,7 @@
 
 #include "roots.hpp"
 #include "stsp/core/error.hpp"
-#include "stsp/equilibria/equilibria.hpp"
+#include "stsp/equilibria/search.hpp"
 
 namespace stsp::detail {
 

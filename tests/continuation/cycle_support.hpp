@@ -9,7 +9,7 @@
 
 #include "stsp/continuation/cycle_branch.hpp"
 #include "stsp/continuation/equilibrium_branch.hpp"
-#include "stsp/equilibria/equilibria.hpp"
+#include "stsp/equilibria/search.hpp"
 #include "stsp/model/presets.hpp"
 #include "stsp/model/stsp_network.hpp"
 #include "stsp/orbit/attractor.hpp"

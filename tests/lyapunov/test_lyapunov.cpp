@@ -9,16 +9,19 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <sstream>
 
 #include "cli_run.hpp"
+#include "lyapunov_paths.hpp"
 #include "stsp/integrate/cvode_integrator.hpp"
 #include "stsp/core/error.hpp"
 #include "stsp/lyapunov/spectrum.hpp"
 #include "stsp/model/factory.hpp"
-#include "stsp/io/parse.hpp"
+#include "stsp/io/csv.hpp"
 #include "stsp/model/presets.hpp"
 #include "stsp/model/reference_models.hpp"
+#include "stsp/orbit/periodic_qr.hpp"
 
 using namespace stsp;
 
@@ -82,7 +85,10 @@ std::vector<double> floquet_reference(const Model& m, const Cycle& c, int segmen
     segs.push_back(in.sensitivities());
     x = in.state();
   }
-  return floquet_exponents_product_qr(segs, c.period);
+  const PeriodicEigenvalues pe = periodic_eigenvalues(segs);
+  std::vector<double> rho(pe.log_modulus.data(), pe.log_modulus.data() + pe.log_modulus.size());
+  for (double& r : rho) r /= c.period;
+  return rho;
 }
 
 std::vector<double> sorted_desc(std::vector<double> v) {
@@ -112,7 +118,8 @@ TEST(Lyapunov, LorenzPublishedSpectrumAndExactSum) {
   EXPECT_NEAR(r.exponents[1], 0.0, 0.01);
   EXPECT_EQ(r.nearest_zero, 1);
   EXPECT_NEAR(r.sum, -(10.0 + 1.0 + 8.0 / 3.0), 1e-6);
-  EXPECT_NEAR(r.mean_divergence, -(10.0 + 1.0 + 8.0 / 3.0), 1e-12);
+  // A constant's integral: exact but for the rounding of ~1e5 steps' sums.
+  EXPECT_NEAR(r.mean_divergence, -(10.0 + 1.0 + 8.0 / 3.0), 1e-11);
   EXPECT_EQ(r.verdict, "chaos");
   EXPECT_NEAR(r.kaplan_yorke, 2.0 + r.exponents[0] / std::abs(r.exponents[2]), 1e-12);
 }
@@ -186,6 +193,25 @@ TEST(Lyapunov, C1MatchesFloquetExponentsWithBothIntegrators) {
   EXPECT_LT(floq.back(), -20.0);  // the strongly contracting direction is in the test
 }
 
+// C1's 1000 s spectrum with the default error control is the strict path's
+// to 1e-4 in every exponent, for a fraction of the steps.
+TEST(Lyapunov, DefaultErrorControlKeepsC1SpectrumOfTheStrictPath) {
+  stsp_test::expect_default_error_control_keeps_spectrum(*c1(), 1e-4);
+}
+
+// CVODES keeps its tangents as strictly controlled as the state by default.
+TEST(Lyapunov, CvodesDefaultIsTheStrictPath) {
+  Lorenz m;
+  auto o = options(Method::Bdf, 20);
+  o.transient = 5;
+  auto strict = o;
+  strict.tangent_tolerance = 1;
+  const auto a = lyapunov_spectrum(m, m.default_initial_state(), o);
+  const auto b = lyapunov_spectrum(m, m.default_initial_state(), strict);
+  EXPECT_EQ(a.exponents, b.exponents);
+  EXPECT_EQ(a.stats.steps, b.stats.steps);
+}
+
 TEST(Lyapunov, SeededAndReproducible) {
   Lorenz m;
   auto o = options(Method::Dopri5, 200);
@@ -237,28 +263,6 @@ TEST(Lyapunov, DerivedNumbers) {
   EXPECT_NE(v.rule.find("3 standard errors"), std::string::npos);
 }
 
-TEST(Lyapunov, ProductQrFloquetOfKnownProducts) {
-  // Diagonal pieces: exponents are the diagonal rates, whatever their spread.
-  const double T = 5.0;
-  std::vector<Mat> segs;
-  for (int i = 0; i < 10; ++i) {
-    Mat A = Mat::Zero(3, 3);
-    A.diagonal() << std::exp(0.1 * T / 10), std::exp(-1.0 * T / 10), std::exp(-40.0 * T / 10);
-    segs.push_back(A);
-  }
-  auto rho = floquet_exponents_product_qr(segs, T);
-  EXPECT_NEAR(rho[0], 0.1, 1e-12);
-  EXPECT_NEAR(rho[1], -1.0, 1e-12);
-  EXPECT_NEAR(rho[2], -40.0, 1e-10);
-  // A complex pair: rotation by 0.3 rad times e^{-2 h} in the plane.
-  Mat B(2, 2);
-  B << std::cos(0.3), -std::sin(0.3), std::sin(0.3), std::cos(0.3);
-  B *= std::exp(-2.0 * 0.5);
-  rho = floquet_exponents_product_qr({B, B}, 1.0);
-  EXPECT_NEAR(rho[0], -2.0, 1e-12);
-  EXPECT_NEAR(rho[1], -2.0, 1e-12);
-}
-
 TEST(Lyapunov, RejectsBadOptions) {
   Lorenz m;
   const Vec x0 = m.default_initial_state();
@@ -279,7 +283,7 @@ TEST(Lyapunov, RejectsBadOptions) {
   Vec nan = x0;
   nan[1] = NAN;
   EXPECT_THROW(lyapunov_spectrum(m, nan, options(Method::Dopri5, 10)), InputError);
-  EXPECT_THROW(floquet_exponents_product_qr({}, 1.0), InputError);
+  EXPECT_THROW(periodic_eigenvalues({}), InputError);
 }
 
 using stsp_test::run_cli;
@@ -291,25 +295,16 @@ TEST(LyapunovCli, LorenzCsvWithRunningEstimate) {
   const auto r = run_cli("lyapunov --model lorenz --transient 10 --duration 100 --format csv "
                          "--running " + (dir / "run.csv").string());
   ASSERT_EQ(r.status, 0) << r.err;
-  std::istringstream in(r.out);
-  std::string header, row;
-  std::getline(in, header);
-  std::getline(in, row);
-  const auto h = split(header, ','), v = split(row, ',');
-  ASSERT_EQ(h.size(), v.size());
-  auto col = [&](const std::string& name) {
-    return v[static_cast<std::size_t>(std::find(h.begin(), h.end(), name) - h.begin())];
-  };
-  EXPECT_EQ(col("status"), "ok");
-  EXPECT_EQ(col("verdict"), "chaos");
-  EXPECT_NEAR(std::stod(col("lambda1")), 0.9056, 0.1);
-  EXPECT_NEAR(std::stod(col("sum")), -(10.0 + 1.0 + 8.0 / 3.0), 1e-6);
+  const auto table = CsvTable::parse(r.out, "stdout");
+  ASSERT_EQ(table.size(), 1u);
+  const CsvRow& row = table[0];
+  EXPECT_EQ(row.text("status"), "ok");
+  EXPECT_EQ(row.text("verdict"), "chaos");
+  EXPECT_NEAR(row.number("lambda1"), 0.9056, 0.1);
+  EXPECT_NEAR(row.number("lambda_sum"), -(10.0 + 1.0 + 8.0 / 3.0), 1e-6);
   EXPECT_NE(r.err.find("verdict rule"), std::string::npos);
-  std::ifstream run(dir / "run.csv");
-  std::string line;
-  int lines = 0;
-  while (std::getline(run, line)) ++lines;
-  EXPECT_EQ(lines, 1 + 100);  // header + every duration / 100
+  const auto running = CsvTable::read(dir / "run.csv");
+  EXPECT_EQ(running.size(), 100u);  // every duration / 100
   fs::remove_all(dir);
 }
 
@@ -318,10 +313,38 @@ TEST(LyapunovCli, BadInputWritesNothing) {
   const fs::path outp = fs::temp_directory_path() / ("stsp_lyap_bad_" + std::to_string(::getpid()));
   for (const std::string args :
        {"--model lorenz --exponents 4", "--model lorenz --blocks 1", "--preset C1 --duration -5",
-        "--model lorenz --integrator rosenbrock4", "--preset nope", "--model lorenz --x0 1,2"}) {
+        "--model lorenz --integrator rosenbrock4", "--preset nope", "--model lorenz --x0 1,2",
+        "--model lorenz --error-control tangents", "--model lorenz --tangent-tolerance 0.5"}) {
     const auto r = run_cli("lyapunov " + args + " --output " + outp.string());
     EXPECT_EQ(r.status, 2) << args << ": " << r.err;
     EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << args << ": " << r.err;
     EXPECT_FALSE(fs::exists(outp)) << args;
   }
+}
+
+// chaos-U4's cycle has two complex pairs of Floquet multipliers: --floquet
+// gives each pair one exponent, ln|mu|/T, and every exponent is the one
+// `stsp orbit --multipliers` prints, digit for digit.
+TEST(LyapunovCli, FloquetColumnsAreTheOrbitMultipliers) {
+  const auto lyap = run_cli("lyapunov --preset chaos-U4 --transient 0 --align 0 --duration 5 "
+                            "--floquet --format csv");
+  ASSERT_EQ(lyap.status, 0) << lyap.err;
+  const auto orbit = run_cli("orbit --preset chaos-U4 --multipliers --format csv");
+  ASSERT_EQ(orbit.status, 0) << orbit.err;
+  const auto lt = CsvTable::parse(lyap.out, "lyapunov"), ot = CsvTable::parse(orbit.out, "orbit");
+  const auto &l = lt[0], &o = ot[0];
+  ASSERT_EQ(l.text("floquet_status"), "cycle");
+  int pairs = 0;
+  for (int k = 1; k <= 9; ++k) {
+    const std::string i = std::to_string(k);
+    EXPECT_EQ(l.text("floquet" + i), o.text("floquet" + i)) << "exponent " << k;
+    if (k < 9 && o.number("mu" + i + "_arg") > 0) {
+      ++pairs;
+      const std::string j = std::to_string(k + 1);
+      EXPECT_DOUBLE_EQ(o.number("mu" + j + "_arg"), -o.number("mu" + i + "_arg"));
+      EXPECT_EQ(l.text("floquet" + i), l.text("floquet" + j)) << "pair " << k << ", " << k + 1;
+    }
+  }
+  EXPECT_EQ(pairs, 2);
+  EXPECT_NEAR(l.number("floquet3"), -1.83040, 1e-5);
 }

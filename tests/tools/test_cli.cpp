@@ -1,5 +1,7 @@
 // End-to-end checks of the `stsp` binary: what a user sees.
 #include <gtest/gtest.h>
+
+#include <nlohmann/json.hpp>
 #include <sys/wait.h>
 
 #include <array>
@@ -14,7 +16,9 @@
 #include <unistd.h>
 
 #include "cli_run.hpp"
-#include "stsp/io/parse.hpp"
+#include "stsp/core/error.hpp"
+#include "stsp/core/version.hpp"
+#include "stsp/io/csv.hpp"
 
 namespace fs = std::filesystem;
 
@@ -25,28 +29,29 @@ CliRun run(const std::string& args) { return stsp_test::run_cli(args); }
 
 int lines(const std::string& s) { return static_cast<int>(std::count(s.begin(), s.end(), '\n')); }
 
-// Parses CSV output into columns by name, every cell as text.
+// CSV output as columns by name, every cell as text.
 std::map<std::string, std::vector<std::string>> text_columns(const std::string& csv) {
-  std::istringstream in(csv);
-  std::string line;
-  std::getline(in, line);
-  const auto names = stsp::split(line, ',');
+  const auto table = stsp::CsvTable::parse(csv, "stdout");
   std::map<std::string, std::vector<std::string>> out;
-  while (std::getline(in, line)) {
-    const auto f = stsp::split(line, ',');
-    for (std::size_t i = 0; i < names.size(); ++i) out[names[i]].push_back(i < f.size() ? f[i] : "");
-  }
+  for (const auto& name : table.columns()) out[name];
+  for (const auto& row : table.rows())
+    for (std::size_t i = 0; i < row.size(); ++i) out[table.columns()[i]].push_back(row.text(i));
   return out;
 }
 
 // The same as numbers; text cells (names, status) and empty cells become NaN.
 std::map<std::string, std::vector<double>> columns(const std::string& csv) {
+  const auto table = stsp::CsvTable::parse(csv, "stdout");
   std::map<std::string, std::vector<double>> out;
-  for (const auto& [name, cells] : text_columns(csv))
-    for (const auto& c : cells) {
-      char* end = nullptr;
-      const double v = std::strtod(c.c_str(), &end);
-      out[name].push_back(!c.empty() && *end == 0 ? v : NAN);
+  for (const auto& name : table.columns()) out[name];
+  for (const auto& row : table.rows())
+    for (std::size_t i = 0; i < row.size(); ++i) {
+      double v = NAN;
+      try {
+        v = row.any_number(i);
+      } catch (const stsp::InputError&) {
+      }
+      out[table.columns()[i]].push_back(v);
     }
   return out;
 }
@@ -59,7 +64,7 @@ TEST(Cli, BadInputGivesOneLineAndNonZeroStatus) {
       "simulate --w0 abc",                       // not a number
       "simulate --w0 nan",                       // NaN
       "simulate --umax 0.5",                     // out of range
-      "simulate --tu 0",                         // out of range
+      "simulate --set tu=0",                     // out of range
       "simulate --preset C9",                    // unknown preset
       "simulate --preset all",                   // one set only
       "simulate --model nope",                   // unknown model
@@ -134,12 +139,18 @@ TEST(Cli, C1ShowsSequentialActivationAndStaticSynapsesSettle) {
 }
 
 TEST(Cli, JsonAndOtherModelsAndNetworkSizes) {
-  const CliRun j = run("simulate --model van-der-pol --param mu=2 --t-end 1 --dt 0.5 --format json");
+  const CliRun j = run("simulate --model van-der-pol --set mu=2 --t-end 1 --dt 0.5 --format json");
   ASSERT_EQ(j.status, 0) << j.err;
-  EXPECT_EQ(j.out.front(), '[');
-  EXPECT_NE(j.out.find("\"x\":"), std::string::npos);
-  EXPECT_NE(j.out.find("\"v\":"), std::string::npos);
-  EXPECT_EQ(std::count(j.out.begin(), j.out.end(), '{'), 3);  // t = 0, 0.5, 1
+  // A metadata block (toolkit version, command line, parameters), then the rows.
+  const auto doc = nlohmann::json::parse(j.out);
+  EXPECT_EQ(doc["metadata"]["toolkit"], "stsp");
+  EXPECT_EQ(doc["metadata"]["version"], stsp::version());
+  EXPECT_EQ(doc["metadata"]["command"],
+            "stsp simulate --model van-der-pol --set mu=2 --t-end 1 --dt 0.5 --format json");
+  EXPECT_EQ(doc["metadata"]["parameters"]["van-der-pol"]["mu"], 2.0);
+  ASSERT_EQ(doc["rows"].size(), 3u);  // t = 0, 0.5, 1
+  EXPECT_EQ(doc["rows"][2]["t"], 1.0);
+  EXPECT_TRUE(doc["rows"][0].contains("x") && doc["rows"][0].contains("v"));
   const CliRun five = run("simulate --neurons 5 --t-end 2 --dt 1 --format csv");
   ASSERT_EQ(five.status, 0) << five.err;
   EXPECT_NE(five.out.find("phi5"), std::string::npos);
@@ -147,10 +158,10 @@ TEST(Cli, JsonAndOtherModelsAndNetworkSizes) {
   const CliRun two = run("simulate --neurons 2 --t-end 2 --dt 1 --format csv --integrator dopri5");
   ASSERT_EQ(two.status, 0) << two.err;
   EXPECT_EQ(run("simulate --model lorenz --w0 3").status, 2);
-  EXPECT_EQ(run("simulate --model lorenz --param nope=3").status, 2);
+  EXPECT_EQ(run("simulate --model lorenz --set nope=3").status, 2);
 }
 
-// `stsp robot` (issue 6).
+// `stsp robot`.
 // The main job's table: one row per set, with the simulation, orbit and
 // Lyapunov columns telling one consistent story for C1 and S2.
 TEST(Cli, AnalyseRowsAgreeAcrossMethods) {
@@ -161,22 +172,33 @@ TEST(Cli, AnalyseRowsAgreeAcrossMethods) {
   for (int k = 0; k < 2; ++k) {
     SCOPED_TRACE(k);
     // The period from crossings of a sampled run against the shooting period.
-    EXPECT_NEAR(c["sim_period_s"][k], c["orbit_period_s"][k], 1e-5 * c["orbit_period_s"][k]);
+    EXPECT_NEAR(c["sim_period_s"][k], c["period_s"][k], 1e-5 * c["period_s"][k]);
     EXPECT_LT(c["mu_trivial_err"][k], 1e-6);
     EXPECT_LT(c["mu_lead_abs"][k], 1.0);
     // A stable cycle has its leading Lyapunov exponent at zero.
-    EXPECT_LT(std::abs(c["lyap_leading"][k]), 5 * c["lyap_leading_se"][k] + 0.01);
+    EXPECT_LT(std::abs(c["lambda1"][k]), 5 * c["lambda1_se"][k] + 0.01);
     EXPECT_LT(c["static_x1_range"][k], 1e-6);  // static synapses: at rest
   }
-  EXPECT_NEAR(c["orbit_period_s"][0], 4.603166, 1e-5);  // C1, as stsp orbit gives it
+  EXPECT_NEAR(c["period_s"][0], 4.603166, 1e-5);  // C1, as stsp orbit gives it
   const auto t = text_columns(r.out);
   for (int k = 0; k < 2; ++k) {
-    EXPECT_EQ(t.at("orbit_kind")[k], "cycle");
-    EXPECT_EQ(t.at("orbit_stability")[k], "stable");
-    EXPECT_EQ(t.at("orbit_symmetry")[k], "rotating wave Z3");
-    EXPECT_EQ(t.at("lyap_verdict")[k], "limit cycle");
+    EXPECT_EQ(t.at("kind")[k], "cycle");
+    EXPECT_EQ(t.at("stability")[k], "stable");
+    EXPECT_EQ(t.at("symmetry")[k], "rotating wave Z3");
+    EXPECT_EQ(t.at("verdict")[k], "limit cycle");
     EXPECT_EQ(t.at("peak_order")[k], "1-3-2");
+    // The robot beside the isolated network: suspended in air it keeps the
+    // isolated cycle's waveform with a period a few per cent longer.
+    EXPECT_EQ(t.at("robot_status")[k], "ok");
+    EXPECT_GT(c["air_waveform_correlation"][k], 0.99);
+    EXPECT_NEAR(c["air_period_ratio"][k], 1.035, 0.03);
   }
+  // On the ground from the default start: C1 circles, S2 snakes.
+  EXPECT_EQ(t.at("mode")[0], "circle");
+  EXPECT_EQ(t.at("weight_symmetry")[0], "Z3");
+  EXPECT_NEAR(c["mode_period_ratio"][0], 4.7712 / 4.60317, 1e-3);
+  EXPECT_EQ(t.at("mode")[1], "snake");
+  EXPECT_EQ(t.at("weight_symmetry")[1], "2+1");
 }
 
 TEST(CliRobot, SummaryRowAndSeries) {
@@ -259,4 +281,199 @@ TEST(CliRobot, CompareIsolatedAirGround) {
   // shooting, whose trivial Floquet multiplier checks it.
   EXPECT_NEAR(c["shooting_period_s"][0], c["period_s"][0], 1e-4 * c["period_s"][0]);
   EXPECT_LT(c["trivial_multiplier_distance"][0], 1e-6);
+}
+
+namespace {
+
+std::string read_file(const fs::path& p) {
+  std::ifstream in(p);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+struct TempDir {
+  fs::path path;
+  explicit TempDir(const std::string& name)
+      : path(fs::temp_directory_path() / (name + "_" + std::to_string(::getpid()))) {
+    fs::create_directories(path);
+  }
+  ~TempDir() { fs::remove_all(path); }
+  std::string operator/(const std::string& f) const { return (path / f).string(); }
+};
+
+}  // namespace
+
+// A run of 2T and a run of T, saved, loaded and run for T more end in the
+// same state file, byte for byte (chaos and sensor noise: any lost bit shows).
+TEST(CliRobot, SavedAndLoadedRunEqualsOneRun) {
+  const TempDir d("stsp_cli_state");
+  const std::string common = "robot --preset chaos-U1b --noise 0.02 --format csv -o " + (d / "s.csv");
+  ASSERT_EQ(run(common + " --t-end 6 --save-state " + (d / "straight.json")).status, 0);
+  ASSERT_EQ(run(common + " --t-end 3 --save-state " + (d / "half.json")).status, 0);
+  const auto r = run(common + " --load-state " + (d / "half.json") + " --t-end 3 --save-state " +
+                     (d / "resumed.json"));
+  ASSERT_EQ(r.status, 0) << r.err;
+  const std::string a = read_file(d / "straight.json"), b = read_file(d / "resumed.json");
+  EXPECT_GT(a.size(), 1000u);
+  EXPECT_EQ(a, b);
+  // The loaded run's window starts at the loaded time.
+  EXPECT_NE(read_file(d / "s.csv").find(",ok,2.7,"), std::string::npos) << read_file(d / "s.csv");
+}
+
+TEST(CliRobot, StateFilesOfAnotherWorldOrVersionAreRefused) {
+  const TempDir d("stsp_cli_state_bad");
+  ASSERT_EQ(run("robot --preset C1 --t-end 1 -o " + (d / "a.csv") + " --save-state " +
+                (d / "s.json"))
+                .status,
+            0);
+  std::string text = read_file(d / "s.json");
+  auto write = [&](const std::string& name, std::string from, std::string to) {
+    std::string t = text;
+    const auto at = t.find(from);
+    EXPECT_NE(at, std::string::npos) << from;
+    if (at != std::string::npos) t.replace(at, from.size(), to);
+    std::ofstream(d / name) << t;
+    return d / name;
+  };
+  const std::pair<std::string, std::string> cases[] = {
+      {"robot --preset C1 --robots 2 --load-state " + (d / "s.json"),
+       "another world: world.robots is 1 there, 2 here"},
+      {"robot --preset C1 --environment air --load-state " + (d / "s.json"), "world.ground"},
+      {"robot --preset C1 --dt 0.0005 --load-state " + (d / "s.json"), "world.dt_s"},
+      {"robot --preset C1 --load-state " + write("v.json", "\"version\": 1", "\"version\": 7"),
+       "version: is 7"},
+      {"robot --preset C1 --load-state " + write("f.json", "\"path_m\"", "\"path_mm\""),
+       "robots[0].path_m: is missing"},
+      {"robot --preset C1 --load-state " + write("t.json", "\"steps\": 1000", "\"steps\": \"1000\""),
+       "steps: is not an integer"},
+      {"robot --preset C1 --load-state " + (d / "none.json"), "cannot read state file"},
+      {"robot --preset C1,S2 --load-state " + (d / "s.json"), "single preset"},
+      {"robot --preset C1 --quick-step 20 --save-state " + (d / "q.json"), "--quick-step"},
+      {"robot --preset C1 --x0 0,0,0,1,1,1,0.5,0.5", "has 8 values, not 9"},
+      {"robot --preset C1 --x0 0,0,0,1,1,0.5,0.5,0.5,0.5", "initial u3 = 0.5 lies outside"},
+      {"robot --preset C1 --robots 3 --heading 0,1", "given 2 times for 3 robots"},
+      {"robot --preset C1 --velocity 1,2", "has 2 values, not 3"},
+      {"robot --preset C1 --robots 40 --environment arena", "do not fit into a 6 x 6 m arena"},
+  };
+  for (const auto& [args, needle] : cases) {
+    const auto r = run(args + " -o " + (d / "out.csv"));
+    EXPECT_EQ(r.status, 2) << args << "\n" << r.err;
+    EXPECT_NE(r.err.find(needle), std::string::npos) << args << ": " << r.err;
+    EXPECT_EQ(lines(r.err), 1) << r.err;
+    EXPECT_FALSE(fs::exists(d / "out.csv")) << args;
+    EXPECT_FALSE(fs::exists(d / "q.json")) << args;
+  }
+}
+
+TEST(CliRobot, StartsPerRobotAndSeveralRobotsInTheArena) {
+  const auto r = run("robot --preset C1 --robots 3 --environment arena --t-end 4 --format csv");
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_EQ(lines(r.out), 4);
+  // Per-robot starts: a robot turned by a quarter turn and one pushed.
+  const auto s = run("robot --preset C1 --robots 2 --t-end 4 --format csv --heading 0,1.5707963 "
+                     "--velocity 0,0,0 --velocity 0.5,0,0");
+  ASSERT_EQ(s.status, 0) << s.err;
+  auto c = columns(s.out);
+  ASSERT_EQ(c["distance_m"].size(), 2u);
+  EXPECT_NE(c["distance_m"][0], c["distance_m"][1]);
+  // Each row's kinetic energy is its own robot's.
+  EXPECT_NE(c["max_kinetic_energy_J"][0], c["max_kinetic_energy_J"][1]);
+}
+
+// The summary names the mode; --lyapunov adds the closed loop's exponent.
+TEST(CliRobot, ModeAndLyapunovColumns) {
+  const auto r = run("robot --preset C1 --static-synapses --t-end 50 --transient 25 --lyapunov "
+                     "--format csv");
+  ASSERT_EQ(r.status, 0) << r.err;
+  const auto t = text_columns(r.out);
+  EXPECT_EQ(t.at("mode")[0], "rest");
+  EXPECT_EQ(t.at("lyap_reduction")[0], "plane+yaw");
+  auto c = columns(r.out);
+  EXPECT_LT(c["lyap_max"][0] + 3 * c["lyap_max_se"][0], 0.0);
+  // The rule goes to stderr, the table is untouched by it.
+  EXPECT_NE(r.err.find("mode rule"), std::string::npos);
+  const TempDir d("stsp_cli_lyap_bad");
+  const std::pair<std::string, std::string> cases[] = {
+      {"robot --preset C1 --lyapunov --lyapunov-interval 0.0015", "whole multiple"},
+      {"robot --preset C1 --lyapunov --lyapunov-d0 0", "d0 = 0"},
+      {"robot --preset C1 --lyapunov --quick-step 20", "direct solver"},
+  };
+  for (const auto& [args, needle] : cases) {
+    const auto b = run(args + " -o " + (d / "out.csv"));
+    EXPECT_EQ(b.status, 2) << args;
+    EXPECT_NE(b.err.find(needle), std::string::npos) << args << ": " << b.err;
+    EXPECT_EQ(lines(b.err), 1) << b.err;
+    EXPECT_FALSE(fs::exists(d / "out.csv"));
+  }
+}
+
+// --ramp-from reaches S1's snake, --starts lists distinct modes with a start
+// that reproduces each; bad ramps and combinations are one line, status 2.
+TEST(CliRobot, RampsAndStarts) {
+  const auto r = run("robot --preset S1 --ramp-from 240,380 --ramp-time 100 --t-end 250 "
+                     "--format csv");
+  ASSERT_EQ(r.status, 0) << r.err;
+  const auto t = text_columns(r.out);
+  EXPECT_EQ(t.at("mode")[0], "snake");
+  EXPECT_EQ(t.at("weight_symmetry")[0], "2+1");
+  EXPECT_EQ(t.at("window_s")[0], "135");  // after the ramp, a tenth of the rest
+  const auto s = run("robot --preset C1 --starts 3 --seed 2 --t-end 40 --format csv");
+  ASSERT_EQ(s.status, 0) << s.err;
+  const auto st = text_columns(s.out);
+  ASSERT_FALSE(st.at("reached").empty());
+  // One cell (its commas quoted in the CSV): the whole network state.
+  const auto& x0 = st.at("start_x0")[0];
+  EXPECT_EQ(std::count(x0.begin(), x0.end(), ','), 8) << x0;
+  const TempDir d("stsp_cli_ramp_bad");
+  const std::pair<std::string, std::string> cases[] = {
+      {"robot --preset S1 --ramp-from 240,380 --ramp-time -5", "--ramp-time -5 s must be > 0"},
+      {"robot --preset S1 --ramp-from 240,380", "go together"},
+      {"robot --preset S1 --ramp-from 240 --ramp-time 5", "has 1 values, not 2"},
+      {"robot --preset S1 --ramp-from 240,380 --ramp-time 700", "shorter than --t-end"},
+      {"robot --preset S1 --ramp-from 240,380 --ramp-time 100 --transient 50", "inside the ramp"},
+      {"robot --preset S1 --starts 2 --series " + (d / "s.csv"), "--starts runs many worlds"},
+      {"robot --preset S1 --starts 2 --threads 0", "--threads 0"},
+      {"robot --preset S1 --starts -1", "--starts -1"},
+  };
+  for (const auto& [args, needle] : cases) {
+    const auto b = run(args + " -o " + (d / "out.csv"));
+    EXPECT_EQ(b.status, 2) << args;
+    EXPECT_NE(b.err.find(needle), std::string::npos) << args << ": " << b.err;
+    EXPECT_EQ(lines(b.err), 1) << b.err;
+    EXPECT_FALSE(fs::exists(d / "out.csv"));
+  }
+}
+
+// docs/columns.md is the vocabulary as `stsp columns --format md` prints it;
+// every column a command writes is checked against the vocabulary when it is
+// set (report::Record), so the table documents every output there is.
+TEST(Cli, ColumnVocabularyDocumentIsCurrent) {
+  const CliRun r = run("columns --format md");
+  ASSERT_EQ(r.status, 0) << r.err;
+  std::ifstream in(std::string(STSP_SOURCE_DIR) + "/docs/columns.md");
+  std::stringstream doc;
+  doc << in.rdbuf();
+  EXPECT_EQ(doc.str(), r.out) << "regenerate: stsp columns --format md > docs/columns.md";
+  EXPECT_NE(r.out.find("| `mu_trivial_err` |"), std::string::npos);
+}
+
+// The scan's row file is CSV; --format table or json renders the same rows.
+TEST(Cli, ScanRendersItsRowsAsJsonAndTable) {
+  const std::string grid = "scan --w0 150:300:2 --z0 300:400:2 --lyapunov-duration 0 --threads 1";
+  const CliRun csv = run(grid);
+  const CliRun json = run(grid + " --format json");
+  const CliRun table = run(grid + " --format table");
+  ASSERT_EQ(csv.status, 0) << csv.err;
+  ASSERT_EQ(json.status, 0) << json.err;
+  ASSERT_EQ(table.status, 0) << table.err;
+  const auto rows = nlohmann::json::parse(json.out)["rows"];
+  const auto t = stsp::CsvTable::parse(csv.out, "scan");
+  ASSERT_EQ(rows.size(), t.size());
+  for (std::size_t i = 0; i < t.size(); ++i) {
+    EXPECT_EQ(rows[i]["kind"], t[i].text("kind"));
+    EXPECT_EQ(rows[i]["z0"].get<double>(), t[i].number("z0"));
+  }
+  EXPECT_EQ(lines(table.out), 1 + static_cast<int>(t.size()));
+  EXPECT_EQ(run(grid + " --format json --shard 1/2").status, 2);
 }

@@ -1,11 +1,9 @@
 #pragma once
 // Tabular output shared by every command: an aligned text table for people,
-// CSV and JSON for programs, written atomically to a file or to stdout.
+// CSV and JSON for programs, written to a stream (an OutputFile's, see
+// stsp/io/output_file.hpp).
 #include <cstdint>
-#include <filesystem>
-#include <fstream>
 #include <iosfwd>
-#include <memory>
 #include <string>
 #include <variant>
 #include <vector>
@@ -20,10 +18,16 @@ std::string format_name(Format f);
 // that do not exist for a row, e.g. a period of an equilibrium.
 using Cell = std::variant<std::monostate, double, std::int64_t, std::string>;
 
+// A cell as text, the same in every format: numbers with `precision`
+// significant digits, NaN as "nan", an empty cell as "".
+std::string format_cell(const Cell& c, int precision);
+
 class TableWriter {
  public:
+  // json_metadata: a JSON object; when given, the JSON format writes
+  // {"metadata": <it>, "rows": [...]} instead of a bare array of rows.
   TableWriter(std::ostream& out, Format format, std::vector<std::string> columns,
-              int precision = 10);
+              int precision = 10, std::string json_metadata = "");
   ~TableWriter();
   TableWriter(const TableWriter&) = delete;
   TableWriter& operator=(const TableWriter&) = delete;
@@ -34,7 +38,6 @@ class TableWriter {
   const std::vector<std::string>& columns() const { return columns_; }
 
  private:
-  std::string text(const Cell& c) const;
   void flush_buffer();
   std::ostream& out_;
   Format format_;
@@ -43,26 +46,9 @@ class TableWriter {
   // The aligned format learns its column widths from the first rows.
   std::vector<std::vector<std::string>> buffer_;
   std::vector<std::size_t> widths_;
+  std::string json_metadata_;
   bool widths_fixed_ = false, finished_ = false;
   std::size_t rows_ = 0;
-};
-
-// Writes to a temporary file next to `path` and renames it into place on
-// commit(), so a failure never leaves a half-written file behind. An empty
-// path or "-" means standard output.
-class OutputFile {
- public:
-  explicit OutputFile(const std::string& path);
-  ~OutputFile();
-  OutputFile(const OutputFile&) = delete;
-  OutputFile& operator=(const OutputFile&) = delete;
-  std::ostream& stream();
-  void commit();  // throws InputError if the data could not be written
-
- private:
-  std::filesystem::path path_, tmp_;
-  std::unique_ptr<std::ofstream> file_;
-  bool to_stdout_ = false, committed_ = false;
 };
 
 }  // namespace stsp

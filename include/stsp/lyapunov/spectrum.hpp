@@ -3,9 +3,9 @@
 // together with k tangent vectors under the variational equation V' = J V
 // (analytic Jacobian); every re-orthonormalisation interval the tangent
 // vectors are replaced by the Q of their QR factorisation and log |R_ii| is
-// accumulated. Two independent integrator families carry the tangent flow:
-// CVODES (BDF or Adams, tangent vectors as forward sensitivities) and
-// Boost.Odeint (Dopri5 on the augmented system (x, V)).
+// accumulated. The tangent vectors ride on the VariationalFlow, so either
+// integrator family carries them: CVODES (BDF or Adams, tangent vectors as
+// forward sensitivities) or Boost.Odeint (Dopri5 on the augmented system).
 //
 // Each result carries its own checks: block-average standard errors, the sum
 // of the exponents against the time-averaged divergence (Liouville: they are
@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "stsp/integrate/integrator.hpp"
+#include "stsp/integrate/variational_flow.hpp"
 #include "stsp/model/model.hpp"
 
 namespace stsp {
@@ -42,6 +43,23 @@ struct LyapunovOptions {
   // for the verdict and the Kaplan-Yorke dimension [1/s].
   double zero_tolerance = 0.01;
   IntegratorOptions integrator;  // bdf, adams (CVODES) or dopri5 (Boost.Odeint)
+  // What the step-size control watches: the state alone (the tangent
+  // vectors ride on its steps, as in shooting), or the state, the tangent
+  // vectors and the divergence integral, these at tangent_tolerance times
+  // the integrator's tolerances (see VariationalFlowOptions). The tangent
+  // vectors hold the strongly contracting directions the state, on its
+  // attractor, does not show, so with Dopri5 they set the step size when
+  // they are controlled as strictly as the state. C1, 1000 s, rtol 1e-8
+  // (steps; Liouville residual |sum - mean divergence| at C1 and Lorenz):
+  //   factor 1: 387k, 1.8e-7, 1.1e-7     factor 20: 222k, 4.0e-6, 8.6e-7
+  //   factor 10: 251k, 2.0e-6, 6.5e-7    factor 100: 172k, 1.9e-5, 1.2e-6
+  //   state alone: 115k, 1.9e-4, 1.4e-6 (and C1's -29.5 moves by 1.8e-4)
+  // The exponent that moves most moves by about the residual. 20 keeps it
+  // below 1e-5 at C1 and 1e-6 at Lorenz. CVODES gains nothing from looser
+  // tangents (its cost is the restart at every interval) and they move
+  // C1's -29.5 by 4e-4. 0: 20 with Dopri5, 1 with CVODES.
+  ErrorControl error_control = ErrorControl::StateAndTangents;
+  double tangent_tolerance = 0.0;
   // Called with the fraction done (0..1) about a hundred times per run.
   std::function<void(double)> progress;
 
@@ -89,20 +107,8 @@ SpectrumVerdict classify_spectrum(const std::vector<double>& exponents,
                                   const std::vector<double>& zero_band, bool full_spectrum,
                                   int dim);
 
-// Floquet exponents ln|mu_k| / T of a periodic orbit from its segment
-// Jacobians A_1 .. A_m (A_i maps the start of segment i to its end; the
-// monodromy is A_m ... A_1), by orthogonal iteration on the cyclic product:
-// the monodromy itself is never formed, so multipliers far below the
-// round-off of the largest one (e^{-30 T} with T = 4.6 s at C1) are still
-// resolved. Moduli only, in descending order; a complex pair gives its
-// common modulus twice. `warmup` + `average` passes over the period.
-std::vector<double> floquet_exponents_product_qr(const std::vector<Mat>& segment_jacobians,
-                                                 double period, int warmup = 60,
-                                                 int average = 60);
-
-// Seeded orthonormal dim x k matrix (portable: its own normal variates from
-// std::mt19937_64, not std::normal_distribution, whose output is
-// implementation-defined).
+// Seeded orthonormal dim x k matrix: the QR factor of normal variates from
+// stream {} of seed (stsp/core/random.hpp, the same on every platform).
 Mat random_orthonormal(int dim, int k, std::uint64_t seed);
 
 }  // namespace stsp
