@@ -10,6 +10,7 @@
 
 #include "stsp/core/error.hpp"
 #include "stsp/core/random.hpp"
+#include "../orbit/internal.hpp"
 #include "stsp/model/stsp_network.hpp"
 
 namespace stsp {
@@ -107,6 +108,21 @@ EquilibriaResult find_equilibria(const Model& m, const std::vector<Vec>& seeds,
   }
   for (const auto& [reason, c] : failure_counts)
     res.failures.push_back(fmt::format("{} seeds: {}", c, reason));
+  if (o.every_copy && m.units() > 1) {
+    const std::size_t found = res.equilibria.size();
+    const auto perms = detail::unit_permutations(m);
+    for (std::size_t i = 0; i < found; ++i)
+      for (const auto& p : perms) {
+        const Vec y = detail::permuted(m, p, res.equilibria[i].x);
+        const auto known = [&](const FoundEquilibrium& e) { return same_state(e.x, y, o.dedup_tol); };
+        if (std::any_of(res.equilibria.begin(), res.equilibria.end(), known)) continue;
+        const NewtonResult nr = newton_equilibrium(m, y, o.newton);
+        if (!nr.converged || !same_state(nr.x, y, std::sqrt(o.dedup_tol))) continue;
+        FoundEquilibrium e;
+        static_cast<Equilibrium&>(e) = equilibrium_from(m, nr, std::sqrt(o.dedup_tol));
+        res.equilibria.push_back(std::move(e));
+      }
+  }
 
   // Classes: equal canonical forms. Ordered by the canonical state so the
   // output does not depend on which seed happened to find a class first.

@@ -3,11 +3,13 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <map>
 #include <fmt/format.h>
 
 #include "stsp/continuation/equilibrium_branch.hpp"
 #include "stsp/equilibria/search.hpp"
 #include "stsp/core/error.hpp"
+#include "stsp/core/random.hpp"
 #include "stsp/model/factory.hpp"
 #include "stsp/model/presets.hpp"
 #include "stsp/model/reference_models.hpp"
@@ -102,10 +104,9 @@ TEST(Equilibria, StspClassesContainEveryPermutedCopy) {
           copies = e.symmetry.copies;
           if (e.symmetry.pattern == "3") ++symmetric;
         }
-      // The seeds are permutation-symmetric in spirit; the random ones are
-      // not, so the test checks that deduplication does not over-merge and
-      // the classes are closed: never more members than copies.
-      EXPECT_LE(members, copies) << pr.name << " class " << c;
+      // Every copy, and no more: deduplication does not over-merge and
+      // the permuted copies complete each class.
+      EXPECT_EQ(members, copies) << pr.name << " class " << c;
     }
     // Symmetric equilibria solve one scalar equation in x (u, φ slaved);
     // its sign changes on a fine grid count them independently of Newton.
@@ -134,6 +135,29 @@ TEST(Equilibria, StspClassesContainEveryPermutedCopy) {
         EXPECT_LE(e.x[6 + i], 1.0 + 1e-12);
       }
     }
+  }
+}
+
+// With few seeds a search reaches only some copies of a class; the
+// permuted copies complete it, at random parameter points too, stable
+// classes included.
+TEST(Equilibria, EveryCopyOfEveryClassAtRandomParameterPoints) {
+  Random rng(11);
+  for (int k = 0; k < 20; ++k) {
+    StspParameters q;
+    q.w0 = rng.uniform(150, 300);
+    q.z0 = rng.uniform(0, 800);
+    q.umax = rng.uniform() < 0.5 ? 1.0 : 4.0;
+    IsolatedNetwork m(q);
+    const auto res = find_equilibria(m, equilibrium_seeds(m, 20, 3));
+    std::map<int, std::int64_t> members, copies;
+    for (const auto& e : res.equilibria) {
+      ++members[e.symmetry_class];
+      copies[e.symmetry_class] = e.symmetry.copies;
+      EXPECT_LT(e.residual, 1e-9);
+    }
+    for (const auto& [c, n] : members)
+      EXPECT_EQ(n, copies[c]) << "w0 " << q.w0 << " z0 " << q.z0 << " umax " << q.umax << " class " << c;
   }
 }
 

@@ -11,7 +11,7 @@ namespace stsp {
 
 // An equilibrium of the search and where it came from.
 struct FoundEquilibrium : Equilibrium {
-  int seed_index = -1;     // first seed that converged to it
+  int seed_index = -1;     // first seed that converged to it (-1: a permuted copy)
   int hits = 0;            // seeds that converged to it
   int symmetry_class = 0;  // equilibria with equal class are permutations of each other
 };
@@ -19,6 +19,12 @@ struct FoundEquilibrium : Equilibrium {
 struct EquilibriaOptions {
   NewtonOptions newton;
   double dedup_tol = 1e-7;  // relative, for "same equilibrium"; symmetry at its square root
+  // Add every permuted copy of each equilibrium found (a model whose units()
+  // are interchangeable maps equilibria to equilibria under their
+  // permutations): a class is then complete whichever of its copies a seed
+  // reached. Each copy is refined by Newton, so a model whose units are not
+  // interchangeable gains nothing false. Copies have hits = 0, seed_index -1.
+  bool every_copy = true;
   void validate() const;
 };
 
