@@ -6,6 +6,7 @@
 
 #include <array>
 #include <cmath>
+#include <numbers>
 #include <cstdlib>
 #include <cstdio>
 #include <filesystem>
@@ -476,4 +477,33 @@ TEST(Cli, ScanRendersItsRowsAsJsonAndTable) {
   }
   EXPECT_EQ(lines(table.out), 1 + static_cast<int>(t.size()));
   EXPECT_EQ(run(grid + " --format json --shard 1/2").status, 2);
+}
+
+// --from-hopf starts the cycle branch at the symmetric state's double Hopf
+// point (the rotating wave, period 2 pi / omega there) and follows it up to
+// C1's z0; --switch follows the branch crossing at a branch point.
+TEST(CliContinue, FromHopfAndBranchSwitching) {
+  const std::string sym = "-5.066563922,-5.066563922,-5.066563922,1,1,1,0.883564371,0.883564371,"
+                          "0.883564371";
+  const auto h = run("continue --preset C1 --param z0 --to 600 --from-hopf 1 --hopf-to 0 --x0 " +
+                     sym + " --special-only --format csv");
+  ASSERT_EQ(h.status, 0) << h.err;
+  const auto t = text_columns(h.out);
+  ASSERT_GE(t.at("type").size(), 2u);
+  EXPECT_EQ(t.at("type").front(), "EP");
+  EXPECT_NEAR(std::stod(t.at("z0").front()), 214.2650411, 1e-6);
+  EXPECT_NEAR(std::stod(t.at("period_s").front()), 2 * std::numbers::pi / 4.274169078, 1e-6);
+  EXPECT_EQ(t.at("type").back(), "EP");
+  EXPECT_EQ(t.at("z0").back(), "600");
+  EXPECT_EQ(t.at("stability").back(), "stable");  // C1's rotating wave
+  const auto b = run("continue --preset C1 --branch equilibrium --param z0 --to 0 --x0 " + sym +
+                     " --switch 1 --format csv");
+  ASSERT_EQ(b.status, 0) << b.err;
+  EXPECT_NE(b.err.find("switching at the BP at z0 = 191.15687"), std::string::npos) << b.err;
+  const auto bt = text_columns(b.out);
+  // The crossing branch leaves the symmetric subspace: x1 differs from x2.
+  const auto& x1 = bt.at("x1");
+  const auto& x2 = bt.at("x2");
+  ASSERT_GE(x1.size(), 3u);
+  EXPECT_GT(std::abs(std::stod(x1.back()) - std::stod(x2.back())), 1e-3);
 }
