@@ -33,8 +33,16 @@ Cell finite_or_empty(double v) { return std::isfinite(v) ? Cell(v) : Cell(); }
 }  // namespace
 
 Record& Record::put(std::string name, Cell value) {
-  for (const auto& c : cells_)
-    if (c.first == name) throw std::logic_error(fmt::format("column '{}' set twice", name));
+  constexpr std::size_t kIndexFrom = 32;
+  bool repeated = false;
+  if (cells_.size() < kIndexFrom) {
+    for (const auto& c : cells_) repeated = repeated || c.first == name;
+  } else {
+    if (index_.empty())
+      for (const auto& c : cells_) index_.insert(c.first);
+    repeated = !index_.insert(name).second;
+  }
+  if (repeated) throw std::logic_error(fmt::format("column '{}' set twice", name));
   cells_.emplace_back(std::move(name), std::move(value));
   return *this;
 }
@@ -89,9 +97,10 @@ Record& Record::append(const Record& other) {
 
 std::vector<std::string> columns_of(const std::vector<Record>& rows) {
   std::vector<std::string> cols;
+  std::unordered_set<std::string> seen;
   for (const auto& r : rows)
     for (const auto& c : r.cells())
-      if (std::find(cols.begin(), cols.end(), c.first) == cols.end()) cols.push_back(c.first);
+      if (seen.insert(c.first).second) cols.push_back(c.first);
   return cols;
 }
 
@@ -116,11 +125,17 @@ ReportWriter::ReportWriter(std::ostream& out, Format format, std::vector<std::st
 
 std::vector<Cell> cells_in_order(const Record& r, const std::vector<std::string>& columns) {
   std::vector<Cell> row(columns.size());
+  std::size_t next = 0;  // where the cell is if the record follows the columns' order
   for (const auto& [name, value] : r.cells()) {
+    if (next < columns.size() && columns[next] == name) {
+      row[next++] = value;
+      continue;
+    }
     const auto it = std::find(columns.begin(), columns.end(), name);
     if (it == columns.end())
       throw std::logic_error(fmt::format("record column '{}' is not among the table's", name));
-    row[static_cast<std::size_t>(it - columns.begin())] = value;
+    next = static_cast<std::size_t>(it - columns.begin());
+    row[next++] = value;
   }
   return row;
 }

@@ -14,6 +14,7 @@
 #include <memory>
 #include <string>
 #include <string_view>
+#include <unordered_set>
 #include <utility>
 #include <vector>
 
@@ -48,10 +49,14 @@ class Record {
  private:
   Record& put(std::string name, Cell value);
   std::vector<std::pair<std::string, Cell>> cells_;
+  // The names, once a record is wide (a network of many neurons has 5N + 1
+  // columns): the check against repeats stays O(1) per cell.
+  std::unordered_set<std::string> index_;
 };
 
 // The record's cells in the order of `columns` (missing ones empty); a cell
-// outside them is a programming error.
+// outside them is a programming error. O(columns) when the record's cells
+// come in the columns' order, as every row of one table does.
 std::vector<Cell> cells_in_order(const Record& r, const std::vector<std::string>& columns);
 
 // Columns of a set of records: the union of their names in order of first
