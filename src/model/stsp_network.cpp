@@ -1,6 +1,7 @@
 #include "stsp/model/stsp_network.hpp"
 
 #include <cmath>
+#include <limits>
 #include <fmt/format.h>
 #include <vector>
 
@@ -22,6 +23,8 @@ void require_finite(const char* name, double v) {
 
 void StspParameters::validate() const {
   require(n >= 2, fmt::format("parameter n = {} must be at least 2 neurons", n));
+  require(n <= kMaxNeurons,
+          fmt::format("parameter n = {} exceeds the limit of {} neurons", n, kMaxNeurons));
   const std::pair<const char*, double> all[] = {{"gamma", gamma}, {"a", a},       {"w0", w0},
                                                 {"z0", z0},       {"umax", umax}, {"tu", tu},
                                                 {"tphi", tphi},   {"p", p},       {"r", r}};
@@ -183,15 +186,26 @@ namespace {
 //   (J v)_u_i   = e_i vx_i - vu_i / tu
 //   (J v)_phi_i = g_i vx_i + h_i vu_i - vphi_i / tphi.
 struct TangentCoefficients {
-  double *a, *b, *c, *d, *e, *g, *h, *own;
+  double *a, *b, *c, *d, *e, *g, *h;
+};
+struct ConstTangentCoefficients {
+  const double *a, *b, *c, *d, *e, *g, *h;
+  ConstTangentCoefficients(const double* a_, const double* b_, const double* c_,
+                           const double* d_, const double* e_, const double* g_,
+                           const double* h_)
+      : a(a_), b(b_), c(c_), d(d_), e(e_), g(g_), h(h_) {}
+  // Implicit: a read-only view of the same arrays.
+  ConstTangentCoefficients(const TangentCoefficients& k)  // NOLINT(google-explicit-constructor)
+      : ConstTangentCoefficients(k.a, k.b, k.c, k.d, k.e, k.g, k.h) {}
 };
 
 // NN > 0 fixes the network size at compile time (the common N = 3), so the
 // loops unroll; __restrict tells the compiler the output column cannot
 // overwrite the coefficients it keeps in registers.
 template <int NN>
-void tangent_columns(int n_dyn, const TangentCoefficients& k, double z0, double inv_tu,
-                     double inv_tphi, const Eigen::Ref<const Mat>& S, MatRef dS) {
+void tangent_columns(int n_dyn, const ConstTangentCoefficients& k, double* own_scratch,
+                     double z0, double inv_tu, double inv_tphi, const Eigen::Ref<const Mat>& S,
+                     MatRef dS) {
   const int n = NN > 0 ? NN : n_dyn;
   const double* __restrict a = k.a;
   const double* __restrict b = k.b;
@@ -200,7 +214,7 @@ void tangent_columns(int n_dyn, const TangentCoefficients& k, double z0, double 
   const double* __restrict e = k.e;
   const double* __restrict g = k.g;
   const double* __restrict h = k.h;
-  double* __restrict own = k.own;
+  double* __restrict own = own_scratch;
   for (Eigen::Index col = 0; col < S.cols(); ++col) {
     const double* __restrict v = S.col(col).data();
     double* __restrict w = dS.col(col).data();
@@ -215,6 +229,42 @@ void tangent_columns(int n_dyn, const TangentCoefficients& k, double z0, double 
       w[2 * n + j] = g[j] * v[j] + h[j] * v[n + j] - inv_tphi * v[2 * n + j];
     }
   }
+}
+
+}  // namespace
+
+namespace {
+
+struct LinearisationSums {
+  double total;  // sum_j out_j, the inhibition before the own term is removed
+  double trace;  // tr J
+};
+
+// Firing rates y_j, inhibitory outputs out_j = eff_j y_j and the Jacobian's
+// coefficients at x: the one place the network is linearised.
+LinearisationSums linearise_network(const StspParameters& p, ConstVecRef x, double* y,
+                                    double* out, const TangentCoefficients& k) {
+  const int n = p.n;
+  const double gamma = p.gamma, w0 = p.w0, umax = p.umax, tu = p.tu, tphi = p.tphi;
+  const bool stat = p.static_synapses;
+  double total = 0.0, trace = -n * (1.0 / tu + 1.0 / tphi);
+  for (int j = 0; j < n; ++j) {
+    const double u = x[n + j], phi = x[2 * n + j];
+    y[j] = firing_rate(p.a, x[j]);
+    const double dy = p.a * y[j] * (1.0 - y[j]);
+    const double eff = stat ? 1.0 : u * phi;
+    out[j] = eff * y[j];
+    total += out[j];
+    k.a[j] = eff * dy;
+    k.b[j] = stat ? 0.0 : y[j] * phi;
+    k.c[j] = stat ? 0.0 : y[j] * u;
+    k.d[j] = -gamma + w0 * dy;
+    trace += k.d[j];
+    k.e[j] = (umax - 1.0) * dy / tu;
+    k.g[j] = -u * dy / (umax * tphi);
+    k.h[j] = -y[j] / (umax * tphi);
+  }
+  return {total, trace};
 }
 
 }  // namespace
@@ -235,27 +285,11 @@ double IsolatedNetwork::rhs_tangent(double, ConstVecRef x, const Eigen::Ref<cons
   double* y = buf;
   double* out = buf + n;  // eff_j y_j, neuron j's inhibitory output
   const TangentCoefficients k{buf + 2 * n, buf + 3 * n, buf + 4 * n, buf + 5 * n,
-                              buf + 6 * n, buf + 7 * n, buf + 8 * n, buf + 9 * n};
+                              buf + 6 * n, buf + 7 * n, buf + 8 * n};
+  double* own = buf + 9 * n;
+  const auto [total, trace] = linearise_network(p_, x, y, out, k);
   const double gamma = p_.gamma, w0 = p_.w0, z0 = p_.z0, umax = p_.umax, tu = p_.tu,
                tphi = p_.tphi;
-  const bool stat = p_.static_synapses;
-  double total = 0.0, trace = -n * (1.0 / tu + 1.0 / tphi);
-  for (int j = 0; j < n; ++j) {
-    const double u = x[n + j], phi = x[2 * n + j];
-    y[j] = firing_rate(p_.a, x[j]);
-    const double dy = p_.a * y[j] * (1.0 - y[j]);
-    const double eff = stat ? 1.0 : u * phi;
-    out[j] = eff * y[j];
-    total += out[j];
-    k.a[j] = eff * dy;
-    k.b[j] = stat ? 0.0 : y[j] * phi;
-    k.c[j] = stat ? 0.0 : y[j] * u;
-    k.d[j] = -gamma + w0 * dy;
-    trace += k.d[j];
-    k.e[j] = (umax - 1.0) * dy / tu;
-    k.g[j] = -u * dy / (umax * tphi);
-    k.h[j] = -y[j] / (umax * tphi);
-  }
   for (int j = 0; j < n; ++j) {
     const double u = x[n + j], phi = x[2 * n + j];
     // The same expressions as network_rhs, so f is bit-identical to rhs().
@@ -264,10 +298,123 @@ double IsolatedNetwork::rhs_tangent(double, ConstVecRef x, const Eigen::Ref<cons
     f[2 * n + j] = (1.0 - u * y[j] / umax - phi) / tphi;
   }
   if (n == 3)
-    tangent_columns<3>(n, k, z0, 1.0 / tu, 1.0 / tphi, S, dS);
+    tangent_columns<3>(n, k, own, z0, 1.0 / tu, 1.0 / tphi, S, dS);
   else
-    tangent_columns<0>(n, k, z0, 1.0 / tu, 1.0 / tphi, S, dS);
+    tangent_columns<0>(n, k, own, z0, 1.0 / tu, 1.0 / tphi, S, dS);
   return trace;
+}
+
+namespace {
+
+// In the neuron's own coordinates (x_i, u_i, phi_i) the Jacobian is
+//   B_i = [[d_i + z0 a_i, z0 b_i, z0 c_i], [e_i, -1/tu, 0], [g_i, h_i, -1/tphi]]
+// plus -z0 e_x w^T with w = (a, b, c) and e_x the indicator of the x rows.
+// So I - gamma J = M + gamma z0 e_x w^T with M = blockdiag(I - gamma B_i),
+// and Sherman-Morrison gives
+//   (I - gamma J)^{-1} r = M^{-1} r - M^{-1} e_x (gamma z0 w^T M^{-1} r) / s,
+//   s = 1 + gamma z0 w^T M^{-1} e_x.
+// Each block is solved by elimination from its u and phi rows (whose pivots
+// 1 + gamma/tu and 1 + gamma/tphi are >= 1 for gamma >= 0) into its x row.
+class NetworkJacobian final : public StructuredJacobian {
+ public:
+  explicit NetworkJacobian(const StspParameters& p)
+      : p_(p), n_(p.n), coef_(static_cast<std::size_t>(kArrays) * p.n),
+        own_(static_cast<std::size_t>(p.n)) {}
+
+  void linearise(double, ConstVecRef x) override {
+    linearise_network(p_, x, at(0), at(1), {at(2), at(3), at(4), at(5), at(6), at(7), at(8)});
+    factored_ = false;
+  }
+
+  void apply(ConstVecRef v, VecRef Jv) const override {
+    const ConstTangentCoefficients k(at(2), at(3), at(4), at(5), at(6), at(7), at(8));
+    tangent_columns<0>(n_, k, own_.data(), p_.z0, 1.0 / p_.tu, 1.0 / p_.tphi,
+                       Eigen::Map<const Mat>(v.data(), v.size(), 1),
+                       Eigen::Map<Mat>(Jv.data(), Jv.size(), 1));
+  }
+
+  bool solve_shifted(double gamma, ConstVecRef r, VecRef z) override {
+    if (!factored_ || gamma != gamma_) {
+      if (!factor(gamma)) return false;
+    }
+    const int n = n_;
+    const double *a = at(2), *b = at(3), *c = at(4);
+    const double *inv_p = at(9), *beta1 = at(10), *beta2 = at(11), *m01 = at(12),
+                 *m02 = at(13), *m21 = at(14);
+    const double inv_m11 = 1.0 / (1.0 + gamma / p_.tu), inv_m22 = 1.0 / (1.0 + gamma / p_.tphi);
+    double wr = 0.0;  // w^T M^{-1} r
+    for (int i = 0; i < n; ++i) {
+      const double alpha1 = r[n + i] * inv_m11;
+      const double alpha2 = (r[2 * n + i] - m21[i] * alpha1) * inv_m22;
+      const double zx = (r[i] - m01[i] * alpha1 - m02[i] * alpha2) * inv_p[i];
+      z[i] = zx;
+      z[n + i] = alpha1 + beta1[i] * zx;
+      z[2 * n + i] = alpha2 + beta2[i] * zx;
+      wr += a[i] * z[i] + b[i] * z[n + i] + c[i] * z[2 * n + i];
+    }
+    // M^{-1} e_x has the components (1, beta1_i, beta2_i) / p_i.
+    const double scale = gamma * p_.z0 * wr / s_;
+    for (int i = 0; i < n; ++i) {
+      const double q = scale * inv_p[i];
+      z[i] -= q;
+      z[n + i] -= q * beta1[i];
+      z[2 * n + i] -= q * beta2[i];
+    }
+    return true;
+  }
+
+ private:
+  // y, out, a, b, c, d, e, g, h, then the factorisation: 1/p, beta1, beta2,
+  // m01, m02, m21.
+  static constexpr int kArrays = 15;
+  double* at(int k) { return coef_.data() + static_cast<std::size_t>(k) * n_; }
+  const double* at(int k) const { return coef_.data() + static_cast<std::size_t>(k) * n_; }
+
+  bool factor(double gamma) {
+    const int n = n_;
+    const double z0 = p_.z0;
+    const double *a = at(2), *b = at(3), *c = at(4), *d = at(5), *e = at(6), *g = at(7),
+                 *h = at(8);
+    double *inv_p = at(9), *beta1 = at(10), *beta2 = at(11), *m01 = at(12), *m02 = at(13),
+           *m21 = at(14);
+    const double m11 = 1.0 + gamma / p_.tu, m22 = 1.0 + gamma / p_.tphi;
+    constexpr double tiny = 64 * std::numeric_limits<double>::epsilon();
+    double wm = 0.0, wm_abs = 0.0;  // w^T M^{-1} e_x and the sum of its terms' moduli
+    for (int i = 0; i < n; ++i) {
+      const double m00 = 1.0 - gamma * (d[i] + z0 * a[i]);
+      m01[i] = -gamma * z0 * b[i];
+      m02[i] = -gamma * z0 * c[i];
+      m21[i] = -gamma * h[i];
+      beta1[i] = gamma * e[i] / m11;
+      beta2[i] = (gamma * g[i] - m21[i] * beta1[i]) / m22;
+      const double t1 = m01[i] * beta1[i], t2 = m02[i] * beta2[i];
+      const double pivot = m00 + t1 + t2;
+      if (!(std::abs(pivot) > tiny * (std::abs(m00) + std::abs(t1) + std::abs(t2))))
+        return false;
+      inv_p[i] = 1.0 / pivot;
+      const double term = (a[i] + b[i] * beta1[i] + c[i] * beta2[i]) * inv_p[i];
+      wm += term;
+      wm_abs += std::abs(term);
+    }
+    s_ = 1.0 + gamma * z0 * wm;
+    if (!(std::abs(s_) > tiny * (1.0 + gamma * z0 * wm_abs)) || !std::isfinite(s_)) return false;
+    gamma_ = gamma;
+    factored_ = true;
+    return true;
+  }
+
+  StspParameters p_;
+  int n_;
+  std::vector<double> coef_;
+  mutable std::vector<double> own_;  // scratch of apply()
+  double gamma_ = 0.0, s_ = 1.0;
+  bool factored_ = false;
+};
+
+}  // namespace
+
+std::unique_ptr<StructuredJacobian> IsolatedNetwork::structured_jacobian() const {
+  return std::make_unique<NetworkJacobian>(p_);
 }
 
 std::vector<std::string> IsolatedNetwork::parameter_names() const {

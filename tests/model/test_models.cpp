@@ -95,6 +95,87 @@ TEST(Models, TangentProductEqualsJacobianTimesColumns) {
   }
 }
 
+// The structured Jacobian of the network against the dense analytic one
+// (checked against finite differences above): J v, and (I - gamma J) z = r
+// by Sherman-Morrison against a dense LU, for several gammas at one
+// linearisation (the solver re-factors when gamma changes) and for static
+// synapses.
+TEST(Models, StructuredJacobianSolvesTheShiftedSystemExactly) {
+  std::mt19937 rng(5);
+  std::normal_distribution<double> g;
+  auto models = all_models();
+  StspParameters big;
+  big.n = 40;
+  models.push_back(make_model("stsp", big));
+  int checked = 0, networks = 0;
+  for (const auto& m : models) {
+    auto sj = m->structured_jacobian();
+    if (m->name() != "stsp") {
+      EXPECT_FALSE(sj) << m->name();
+      continue;
+    }
+    ASSERT_TRUE(sj);
+    ++networks;
+    const int n = m->dim();
+    Mat J(n, n);
+    for (int trial = 0; trial < 5; ++trial) {
+      const Vec x = random_state(*m, rng);
+      m->jacobian(0.0, x, J);
+      sj->linearise(0.0, x);
+      Vec v(n), Jv(n);
+      for (auto& e : v) e = g(rng);
+      sj->apply(v, Jv);
+      const Vec ref = J * v;
+      EXPECT_LT((Jv - ref).cwiseAbs().maxCoeff() / std::max(1.0, ref.cwiseAbs().maxCoeff()), 1e-13);
+      for (double gamma : {1e-4, 3e-3, 0.05, 1e-4}) {
+        const Mat A = Mat::Identity(n, n) - gamma * J;
+        Vec r(n), z(n);
+        for (auto& e : r) e = g(rng);
+        ASSERT_TRUE(sj->solve_shifted(gamma, r, z));
+        // The residual of the dense system, relative to its scale: a solve
+        // to working precision leaves ~cond * 1e-16.
+        const double res = (A * z - r).cwiseAbs().maxCoeff();
+        EXPECT_LT(res / (A.cwiseAbs().maxCoeff() * z.cwiseAbs().maxCoeff() + r.cwiseAbs().maxCoeff()),
+                  1e-12) << "n = " << n << " gamma = " << gamma;
+        const Vec z_lu = A.partialPivLu().solve(r);
+        EXPECT_LT((z - z_lu).cwiseAbs().maxCoeff() / z_lu.cwiseAbs().maxCoeff(), 1e-8);
+        Vec same = r;  // r and z may be one vector
+        ASSERT_TRUE(sj->solve_shifted(gamma, same, same));
+        EXPECT_EQ(same, z);
+        ++checked;
+      }
+    }
+  }
+  EXPECT_GE(networks, 4);
+  EXPECT_EQ(checked, networks * 5 * 4);
+}
+
+// A singular shifted system is reported, not solved: gamma = 1/lambda for an
+// eigenvalue lambda of J makes I - gamma J singular.
+TEST(Models, StructuredJacobianRefusesASingularSystem) {
+  StspParameters p;
+  p.n = 4;
+  p.w0 = 400;  // self-excitation beats the leak near x = 0: real unstable eigenvalues
+  IsolatedNetwork m(p);
+  Vec x = m.default_initial_state();
+  x.head(4) << 0.1, -0.2, 0.3, 0.0;
+  Mat J(m.dim(), m.dim());
+  m.jacobian(0.0, x, J);
+  const Eigen::VectorXcd ev = J.eigenvalues();
+  auto sj = m.structured_jacobian();
+  sj->linearise(0.0, x);
+  Vec r = Vec::Ones(m.dim()), z(m.dim());
+  int real_positive = 0;
+  for (const auto& lambda : ev) {
+    if (std::abs(lambda.imag()) > 0 || lambda.real() <= 0) continue;
+    ++real_positive;
+    const bool ok = sj->solve_shifted(1.0 / lambda.real(), r, z);
+    // Either refused, or so ill-conditioned that the solution explodes.
+    EXPECT_TRUE(!ok || z.cwiseAbs().maxCoeff() > 1e8) << "lambda = " << lambda.real();
+  }
+  EXPECT_GT(real_positive, 0) << "the test state needs an unstable real eigenvalue";
+}
+
 TEST(Models, ParameterDerivativesMatchFiniteDifferences) {
   std::mt19937 rng(7);
   for (const auto& m : all_models()) {
@@ -155,6 +236,18 @@ TEST(Models, ParameterValidationNamesTheValue) {
   p = {};
   p.n = 1;
   EXPECT_THROW(p.validate(), InputError);
+  p.n = kMaxNeurons + 1;
+  try {
+    p.validate();
+    FAIL() << "more than kMaxNeurons accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find(std::to_string(kMaxNeurons + 1)), std::string::npos);
+    EXPECT_NE(std::string(e.what()).find("limit of " + std::to_string(kMaxNeurons)),
+              std::string::npos)
+        << e.what();
+  }
+  p.n = kMaxNeurons;
+  EXPECT_NO_THROW(p.validate());
   EXPECT_THROW(make_model("no-such-model"), InputError);
 }
 

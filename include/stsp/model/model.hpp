@@ -15,6 +15,24 @@ using ConstVecRef = Eigen::Ref<const Vec>;
 using VecRef = Eigen::Ref<Vec>;
 using MatRef = Eigen::Ref<Mat>;
 
+// The Jacobian of a model at one state, held in a form that applies J and
+// solves (I - gamma J) z = r in O(dim) operations. Implicit integrators solve
+// such systems at every Newton iteration; for the N-neuron network a dense
+// factorisation costs O(N^3) where the structure (3 x 3 blocks per neuron
+// plus the rank-one inhibition sum) needs O(N).
+class StructuredJacobian {
+ public:
+  virtual ~StructuredJacobian() = default;
+  // Evaluates J at (t, x); later calls use this linearisation.
+  virtual void linearise(double t, ConstVecRef x) = 0;
+  // Jv = J v.
+  virtual void apply(ConstVecRef v, VecRef Jv) const = 0;
+  // z = (I - gamma J)^{-1} r (r and z may be the same vector). Returns false
+  // when I - gamma J is singular to working precision. Re-factors only when
+  // gamma or the linearisation changed, so calls at one gamma cost O(dim).
+  virtual bool solve_shifted(double gamma, ConstVecRef r, VecRef z) = 0;
+};
+
 class Model {
  public:
   virtual ~Model() = default;
@@ -45,6 +63,10 @@ class Model {
   // the default forms J (allocation-free up to dim 16).
   virtual double rhs_tangent(double t, ConstVecRef x, const Eigen::Ref<const Mat>& S, VecRef f,
                              MatRef dS) const;
+
+  // A structured form of the Jacobian for large systems, or nullptr when the
+  // model has none (dense linear algebra is then the way).
+  virtual std::unique_ptr<StructuredJacobian> structured_jacobian() const { return nullptr; }
 
   // Trace of the Jacobian (phase-space divergence); overridden where cheaper.
   virtual double divergence(double t, ConstVecRef x) const;

@@ -8,8 +8,13 @@
 
 namespace stsp {
 
+// The largest network accepted: its state (3N numbers) and the O(N) work per
+// step of the structured paths stay small, while everything dense in N (the
+// monodromy of an orbit, a full Lyapunov spectrum) is far beyond memory there.
+inline constexpr int kMaxNeurons = 100'000;
+
 struct StspParameters {
-  int n = 3;             // number of neurons (>= 2)
+  int n = 3;             // number of neurons (2 .. kMaxNeurons)
   double gamma = 20.0;   // membrane relaxation rate Γ [1/s]
   double a = 0.4;        // sigmoid slope
   double w0 = 190.0;     // excitatory weight from the position sensor
@@ -63,6 +68,10 @@ class IsolatedNetwork final : public Model, public StspNetworkCore {
   // through one sum, so J S never forms the (mostly zero) 3N x 3N Jacobian.
   double rhs_tangent(double t, ConstVecRef x, const Eigen::Ref<const Mat>& S, VecRef f,
                      MatRef dS) const override;
+  // J = blockdiag(B_i) - z0 e_x w^T: a 3 x 3 block per neuron (x_i, u_i,
+  // phi_i) and the rank-one inhibition sum, so (I - gamma J) is solved by
+  // the Sherman-Morrison formula in O(N).
+  std::unique_ptr<StructuredJacobian> structured_jacobian() const override;
   std::vector<std::string> parameter_names() const override;
   double parameter(const std::string& name) const override;
   void set_parameter(const std::string& name, double value) override;
