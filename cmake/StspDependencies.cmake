@@ -9,7 +9,8 @@ macro(stsp_require name debian_package)
   endif()
 endmacro()
 
-stsp_require(SUNDIALS libsundials-dev COMPONENTS cvodes nvecserial sunmatrixdense sunlinsoldense)
+stsp_require(SUNDIALS libsundials-dev COMPONENTS cvodes nvecserial sunmatrixdense sunlinsoldense
+  sunlinsolspgmr)
 stsp_require(Eigen3 libeigen3-dev NO_MODULE)
 stsp_require(Ceres libceres-dev)
 stsp_require(glog libgoogle-glog-dev)  # Ceres' logger, silenced by the CLI

@@ -61,5 +61,6 @@ target_link_libraries(stsp
   PRIVATE
     SUNDIALS::cvodes_shared SUNDIALS::nvecserial_shared
     SUNDIALS::sunmatrixdense_shared SUNDIALS::sunlinsoldense_shared
+    SUNDIALS::sunlinsolspgmr_shared
     Ceres::ceres Boost::headers PkgConfig::ODE nlohmann_json::nlohmann_json
     stsp_warnings)

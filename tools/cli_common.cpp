@@ -105,6 +105,12 @@ void IntegratorCliOptions::add_to(CLI::App& app, double default_rtol, double def
       ->capture_default_str();
   app.add_option("--max-steps", max_steps, "internal steps allowed per output interval")
       ->capture_default_str();
+  app.add_option("--linear-solver", linear_solver,
+                 fmt::format("Newton solver of bdf/adams: dense (LU), krylov (GMRES with the "
+                             "network's O(N) structured solve), auto (krylov from {} state "
+                             "components)",
+                             kKrylovFromDim))
+      ->capture_default_str();
 }
 
 IntegratorOptions IntegratorCliOptions::resolve() const {
@@ -114,6 +120,7 @@ IntegratorOptions IntegratorCliOptions::resolve() const {
   o.atol = atol;
   o.max_step = max_step;
   o.max_steps = max_steps;
+  o.linear_solver = parse_linear_solver(linear_solver);
   o.validate();
   return o;
 }

@@ -48,6 +48,7 @@ struct ModelOptions {
 
 struct IntegratorCliOptions {
   std::string method = "bdf";
+  std::string linear_solver = "auto";
   double rtol = 1e-8, atol = 1e-10, max_step = 0.0;
   long max_steps = 10'000'000;
   void add_to(CLI::App& app, double default_rtol = 1e-8, double default_atol = 1e-10);

@@ -20,9 +20,15 @@ struct CvodeIntegrator::Impl {
   int n;
   sundials::Context ctx;
   sundials::NVector y, scratch;
-  sundials::Matrix A;
+  LinearSolver linear_solver;
+  sundials::Matrix A;  // dense solver only
   sundials::LinearSolver ls;
   sundials::CvodeMemory mem;
+  // Krylov solver: the structured Jacobian at the current Newton iterate
+  // (for J v) and at the last preconditioner set-up (for the solve).
+  std::unique_ptr<StructuredJacobian> jv_jacobian, precond_jacobian;
+  Mat jv_S, jv_dS;  // rhs_tangent's one-column product for models without one
+  Vec jv_f;
   EventSpec events, pending_events;
   bool initialised = false;
 
@@ -37,7 +43,20 @@ struct CvodeIntegrator::Impl {
 
   Impl(const Model& m, const IntegratorOptions& o)
       : model(m), opts(o), n(m.dim()), y(sundials::make_vector(n, ctx)),
-        scratch(sundials::make_vector(n, ctx)), fx(n), dfdp(n) {}
+        scratch(sundials::make_vector(n, ctx)),
+        linear_solver(choose_linear_solver(m, o.linear_solver)), fx(n), dfdp(n) {
+    if (linear_solver == LinearSolver::Krylov) {
+      jv_jacobian = m.structured_jacobian();
+      if (jv_jacobian) precond_jacobian = m.structured_jacobian();
+      jv_S.resize(n, 1);
+      jv_dS.resize(n, 1);
+      jv_f.resize(n);
+    } else if (n > kMaxDenseDim) {
+      throw InputError(fmt::format(
+          "a dense Jacobian of dimension {} exceeds the limit of {} (use the Krylov solver)", n,
+          kMaxDenseDim));
+    }
+  }
 
   static Impl& self(void* ud) { return *static_cast<Impl*>(ud); }
 
@@ -69,6 +88,55 @@ struct CvodeIntegrator::Impl {
       Eigen::Map<Mat> Jmap(SM_DATA_D(Jm), s.n, s.n);
       s.model.jacobian(t, ConstMap(N_VGetArrayPointer(yv), s.n), Jmap);
       return Jmap.allFinite() ? 0 : 1;
+    });
+  }
+
+  static int jac_times_setup(realtype t, N_Vector yv, N_Vector, void* ud) {
+    Impl& s = self(ud);
+    return s.guarded([&] {
+      s.jv_jacobian->linearise(t, ConstMap(N_VGetArrayPointer(yv), s.n));
+      return 0;
+    });
+  }
+
+  static int jac_times(N_Vector v, N_Vector Jv, realtype t, N_Vector yv, N_Vector, void* ud,
+                       N_Vector) {
+    Impl& s = self(ud);
+    return s.guarded([&] {
+      ConstMap vin(N_VGetArrayPointer(v), s.n);
+      MutMap out(N_VGetArrayPointer(Jv), s.n);
+      if (s.jv_jacobian) {
+        s.jv_jacobian->apply(vin, out);
+      } else {
+        s.jv_S.col(0) = vin;
+        s.model.rhs_tangent(t, ConstMap(N_VGetArrayPointer(yv), s.n), s.jv_S, s.jv_f, s.jv_dS);
+        out = s.jv_dS.col(0);
+      }
+      return out.allFinite() ? 0 : 1;
+    });
+  }
+
+  // The preconditioner is the exact inverse of I - gamma J at the set-up
+  // point: GMRES then converges in one or two iterations.
+  static int precond_setup(realtype t, N_Vector yv, N_Vector, booleantype jok,
+                           booleantype* jcur, realtype, void* ud) {
+    Impl& s = self(ud);
+    return s.guarded([&] {
+      if (!jok) s.precond_jacobian->linearise(t, ConstMap(N_VGetArrayPointer(yv), s.n));
+      *jcur = jok ? SUNFALSE : SUNTRUE;
+      return 0;
+    });
+  }
+
+  static int precond_solve(realtype, N_Vector, N_Vector, N_Vector r, N_Vector z, realtype gamma,
+                           realtype, int, void* ud) {
+    Impl& s = self(ud);
+    return s.guarded([&] {
+      MutMap out(N_VGetArrayPointer(z), s.n);
+      // Singular at this gamma: recoverable, CVODE retries a smaller step.
+      return s.precond_jacobian->solve_shifted(gamma, ConstMap(N_VGetArrayPointer(r), s.n), out)
+                 ? 0
+                 : 1;
     });
   }
 
@@ -123,11 +191,24 @@ struct CvodeIntegrator::Impl {
     check_setup(CVodeInit(m, &Impl::rhs, 0.0, y.get()), "CVodeInit");
     check_setup(CVodeSetUserData(m, this), "CVodeSetUserData");
     check_setup(CVodeSStolerances(m, opts.rtol, opts.atol), "CVodeSStolerances");
-    A.reset(SUNDenseMatrix(n, n, ctx.get()));
-    ls.reset(SUNLinSol_Dense(y.get(), A.get(), ctx.get()));
-    if (!A || !ls) throw NumericalError("CVODE: cannot create the dense linear solver");
-    check_setup(CVodeSetLinearSolver(m, ls.get(), A.get()), "CVodeSetLinearSolver");
-    check_setup(CVodeSetJacFn(m, &Impl::jac), "CVodeSetJacFn");
+    if (linear_solver == LinearSolver::Krylov) {
+      ls.reset(SUNLinSol_SPGMR(y.get(), precond_jacobian ? SUN_PREC_LEFT : SUN_PREC_NONE, 0,
+                               ctx.get()));
+      if (!ls) throw NumericalError("CVODE: cannot create the SPGMR linear solver");
+      check_setup(CVodeSetLinearSolver(m, ls.get(), nullptr), "CVodeSetLinearSolver");
+      check_setup(CVodeSetJacTimes(m, jv_jacobian ? &Impl::jac_times_setup : nullptr,
+                                   &Impl::jac_times),
+                  "CVodeSetJacTimes");
+      if (precond_jacobian)
+        check_setup(CVodeSetPreconditioner(m, &Impl::precond_setup, &Impl::precond_solve),
+                    "CVodeSetPreconditioner");
+    } else {
+      A.reset(SUNDenseMatrix(n, n, ctx.get()));
+      ls.reset(SUNLinSol_Dense(y.get(), A.get(), ctx.get()));
+      if (!A || !ls) throw NumericalError("CVODE: cannot create the dense linear solver");
+      check_setup(CVodeSetLinearSolver(m, ls.get(), A.get()), "CVodeSetLinearSolver");
+      check_setup(CVodeSetJacFn(m, &Impl::jac), "CVodeSetJacFn");
+    }
     check_setup(CVodeSetMaxNumSteps(m, opts.max_steps), "CVodeSetMaxNumSteps");
     if (opts.max_step > 0) check_setup(CVodeSetMaxStep(m, opts.max_step), "CVodeSetMaxStep");
   }
@@ -292,6 +373,10 @@ IntegratorStats CvodeIntegrator::stats() const {
   st.jac_evals = v;
   CVodeGetNumErrTestFails(m, &v);
   st.error_test_failures = v;
+  if (impl_->linear_solver == LinearSolver::Krylov) {
+    CVodeGetNumLinIters(m, &v);
+    st.linear_iterations = v;
+  }
   return st;
 }
 

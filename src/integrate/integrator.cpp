@@ -32,6 +32,31 @@ std::string method_name(Method m) {
 
 bool is_cvode(Method m) { return m == Method::Bdf || m == Method::Adams; }
 
+std::vector<std::string> linear_solver_names() { return {"auto", "dense", "krylov"}; }
+
+LinearSolver parse_linear_solver(const std::string& name) {
+  if (name == "auto") return LinearSolver::Auto;
+  if (name == "dense") return LinearSolver::Dense;
+  if (name == "krylov") return LinearSolver::Krylov;
+  throw InputError(fmt::format("unknown linear solver '{}' (known: {})", name,
+                               fmt::join(linear_solver_names(), ", ")));
+}
+
+std::string linear_solver_name(LinearSolver s) {
+  switch (s) {
+    case LinearSolver::Auto: return "auto";
+    case LinearSolver::Dense: return "dense";
+    case LinearSolver::Krylov: return "krylov";
+  }
+  return "?";
+}
+
+LinearSolver choose_linear_solver(const Model& m, LinearSolver requested) {
+  if (requested != LinearSolver::Auto) return requested;
+  return m.dim() >= kKrylovFromDim && m.structured_jacobian() ? LinearSolver::Krylov
+                                                              : LinearSolver::Dense;
+}
+
 void IntegratorOptions::validate() const {
   if (!(std::isfinite(rtol) && rtol > 0 && rtol < 1))
     throw InputError(fmt::format("rtol = {} must lie in (0, 1)", rtol));

@@ -135,10 +135,17 @@ class Rosenbrock4 final : public detail::OdeintStepper {
 
 OdeintIntegrator::OdeintIntegrator(const Model& m, const IntegratorOptions& opts)
     : Integrator(m, opts) {
-  if (opts_.method == Method::Dopri5) stepper_ = std::make_unique<Dopri5>(m, opts_);
-  else if (opts_.method == Method::Rosenbrock4) stepper_ = std::make_unique<Rosenbrock4>(m, opts_);
-  else
+  if (opts_.method == Method::Dopri5) {
+    stepper_ = std::make_unique<Dopri5>(m, opts_);
+  } else if (opts_.method == Method::Rosenbrock4) {
+    if (m.dim() > kMaxDenseDim)
+      throw InputError(fmt::format(
+          "rosenbrock4 needs a dense Jacobian; dimension {} exceeds the limit of {} (use bdf)",
+          m.dim(), kMaxDenseDim));
+    stepper_ = std::make_unique<Rosenbrock4>(m, opts_);
+  } else {
     throw InputError(fmt::format("method '{}' is not an odeint method", method_name(opts_.method)));
+  }
   x_ = Vec::Zero(m.dim());
   x_tmp_ = x_;
 }

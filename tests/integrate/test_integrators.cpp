@@ -9,6 +9,7 @@
 #include "stsp/model/factory.hpp"
 #include "stsp/model/presets.hpp"
 #include "stsp/model/reference_models.hpp"
+#include "stsp/model/stsp_network.hpp"
 
 using namespace stsp;
 
@@ -209,4 +210,138 @@ TEST(Integrators, FailuresNameTheFlagAndTime) {
   bad.rtol = -1;
   EXPECT_THROW(bad.validate(), InputError);
   EXPECT_THROW(parse_method("euler"), InputError);
+}
+
+namespace {
+
+// A network of n neurons with one of them active and unequal vesicle
+// levels, so the run has a switch of the winner in it, not only a decay.
+struct ActiveNetwork {
+  std::unique_ptr<Model> model;
+  Vec x0;
+};
+
+ActiveNetwork active_network(int n) {
+  StspParameters p;
+  p.n = n;
+  p.umax = 3;
+  p.w0 = 400;
+  p.z0 = 74.4;
+  ActiveNetwork a{make_model("stsp", p), {}};
+  a.x0 = a.model->default_initial_state();
+  a.x0.head(n).setConstant(-10.0);
+  a.x0[0] = 10.0;
+  return a;
+}
+
+// States on a grid of times with CVODE BDF and the given linear solver.
+Mat bdf_samples(const Model& m, const Vec& x0, LinearSolver solver, double rtol, double atol,
+                const std::vector<double>& times, IntegratorStats* stats = nullptr) {
+  IntegratorOptions o = opts(Method::Bdf, rtol, atol);
+  o.linear_solver = solver;
+  auto integ = make_integrator(m, o);
+  integ->reset(0, x0);
+  Mat out(m.dim(), static_cast<Eigen::Index>(times.size()));
+  for (std::size_t k = 0; k < times.size(); ++k) {
+    integ->advance(times[k]);
+    out.col(static_cast<Eigen::Index>(k)) = integ->state();
+  }
+  if (stats) *stats = integ->stats();
+  return out;
+}
+
+}  // namespace
+
+// The Krylov path (SPGMR, J v from the structured Jacobian, preconditioned by
+// its exact shifted solve) and the dense LU path integrate the same
+// trajectory: each stays within a small multiple of the tolerance of a
+// reference at a 1000 times tighter tolerance, for 3 and for 50 neurons.
+TEST(Integrators, KrylovAndDenseNewtonSolversGiveTheSameTrajectory) {
+  const std::vector<double> times{0.5, 1.0, 2.0, 3.0, 5.0};
+  for (int n : {3, 50}) {
+    const auto net = active_network(n);
+    const Model& m = *net.model;
+    const double rtol = 1e-8, atol = 1e-10;
+    const Mat ref = bdf_samples(m, net.x0, LinearSolver::Dense, rtol * 1e-3, atol * 1e-3, times);
+    IntegratorStats ks;
+    const Mat dense = bdf_samples(m, net.x0, LinearSolver::Dense, rtol, atol, times);
+    const Mat krylov = bdf_samples(m, net.x0, LinearSolver::Krylov, rtol, atol, times, &ks);
+    const double scale = ref.cwiseAbs().maxCoeff();
+    const double err_dense = (dense - ref).cwiseAbs().maxCoeff() / scale;
+    const double err_krylov = (krylov - ref).cwiseAbs().maxCoeff() / scale;
+    EXPECT_LT(err_dense, 5e-7) << "n = " << n;
+    EXPECT_LT(err_krylov, 5e-7) << "n = " << n;
+    EXPECT_LT((krylov - dense).cwiseAbs().maxCoeff() / scale, 5e-7) << "n = " << n;
+    // The winner changed: the run is not a decay to rest.
+    EXPECT_GT((ref.col(4) - ref.col(0)).cwiseAbs().maxCoeff(), 1.0) << "n = " << n;
+    // An exact preconditioner leaves GMRES about one iteration per Newton
+    // iteration; without it, the iteration count would grow with the
+    // stiffness of the inhibition.
+    EXPECT_GT(ks.linear_iterations, 0);
+    EXPECT_LT(ks.linear_iterations, 3 * ks.rhs_evals / 2) << "n = " << n;
+  }
+}
+
+// CVODES sensitivities through the Krylov solver equal the dense solver's.
+TEST(Integrators, KrylovSensitivitiesMatchDense) {
+  const auto net = active_network(10);
+  const Model& m = *net.model;
+  Mat S[2];
+  int i = 0;
+  for (LinearSolver solver : {LinearSolver::Dense, LinearSolver::Krylov}) {
+    IntegratorOptions o = opts(Method::Bdf, 1e-10, 1e-12);
+    o.linear_solver = solver;
+    CvodeIntegrator integ(m, o);
+    integ.enable_sensitivities(3, {"z0"});
+    Mat S0 = Mat::Zero(m.dim(), 3);
+    S0(0, 0) = S0(m.dim() - 1, 1) = 1.0;
+    integ.reset(0, net.x0, S0);
+    integ.advance(1.0);
+    S[i++] = integ.sensitivities();
+  }
+  EXPECT_LT((S[1] - S[0]).cwiseAbs().maxCoeff() / S[0].cwiseAbs().maxCoeff(), 1e-8);
+}
+
+// Without a structured Jacobian (the reference systems) Krylov runs
+// unpreconditioned with rhs_tangent's J v and still meets the reference.
+TEST(Integrators, KrylovWithoutStructureMatchesReference) {
+  VanDerPol vdp(1.0);
+  const Vec ref = reference_rk4(vdp, vdp.default_initial_state(), 10.0, 200000);
+  IntegratorOptions o = opts(Method::Bdf);
+  o.linear_solver = LinearSolver::Krylov;
+  auto integ = make_integrator(vdp, o);
+  integ->reset(0, vdp.default_initial_state());
+  integ->advance(10.0);
+  EXPECT_LT((integ->state() - ref).norm(), 1e-7);
+  EXPECT_GT(integ->stats().linear_iterations, 0);
+}
+
+TEST(Integrators, AutoLinearSolverIsDenseForSmallSystemsKrylovForNetworks) {
+  const auto small = active_network(3), large = active_network(kKrylovFromDim);
+  EXPECT_EQ(choose_linear_solver(*small.model, LinearSolver::Auto), LinearSolver::Dense);
+  EXPECT_EQ(choose_linear_solver(*large.model, LinearSolver::Auto), LinearSolver::Krylov);
+  Lorenz lor;
+  EXPECT_EQ(choose_linear_solver(lor, LinearSolver::Auto), LinearSolver::Dense);
+  EXPECT_EQ(choose_linear_solver(lor, LinearSolver::Krylov), LinearSolver::Krylov);
+  EXPECT_EQ(parse_linear_solver("krylov"), LinearSolver::Krylov);
+  EXPECT_THROW(parse_linear_solver("gmres"), InputError);
+}
+
+// A dense Jacobian too large for memory is refused with one line naming the
+// dimension and the limit, before anything is allocated.
+TEST(Integrators, DenseSolverRefusesHugeSystems) {
+  const int n = kMaxDenseDim / 3 + 1;
+  const auto net = active_network(n);
+  IntegratorOptions o = opts(Method::Bdf);
+  o.linear_solver = LinearSolver::Dense;
+  try {
+    auto integ = make_integrator(*net.model, o);
+    FAIL() << "dense solver of dimension " << net.model->dim() << " accepted";
+  } catch (const InputError& e) {
+    const std::string msg = e.what();
+    EXPECT_NE(msg.find(std::to_string(net.model->dim())), std::string::npos) << msg;
+    EXPECT_NE(msg.find(std::to_string(kMaxDenseDim)), std::string::npos) << msg;
+  }
+  o.linear_solver = LinearSolver::Auto;
+  EXPECT_NO_THROW(make_integrator(*net.model, o));
 }

@@ -19,14 +19,34 @@ std::string method_name(Method m);
 std::vector<std::string> method_names();
 bool is_cvode(Method m);
 
+// The linear solver of CVODE's Newton iteration. Dense: LU of I - gamma J
+// with the analytic Jacobian, O(dim^3) per factorisation. Krylov: SPGMR with
+// the product J v (the model's structured Jacobian, else rhs_tangent),
+// preconditioned by the model's exact structured solve of (I - gamma J) where
+// it has one, O(dim) per iteration. Auto: Krylov from kKrylovFromDim state
+// components on models with a structured Jacobian, dense otherwise.
+enum class LinearSolver { Auto, Dense, Krylov };
+LinearSolver parse_linear_solver(const std::string& name);  // "auto", "dense", "krylov"
+std::string linear_solver_name(LinearSolver s);
+std::vector<std::string> linear_solver_names();
+// Measured with bench/bench_network.cpp: the two cost the same near N = 10
+// neurons (dim 30) for the network; the dense LU wins below, Krylov above.
+inline constexpr int kKrylovFromDim = 24;
+// Dense matrices beyond this dimension are refused (it takes 2 GB).
+inline constexpr int kMaxDenseDim = 16'000;
+
 struct IntegratorOptions {
   Method method = Method::Bdf;
   double rtol = 1e-8;
   double atol = 1e-10;
   double max_step = 0.0;        // 0: no limit
   long max_steps = 10'000'000;  // internal steps per advance() call
+  LinearSolver linear_solver = LinearSolver::Auto;  // CVODE only
   void validate() const;        // throws InputError naming the bad option
 };
+
+// Auto resolved for model m: Dense or Krylov.
+LinearSolver choose_linear_solver(const Model& m, LinearSolver requested);
 
 // Event functions for root finding (e.g. a Poincaré section): a root is where
 // a component of g(t, x) changes sign in the requested direction.
@@ -44,6 +64,7 @@ struct AdvanceResult {
 
 struct IntegratorStats {
   long steps = 0, rhs_evals = 0, jac_evals = 0, error_test_failures = 0;
+  long linear_iterations = 0;  // Krylov iterations (CVODE with LinearSolver::Krylov)
 };
 
 // The model must outlive the integrator.
