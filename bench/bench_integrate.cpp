@@ -1,5 +1,5 @@
-// Issue 2 benchmarks: the STSP right-hand side with its Jacobian, and a 100 s
-// integration of C1 at rtol 1e-10 (the same run bench/integrate_scipy.py does).
+// The STSP right-hand side with its Jacobian, and a 100 s integration of C1
+// at rtol 1e-10 (the same run bench/integrate_scipy.py does in SciPy).
 #include <benchmark/benchmark.h>
 
 #include "stsp/integrate/integrator.hpp"

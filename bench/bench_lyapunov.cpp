@@ -1,7 +1,7 @@
-// Issue 4 benchmark: the full 9-exponent Lyapunov spectrum of C1 with the
-// defaults of `stsp lyapunov` (100 s transient, 20 s alignment, 1000 s
-// averaging, rtol 1e-8, atol 1e-10), the run bench/lyapunov_scipy.py repeats
-// in SciPy.
+// The full 9-exponent Lyapunov spectrum of C1 with the defaults of `stsp
+// lyapunov` (100 s transient, 20 s alignment, 1000 s averaging, rtol 1e-8,
+// atol 1e-10), and the same job with 100 s averaging, which
+// bench/lyapunov_scipy.py repeats in SciPy.
 #include <benchmark/benchmark.h>
 
 #include "stsp/lyapunov/spectrum.hpp"
@@ -27,6 +27,9 @@ void BM_LyapunovC1(benchmark::State& state, stsp::Method method, double duration
   state.counters["intervals"] = static_cast<double>(r.intervals);
 }
 BENCHMARK_CAPTURE(BM_LyapunovC1, dopri5_1000s, stsp::Method::Dopri5, 1000.0)
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(3);
+BENCHMARK_CAPTURE(BM_LyapunovC1, dopri5_100s, stsp::Method::Dopri5, 100.0)
     ->Unit(benchmark::kMillisecond)
     ->Iterations(3);
 // CVODE restarts at every QR; one short run shows its cost per model second.

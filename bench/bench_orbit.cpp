@@ -1,6 +1,6 @@
-// Issue 3 benchmarks: the C1 limit cycle with its Floquet multipliers at
-// rtol 1e-10, from the preset's default start (transient included), the same
-// work bench/orbit_scipy.py does in SciPy.
+// The C1 limit cycle with its Floquet multipliers at rtol 1e-10, from the
+// preset's default start (transient included), the same work
+// bench/orbit_scipy.py does in SciPy, and its parts.
 #include <benchmark/benchmark.h>
 
 #include "stsp/model/factory.hpp"

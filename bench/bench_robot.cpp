@@ -1,8 +1,8 @@
-// Issue 6 benchmarks: simulated seconds per CPU second of the closed loop (C1
-// on open ground; chaos-U4 in the maze, as in the paper's maze run), and, as
-// the in-process baseline, the same physics with the controller off (targets
-// held, the sphere rolling from a push). bench/bench_robot.py prints the
-// real-time factors and their ratios.
+// Simulated seconds per CPU second of the closed loop (C1 on open ground;
+// chaos-U4 in the maze, as in the paper's maze run), and, as the in-process
+// baseline, the same physics with the controller off (targets held, the
+// sphere rolling from a push). bench/bench_robot.py prints the real-time
+// factors and their ratios.
 #include <benchmark/benchmark.h>
 
 #include "stsp/model/presets.hpp"

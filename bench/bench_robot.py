@@ -1,27 +1,47 @@
 #!/usr/bin/python3
-"""Issue 6: real-time factors of the closed loop (simulated seconds per CPU
-second, one core) from bench_robot, and their ratio to the in-process
-baseline, the same ODE physics with the controller off. There is no SciPy
-counterpart of a rigid-body engine, so the baseline is ODE itself.
+"""Real-time factors of the robot (simulated seconds per CPU second, one
+core) from bench_robot: the closed loop on open ground (C1) and in the maze
+(chaos-U4), each next to its in-process baseline, the same ODE physics with
+the controller off. There is no SciPy counterpart of a rigid-body engine, so
+the baseline is ODE itself; "loop / physics cost" is what the network, the
+sensors and the bookkeeping add.
 
-usage: /usr/bin/python3 bench/bench_robot.py [BUILD_DIR]
+usage: bench/bench_robot.py [BUILD_DIR]
 """
-import json
-import subprocess
 import sys
-from pathlib import Path
 
-build = Path(sys.argv[1] if len(sys.argv) > 1 else Path(__file__).resolve().parents[1] / "build")
-out = subprocess.run([str(build / "bench" / "bench_robot"), "--benchmark_format=json",
-                      "--benchmark_repetitions=3", "--benchmark_report_aggregates_only=true"],
-                     check=True, capture_output=True, text=True).stdout
-rows = {b["run_name"]: b for b in json.loads(out)["benchmarks"] if b["aggregate_name"] == "median"}
-factor = {name: b["realtime_factor"] for name, b in rows.items()}
-for env in ("OpenGround", "Maze"):
-    loop = next(v for k, v in factor.items() if k.startswith(f"BM_{env}") and "PhysicsOnly" not in k)
-    plain = factor[f"BM_{env}PhysicsOnly"]
-    print(f"{env:10s} closed loop {loop:7.0f}x real time, physics only {plain:7.0f}x, "
-          f"loop / physics-only cost {plain / loop:5.2f}")
-target = 200.0
-print(f"target >= {target:.0f}x real time: "
-      + ("met" if min(factor.values()) >= target else "NOT met"))
+import bench_common as bc  # first: it selects Debian's Python
+
+WORLDS = [("OpenGround", "BM_OpenGroundC1", "open ground, C1"),
+          ("Maze", "BM_MazeChaosU4", "maze (`data/maze.txt`), chaos-U4")]
+
+
+def measure(build):
+    res = bc.gbench(build, "bench_robot", ".", repetitions=3)
+    rows, checks = [], []
+    for env, loop_name, label in WORLDS:
+        loop, plain = res[loop_name], res[f"BM_{env}PhysicsOnly"]
+        # One iteration simulates 10 s: the real-time factor is 10 s over
+        # the least CPU time of the repetitions.
+        rows.append({"work": f"robot, {label}, 10 s simulated",
+                     "toolkit": f"closed loop, {10.0 / loop['cpu_s']:.0f}× real time",
+                     "cpu_s": loop["cpu_s"], "wall_s": loop["wall_s"],
+                     "baseline": f"physics only, {10.0 / plain['cpu_s']:.0f}× real time",
+                     "baseline_cpu_s": plain["cpu_s"],
+                     "baseline_wall_s": plain["wall_s"], "ratio": plain["cpu_s"] / loop["cpu_s"],
+                     "realtime_factor": 10.0 / loop["cpu_s"],
+                     "baseline_realtime_factor": 10.0 / plain["cpu_s"]})
+        checks.append(f"{label}: closed loop {10.0 / loop['cpu_s']:.0f}x real time, physics "
+                      f"only {10.0 / plain['cpu_s']:.0f}x; the loop costs "
+                      f"{loop['cpu_s'] / plain['cpu_s']:.2f} times the physics")
+    return {"rows": rows, "checks": checks}
+
+
+def main():
+    r = measure(bc.build_dir(sys.argv[1] if len(sys.argv) > 1 else None))
+    for c in r["checks"]:
+        print(c)
+
+
+if __name__ == "__main__":
+    main()

@@ -1,35 +1,32 @@
 #!/usr/bin/python3
-"""Issue 4 baseline: the full Lyapunov spectrum of C1 in SciPy, the same
-computation as `stsp lyapunov --preset C1` with its defaults (the QR method
-with the same adaptive re-orthonormalisation rule, Dormand-Prince 5(4) via
-solve_ivp RK45 on the augmented system (x, q, V), rtol 1e-8, atol 1e-10,
-100 s transient, 20 s alignment, 1000 s averaging), next to the toolkit's
-bench_lyapunov in the same run; prints the time ratio and both spectra.
+"""Lyapunov baseline: the full spectrum of C1 in SciPy, the computation of
+`stsp lyapunov --preset C1` with its defaults (the QR method with the same
+adaptive re-orthonormalisation rule, Dormand-Prince 5(4) via solve_ivp RK45
+on the augmented system (x, q, V), rtol 1e-8, atol 1e-10, 100 s transient,
+20 s alignment), next to the toolkit's bench_lyapunov in the same run.
 
-usage: /usr/bin/python3 bench/lyapunov_scipy.py [BUILD_DIR] [--duration SECONDS]
+SciPy needs about a minute for the 1000 s averaging of the default; so that
+the whole benchmark stays short, both sides run the same job with a shorter
+averaging time (--duration, 100 s by default) and the ratio of their CPU
+times is the ratio per unit of work; the toolkit's full 1000 s run is timed
+beside it. Prints both spectra.
+
+usage: bench/lyapunov_scipy.py [BUILD_DIR] [--duration SECONDS]
 """
 import argparse
-import json
-import subprocess
-import time
-from pathlib import Path
 
+import bench_common as bc  # first: it selects Debian's Python
 import numpy as np
 from scipy.integrate import solve_ivp
 
-ap = argparse.ArgumentParser()
-ap.add_argument("build", nargs="?", default=str(Path(__file__).resolve().parents[1] / "build"))
-ap.add_argument("--duration", type=float, default=1000.0,
-                help="averaging time [s]; the toolkit's benchmark always does 1000 s")
-args = ap.parse_args()
-build = Path(args.build)
-
-from c1_scipy import N, default_start, jac_parts, rate, rhs, rhs_parts, split  # noqa: E402
+from c1_scipy import N, default_start, jac_parts, rate, rhs, rhs_parts, split
 
 n = 3 * N
 RTOL, ATOL = 1e-8, 1e-10
-TRANSIENT, ALIGN, DURATION, BLOCKS = 100.0, 20.0, args.duration, 20
+TRANSIENT, ALIGN, BLOCKS = 100.0, 20.0, 20
 MAX_INTERVAL, LOG_TARGET = 1.0, np.log(1e3)
+# The averaging times bench_lyapunov has a benchmark for.
+TOOLKIT_DURATIONS = (100.0, 1000.0)
 
 
 def augmented(t, z):
@@ -40,15 +37,15 @@ def augmented(t, z):
     return np.concatenate([rhs_parts(x, u, phi, y), [np.trace(J)], (J @ V).ravel()])
 
 
-def spectrum():
+def spectrum(duration):
     x0 = default_start()
     x = solve_ivp(rhs, (0, TRANSIENT), x0, method="RK45", rtol=RTOL, atol=ATOL).y[:, -1]
     # The same seeded start is not needed: the spectrum does not depend on it.
     Q = np.linalg.qr(np.random.default_rng(1).standard_normal((n, n)))[0]
     t, h = TRANSIENT, 0.01
     t_avg0 = TRANSIENT + ALIGN
-    t_end = t_avg0 + DURATION
-    block_len = DURATION / BLOCKS
+    t_end = t_avg0 + duration
+    block_len = duration / BLOCKS
     bounds = [t_avg0] + [t_avg0 + (b + 1) * block_len for b in range(BLOCKS - 1)] + [t_end]
     block = -1
     sums = np.zeros((BLOCKS, n))
@@ -83,31 +80,70 @@ def spectrum():
         x, Q, t = z[:n], q, stop
         if stop == boundary:
             block += 1
-    lam = sums.sum(axis=0) / DURATION
+    lam = sums.sum(axis=0) / duration
     se = (sums / block_len).std(axis=0, ddof=1) / np.sqrt(BLOCKS)
-    return lam, se, div / DURATION, intervals
+    return lam, se, div / duration, intervals
 
 
-t0, c0 = time.perf_counter(), time.process_time()
-lam, se, mean_div, intervals = spectrum()
-scipy_s, scipy_cpu = time.perf_counter() - t0, time.process_time() - c0
+def measure(build, duration=100.0):
+    if duration not in TOOLKIT_DURATIONS:
+        raise ValueError(f"--duration {duration:g}: bench_lyapunov runs "
+                         f"{', '.join(f'{d:g}' for d in TOOLKIT_DURATIONS)} s")
+    (lam, se, mean_div, intervals), wall, cpu = bc.timed(lambda: spectrum(duration))
+    res = bc.gbench(build, "bench_lyapunov", "BM_LyapunovC1/dopri5", repetitions=1)
+    same = res[f"BM_LyapunovC1/dopri5_{duration:g}s"]
+    full = res["BM_LyapunovC1/dopri5_1000s"]
+    ours = np.array([same[f"lambda{i + 1}"] for i in range(n)])
+    # The exponents near -1/T_u (three degenerate, with a fourth close by)
+    # split differently for different initial tangent vectors over a short
+    # average: compared as a cluster (its mean), the others one by one.
+    a, b = np.sort(ours), np.sort(lam)
+    clusters, start = [], 0
+    for i in range(1, n + 1):
+        if i == n or a[i] - a[i - 1] > 0.5:
+            clusters.append((start, i))
+            start = i
+    single = [abs(a[i] - b[i]) for lo, hi in clusters if hi - lo == 1 for i in [lo]]
+    grouped = [(hi - lo, abs(a[lo:hi].mean() - b[lo:hi].mean()), np.max(np.abs(a[lo:hi] - b[lo:hi])))
+               for lo, hi in clusters if hi - lo > 1]
+    dev = float(max(single))
+    work = f"C1 spectrum, 9 exponents, {duration:g} s averaging"
+    rows = [{"work": work, "toolkit": "Dopri5 (default)", "cpu_s": same["cpu_s"],
+             "wall_s": same["wall_s"], "baseline": "SciPy RK45 + numpy QR",
+             "baseline_cpu_s": cpu, "baseline_wall_s": wall, "ratio": cpu / same["cpu_s"]},
+            {"work": "C1 spectrum, 9 exponents, 1000 s averaging (`stsp lyapunov --preset C1`)",
+             "toolkit": "Dopri5 (default)", "cpu_s": full["cpu_s"], "wall_s": full["wall_s"],
+             "baseline": None, "baseline_cpu_s": None, "baseline_wall_s": None, "ratio": None}]
+    return {"rows": rows, "exponents_toolkit": ours.tolist(), "exponents_scipy": lam.tolist(),
+            "scipy_standard_errors": se.tolist(), "largest_deviation": dev,
+            "intervals_scipy": intervals, "intervals_toolkit": int(same["intervals"]),
+            "checks": [f"Lyapunov spectra of SciPy and the toolkit ({duration:g} s averaging) "
+                       f"agree to {dev:.1e}"
+                       + "".join(f"; a cluster of {k} close exponents to {m:.1e} in its mean "
+                                 f"({x:.1e} member by member)" for k, m, x in grouped)
+                       + f"; QR intervals: SciPy {intervals}, toolkit {int(same['intervals'])}"]}
 
-out = subprocess.run([str(build / "bench" / "bench_lyapunov"), "--benchmark_format=json",
-                      "--benchmark_filter=BM_LyapunovC1/dopri5"],
-                     check=True, capture_output=True, text=True).stdout
-b = json.loads(out)["benchmarks"][0]
-ours_s = b["real_time"] / 1e3 if b["time_unit"] == "ms" else b["real_time"] / 1e9
-ours_cpu = b["cpu_time"] / 1e3 if b["time_unit"] == "ms" else b["cpu_time"] / 1e9
-ours = np.array([b[f"lambda{i + 1}"] for i in range(n)])
 
-print(f"SciPy RK45 + numpy QR, C1, {DURATION:g} s averaging: {scipy_s:8.2f} s wall, "
-      f"{scipy_cpu:.2f} s CPU ({intervals} intervals)")
-print(f"toolkit Dopri5 (bench_lyapunov), 1000 s averaging:  {ours_s:8.3f} s wall, "
-      f"{ours_cpu:.3f} s CPU ({int(b['intervals'])} intervals)")
-scale = 1000.0 / DURATION
-print(f"SciPy / toolkit (same model time) = {scipy_s * scale / ours_s:7.1f}x wall, "
-      f"{scipy_cpu * scale / ours_cpu:7.1f}x CPU")
-print("exponent   toolkit        SciPy      SciPy s.e.")
-for i in range(n):
-    print(f"  {i + 1}    {ours[i]:+11.6f}  {lam[i]:+11.6f}  {se[i]:9.2e}")
-print(f"SciPy: sum {lam.sum():.8f}, mean divergence {mean_div:.8f}")
+def main():
+    ap = argparse.ArgumentParser()
+    ap.add_argument("build", nargs="?")
+    ap.add_argument("--duration", type=float, default=100.0,
+                    help="averaging time [s] of both sides: 100 or 1000")
+    args = ap.parse_args()
+    r = measure(bc.build_dir(args.build), args.duration)
+    same, full = r["rows"]
+    print(f"SciPy RK45 + numpy QR, C1, {args.duration:g} s averaging: "
+          f"{same['baseline_cpu_s']:8.2f} s CPU ({r['intervals_scipy']} intervals)")
+    print(f"toolkit Dopri5, {args.duration:g} s averaging: {same['cpu_s']:8.3f} s CPU "
+          f"({r['intervals_toolkit']} intervals); SciPy / toolkit = {same['ratio']:.1f}x")
+    print(f"toolkit Dopri5, 1000 s averaging: {full['cpu_s']:8.3f} s CPU")
+    print("exponent   toolkit        SciPy      SciPy s.e.")
+    for i in range(n):
+        print(f"  {i + 1}    {r['exponents_toolkit'][i]:+11.6f}  {r['exponents_scipy'][i]:+11.6f}"
+              f"  {r['scipy_standard_errors'][i]:9.2e}")
+    for c in r["checks"]:
+        print(c)
+
+
+if __name__ == "__main__":
+    main()

@@ -1,27 +1,24 @@
 #!/usr/bin/python3
-"""Issue 3 baseline: the C1 limit cycle and its Floquet multipliers at rtol
-1e-10 in SciPy, from the preset's default start, transient included:
+"""Periodic-orbit baseline: the C1 limit cycle and its Floquet multipliers at
+rtol 1e-10 in SciPy, from the preset's default start, transient included:
 solve_ivp (RK45 with a Poincare-section event) for the transient and return
 time, scipy.optimize.root (hybr) on the single-shooting residual with its
 Jacobian from the variational equations (solve_ivp DOP853, rtol 1e-10), and
 numpy's eigenvalues of the monodromy. Runs the toolkit's bench_orbit in the
-same script, prints the time ratios and checks both give the same orbit.
+same script (the same work, and its parts), gives the ratios of CPU times
+and checks both find the same orbit.
 
-usage: /usr/bin/python3 bench/orbit_scipy.py [BUILD_DIR]
+usage: bench/orbit_scipy.py [BUILD_DIR]
 """
-import json
 import subprocess
 import sys
-import time
-from pathlib import Path
 
+import bench_common as bc  # first: it selects Debian's Python
 import numpy as np
 from scipy.integrate import solve_ivp
 from scipy.optimize import root
 
-from c1_scipy import N, default_start, jac, rhs  # bench/ is on sys.path when run as a script
-
-build = Path(sys.argv[1] if len(sys.argv) > 1 else Path(__file__).resolve().parents[1] / "build")
+from c1_scipy import N, default_start, jac, rhs
 
 
 n = 3 * N
@@ -78,34 +75,52 @@ def orbit():
     return res.x[n], mu[np.argsort(-np.abs(mu))]
 
 
-reps = 3
-best = np.inf
-for _ in range(reps):
-    t0 = time.perf_counter()
-    T_scipy, mu_scipy = orbit()
-    best = min(best, time.perf_counter() - t0)
-scipy_ms = best * 1e3
+PARTS = [("BM_OrbitFloquetC1/dopri5", "variational equations (Dopri5, default)"),
+         ("BM_OrbitFloquetC1/bdf", "CVODES sensitivities (BDF)"),
+         ("BM_TransientC1", "of which: transient to the section (Dopri5)"),
+         ("BM_MonodromyC1/dopri5", "of which: one period with the monodromy (Dopri5)"),
+         ("BM_MonodromyC1/bdf", "one period with the monodromy, CVODES BDF"),
+         ("BM_MonodromyC1/adams", "one period with the monodromy, CVODES Adams")]
 
-out = subprocess.run([str(build / "bench" / "bench_orbit"), "--benchmark_format=json",
-                      "--benchmark_filter=BM_(OrbitFloquetC1|TransientC1|MonodromyC1)"],
-                     check=True, capture_output=True, text=True).stdout
-res = {b["name"]: b for b in json.loads(out)["benchmarks"]}
 
-csv = subprocess.run([str(build / "tools" / "stsp"), "orbit", "--preset", "C1", "--multipliers",
-                      "--format", "csv", "--precision", "15"],
-                     check=True, capture_output=True, text=True).stdout.strip().splitlines()
-row = dict(zip(csv[0].split(","), csv[1].split(",")))
-T_ours = float(row["period_s"])
-mu_ours = np.array([float(row[f"mu{k}_abs"]) for k in range(1, n + 1)])
+def measure(build):
+    (T_scipy, mu_scipy), wall, cpu = bc.timed(orbit, repetitions=3)
+    res = bc.gbench(build, "bench_orbit", "BM_(OrbitFloquetC1|TransientC1|MonodromyC1)",
+                    repetitions=5)
+    csv = subprocess.run([str(build / "tools" / "stsp"), "orbit", "--preset", "C1",
+                          "--multipliers", "--format", "csv", "--precision", "15"],
+                         check=True, capture_output=True, text=True).stdout.strip().splitlines()
+    row = dict(zip(csv[0].split(","), csv[1].split(",")))
+    T_ours = float(row["period_s"])
+    mu_ours = np.array([float(row[f"mu{k}_abs"]) for k in range(1, n + 1)])
+    rows = []
+    for name, label in PARTS:
+        b = res[name]
+        full = name.startswith("BM_OrbitFloquetC1")
+        rows.append({"work": "C1 cycle + Floquet, rtol 1e-10", "toolkit": label,
+                     "cpu_s": b["cpu_s"], "wall_s": b["wall_s"],
+                     "baseline": "SciPy" if full else None,
+                     "baseline_cpu_s": cpu if full else None,
+                     "baseline_wall_s": wall if full else None,
+                     "ratio": cpu / b["cpu_s"] if full else None})
+    rel = abs(T_ours - T_scipy) / T_scipy
+    return {"rows": rows, "period_relative_difference": rel,
+            "mu_trivial_err": res["BM_OrbitFloquetC1/dopri5"]["mu_trivial_err"],
+            "checks": [f"periods of SciPy and the toolkit agree to {rel:.1e} (relative); "
+                       "leading |mu|: toolkit " + " ".join(f"{v:.3e}" for v in mu_ours[:3])
+                       + ", SciPy " + " ".join(f"{v:.3e}" for v in np.abs(mu_scipy[:3]))]}
 
-print(f"SciPy (RK45 transient, root hybr + DOP853 variational equations), C1, rtol 1e-10: "
-      f"{scipy_ms:9.2f} ms")
-for name, b in res.items():
-    ms = b["real_time"] if b["time_unit"] == "ms" else b["real_time"] / 1e6
-    extra = "" if not name.startswith("BM_OrbitFloquetC1") else \
-        f"   SciPy/toolkit = {scipy_ms / ms:7.1f}x   |mu_trivial - 1| = {b['mu_trivial_err']:.1e}"
-    print(f"{name:32s} {ms:9.3f} ms{extra}")
-print(f"period: toolkit {T_ours:.12f}  SciPy {T_scipy:.12f}  "
-      f"relative difference {abs(T_ours - T_scipy) / T_scipy:.1e}")
-print("|mu| toolkit:", " ".join(f"{v:.3e}" for v in mu_ours[:3]),
-      "  SciPy:", " ".join(f"{v:.3e}" for v in np.abs(mu_scipy[:3])))
+
+def main():
+    r = measure(bc.build_dir(sys.argv[1] if len(sys.argv) > 1 else None))
+    print(f"SciPy (RK45 transient, root hybr + DOP853 variational equations), C1, rtol 1e-10: "
+          f"{r['rows'][0]['baseline_cpu_s'] * 1e3:9.2f} ms CPU")
+    for row in r["rows"]:
+        extra = f"   SciPy / toolkit = {row['ratio']:7.1f}x" if row["ratio"] else ""
+        print(f"{row['toolkit']:50s} {row['cpu_s'] * 1e3:9.3f} ms CPU{extra}")
+    for c in r["checks"]:
+        print(c)
+
+
+if __name__ == "__main__":
+    main()

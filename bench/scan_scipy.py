@@ -1,27 +1,26 @@
 #!/usr/bin/python3
 """Phase-scan benchmark: `stsp scan` against SciPy doing the same per-point work.
 
-Part 1, same work in both: one grid line (w0 = 190, z0 = 450..700, 40 points,
-U_max = 1) in continuation mode: a transient to the C1 rotating wave at the
-first point, then at every point Newton shooting of the periodic orbit from
-the neighbour's (variational equations for the monodromy, DOP853 at rtol 1e-8)
-and the Floquet multipliers. Prints both times and their ratio.
+Part 1, the same work on both sides: one grid line (w0 = 190, z0 = 450..700,
+40 points, U_max = 1) in continuation mode: a transient to the C1 rotating
+wave at the first point, then at every point Newton shooting of the periodic
+orbit from the neighbour's (variational equations for the monodromy, DOP853
+at rtol 1e-8) and the Floquet multipliers. Ratio of CPU times.
 
-Part 2: the 100 x 100 (w0 150..300, z0 0..800) scan of the issue with 1 and 2
-threads (wall and CPU time; the machine may be shared, so CPU time is quoted
-too).
+Part 2: the 100 x 100 (w0 150..300, z0 0..800) phase diagram with 1 and 2
+threads (wall and CPU time), and a check that both tables are identical.
 
-Usage: bench/scan_scipy.py BUILD_DIR [--skip-grid]
+usage: bench/scan_scipy.py [BUILD_DIR] [--skip-grid]
 """
 import os
-import subprocess
 import sys
-import time
+import tempfile
 
+import bench_common as bc  # first: it selects Debian's Python
 import numpy as np
 from scipy.integrate import solve_ivp
 
-from c1_scipy import N, rhs_jac  # bench/ is on sys.path when run as a script
+from c1_scipy import N, rhs_jac
 
 
 def flow(x0, T, w0, z0):
@@ -79,46 +78,63 @@ def scipy_line(z0s, w0=190.0):
     return rows
 
 
-def run(cmd):
-    t0 = time.perf_counter()
-    r0 = os.times()
-    subprocess.run(cmd, check=True, stdout=subprocess.DEVNULL)
-    r1 = os.times()
-    return time.perf_counter() - t0, (r1.children_user - r0.children_user) + (
-        r1.children_system - r0.children_system)
+def measure(build, grid=True):
+    stsp = build / "tools" / "stsp"
+    z0s = np.linspace(450, 700, 40)
+    rows, checks = [], []
+    with tempfile.TemporaryDirectory(prefix="stsp-bench-") as tmp:
+        line = os.path.join(tmp, "line.csv")
+        best = (float("inf"), float("inf"))
+        for _ in range(3):
+            if os.path.exists(line):
+                os.remove(line)
+            wall, cpu = bc.run_timed([stsp, "scan", "--w0", "190", "--z0", "450:700:40",
+                                      "--threads", "1", "--progress", "never", "-o", line])
+            best = (min(best[0], wall), min(best[1], cpu))
+        scipy_rows, s_wall, s_cpu = bc.timed(lambda: scipy_line(z0s))
+        with open(line) as f:
+            lines = [l for l in f.read().splitlines() if l and not l.startswith("#")][1:]
+        Tc = [float(l.split(",")[5]) for l in lines]
+        dT = max(abs(r[1] - t) for r, t in zip(scipy_rows, Tc))
+        rows.append({"work": "line of 40 orbits + Floquet (w0 = 190, z0 = 450..700)",
+                     "toolkit": "`stsp scan`, 1 thread", "wall_s": best[0], "cpu_s": best[1],
+                     "baseline": "SciPy DOP853 + Newton", "baseline_cpu_s": s_cpu,
+                     "baseline_wall_s": s_wall, "ratio": s_cpu / best[1]})
+        checks.append(f"periods of the line agree to {dT:.1e} s; SciPy converged at "
+                      f"{sum(r[2] for r in scipy_rows)} of 40 points")
+        if grid:
+            tables = []
+            for threads in (1, 2):
+                out = os.path.join(tmp, f"grid_{threads}.csv")
+                wall, cpu = bc.run_timed([stsp, "scan", "--w0", "150:300:100", "--z0",
+                                          "0:800:100", "--threads", str(threads), "--progress",
+                                          "never", "-o", out])
+                with open(out) as f:
+                    tables.append(f.read())
+                rows.append({"work": "100 x 100 phase diagram (w0 150..300, z0 0..800)",
+                             "toolkit": f"`stsp scan`, {threads} thread{'s' if threads > 1 else ''}",
+                             "wall_s": wall, "cpu_s": cpu, "baseline": None,
+                             "baseline_cpu_s": None, "baseline_wall_s": None, "ratio": None})
+            kinds = {}
+            for l in [l for l in tables[0].splitlines() if l and not l.startswith("#")][1:]:
+                k = l.split(",")[3]
+                kinds[k] = kinds.get(k, 0) + 1
+            checks.append("the 1- and 2-thread tables are "
+                          + ("identical" if tables[0] == tables[1] else "DIFFERENT")
+                          + "; points: " + ", ".join(f"{v} {k}" for k, v in sorted(kinds.items())))
+    return {"rows": rows, "line_period_difference_s": dT, "checks": checks}
 
 
 def main():
-    build = sys.argv[1] if len(sys.argv) > 1 else "build"
-    stsp = os.path.join(build, "tools", "stsp")
-    z0s = np.linspace(450, 700, 40)
-    out = "/tmp/stsp_bench_line.csv"
-    if os.path.exists(out):
-        os.remove(out)
-    wall_c, cpu_c = run([stsp, "scan", "--w0", "190", "--z0", "450:700:40", "--threads", "1",
-                         "--progress", "never", "-o", out])
-    t0 = time.perf_counter()
-    rows = scipy_line(z0s)
-    wall_s = time.perf_counter() - t0
-    print(f"line of 40 orbits (shooting + Floquet): stsp {wall_c:.2f} s wall ({cpu_c:.2f} s CPU), "
-          f"SciPy {wall_s:.2f} s; SciPy / stsp = {wall_s / wall_c:.1f} (wall)")
-    with open(out) as f:
-        lines = f.read().splitlines()[2:]
-    Tc = [float(l.split(",")[5]) for l in lines]
-    print("  period agreement max |T_scipy - T_stsp| =",
-          f"{max(abs(r[1] - t) for r, t in zip(rows, Tc)):.2e} s;",
-          "scipy converged at", sum(r[2] for r in rows), "of 40 points")
-    if "--skip-grid" in sys.argv:
-        return
-    for threads in (1, 2):
-        out = f"/tmp/stsp_bench_grid_{threads}.csv"
-        if os.path.exists(out):
-            os.remove(out)
-        wall, cpu = run([stsp, "scan", "--w0", "150:300:100", "--z0", "0:800:100", "--threads",
-                         str(threads), "--progress", "never", "-o", out])
-        print(f"100 x 100 scan, {threads} thread(s): {wall:.1f} s wall, {cpu:.1f} s CPU")
-    same = open("/tmp/stsp_bench_grid_1.csv").read() == open("/tmp/stsp_bench_grid_2.csv").read()
-    print("  1- and 2-thread tables identical:", same)
+    args = [a for a in sys.argv[1:] if not a.startswith("--")]
+    r = measure(bc.build_dir(args[0] if args else None), grid="--skip-grid" not in sys.argv)
+    for row in r["rows"]:
+        base = (f"; {row['baseline']} {row['baseline_cpu_s']:.2f} s CPU, "
+                f"ratio {row['ratio']:.1f}x" if row["ratio"] else "")
+        print(f"{row['work']}: {row['toolkit']} {row['wall_s']:.2f} s wall, "
+              f"{row['cpu_s']:.2f} s CPU{base}")
+    for c in r["checks"]:
+        print(c)
 
 
 if __name__ == "__main__":

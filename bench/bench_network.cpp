@@ -1,0 +1,133 @@
+// Cost against the number of neurons N: `stsp simulate` (CVODE BDF with the
+// dense LU or the Krylov solver), the leading Lyapunov exponents and the
+// pieces of an orbit computation (the variational flow with the full
+// monodromy, the Floquet multipliers of a formed monodromy). Every figure is
+// per simulated second where time is simulated; bench/network_scaling.py
+// fits the exponent of N and plots it.
+#include <benchmark/benchmark.h>
+
+#include "stsp/integrate/flow_map.hpp"
+#include "stsp/integrate/integrator.hpp"
+#include "stsp/lyapunov/spectrum.hpp"
+#include "stsp/model/stsp_network.hpp"
+#include "stsp/orbit/floquet.hpp"
+#include "stsp/orbit/shooting.hpp"
+
+namespace {
+
+// C1's parameters for any N (the command line's `--neurons N`).
+stsp::IsolatedNetwork network(int n) {
+  stsp::StspParameters p;
+  p.n = n;
+  return stsp::IsolatedNetwork(p);
+}
+
+void set_counters(benchmark::State& state, double simulated, const stsp::IntegratorStats& st) {
+  state.counters["n"] = static_cast<double>(state.range(0));
+  state.counters["simulated_s"] = simulated;
+  state.counters["steps"] = static_cast<double>(st.steps);
+  state.counters["rhs_evals"] = static_cast<double>(st.rhs_evals);
+  state.counters["linear_iterations"] = static_cast<double>(st.linear_iterations);
+}
+
+// `stsp simulate --neurons N --t-end T` with its defaults (BDF, rtol 1e-8,
+// atol 1e-10, from the default start), without the output.
+void BM_NetworkSimulate(benchmark::State& state, stsp::LinearSolver solver, double t_end) {
+  const auto m = network(static_cast<int>(state.range(0)));
+  stsp::IntegratorOptions o;
+  o.linear_solver = solver;
+  stsp::IntegratorStats st;
+  for (auto _ : state) {
+    auto integ = stsp::make_integrator(m, o);
+    integ->reset(0.0, m.default_initial_state());
+    integ->advance(t_end);
+    benchmark::DoNotOptimize(integ->state().data());
+    st = integ->stats();
+  }
+  set_counters(state, t_end, st);
+}
+BENCHMARK_CAPTURE(BM_NetworkSimulate, krylov, stsp::LinearSolver::Krylov, 1.0)
+    ->Arg(3)->Arg(5)->Arg(7)->Arg(10)->Arg(20)->Arg(30)->Arg(100)->Arg(300)->Arg(1000)->Arg(3000)->Arg(10000)
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_NetworkSimulate, dense, stsp::LinearSolver::Dense, 1.0)
+    ->Arg(3)->Arg(5)->Arg(7)->Arg(10)->Arg(20)->Arg(30)->Arg(100)
+    ->Unit(benchmark::kMillisecond);
+
+// The k = 3 leading exponents over `duration` seconds after a 1 s transient
+// (`stsp lyapunov --neurons N --exponents 3`), Dopri5 (the default) or BDF.
+void BM_NetworkLyapunov(benchmark::State& state, stsp::Method method, double duration) {
+  const auto m = network(static_cast<int>(state.range(0)));
+  stsp::LyapunovOptions o;
+  o.exponents = 3;
+  o.transient = 1.0;
+  o.align = 0.0;
+  o.duration = duration;
+  o.integrator.method = method;
+  stsp::LyapunovResult r;
+  for (auto _ : state) {
+    r = stsp::lyapunov_spectrum(m, m.default_initial_state(), o);
+    benchmark::DoNotOptimize(r.exponents.data());
+  }
+  set_counters(state, o.transient + o.align + duration, r.stats);
+  state.counters["lambda1"] = r.exponents.front();
+}
+BENCHMARK_CAPTURE(BM_NetworkLyapunov, dopri5, stsp::Method::Dopri5, 2.0)
+    ->Arg(3)->Arg(10)->Arg(30)->Arg(100)->Arg(300)->Arg(1000)->Arg(3000)->Arg(10000)
+    ->Unit(benchmark::kMillisecond);
+// BDF carries the tangent vectors as CVODES sensitivities of the state with
+// its divergence integral appended, a system without a structured Jacobian:
+// dense LU, O(N^3).
+BENCHMARK_CAPTURE(BM_NetworkLyapunov, bdf, stsp::Method::Bdf, 2.0)
+    ->Arg(3)->Arg(10)->Arg(30)
+    ->Unit(benchmark::kMillisecond);
+
+// The orbit's variational flow: 1 s of phi(x0, t) with the full 3N x 3N
+// monodromy (Dopri5, the shooting default), from the state after a 1 s
+// transient.
+void BM_NetworkMonodromy(benchmark::State& state) {
+  const auto m = network(static_cast<int>(state.range(0)));
+  stsp::IntegratorOptions warm;
+  warm.linear_solver = stsp::LinearSolver::Krylov;
+  auto integ = stsp::make_integrator(m, warm);
+  integ->reset(0.0, m.default_initial_state());
+  integ->advance(1.0);
+  const stsp::Vec x = integ->state();
+  stsp::FlowMap flow(m, stsp::ShootingOptions::default_integrator());
+  stsp::Vec end(m.dim());
+  stsp::Mat M;
+  long steps = 0;
+  for (auto _ : state) {
+    const long before = flow.steps();
+    flow.evaluate(x, 1.0, end, &M);
+    steps = flow.steps() - before;
+    benchmark::DoNotOptimize(M.data());
+  }
+  state.counters["n"] = static_cast<double>(state.range(0));
+  state.counters["simulated_s"] = 1.0;
+  state.counters["steps"] = static_cast<double>(steps);
+}
+BENCHMARK(BM_NetworkMonodromy)
+    ->Arg(3)->Arg(10)->Arg(30)->Arg(100)->Arg(300)
+    ->Unit(benchmark::kMillisecond);
+
+// Floquet multipliers of a formed 3N x 3N monodromy (Eigen's eigenvalues,
+// O(N^3)); the matrix is the flow's over 1 s.
+void BM_NetworkFloquet(benchmark::State& state) {
+  const auto m = network(static_cast<int>(state.range(0)));
+  stsp::FlowMap flow(m, stsp::ShootingOptions::default_integrator());
+  const stsp::Vec x = m.default_initial_state();
+  stsp::Vec end(m.dim());
+  stsp::Mat M;
+  flow.evaluate(x, 1.0, end, &M);
+  for (auto _ : state) {
+    const auto fl = stsp::floquet_analysis(m, x, 1.0, M);
+    benchmark::DoNotOptimize(fl.multipliers.data());
+  }
+  state.counters["n"] = static_cast<double>(state.range(0));
+}
+BENCHMARK(BM_NetworkFloquet)->Arg(3)->Arg(10)->Arg(30)->Arg(100)->Arg(300)
+    ->Unit(benchmark::kMillisecond);
+
+}  // namespace
+
+BENCHMARK_MAIN();
