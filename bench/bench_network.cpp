@@ -6,8 +6,8 @@
 // fits the exponent of N and plots it.
 #include <benchmark/benchmark.h>
 
-#include "stsp/integrate/flow_map.hpp"
 #include "stsp/integrate/integrator.hpp"
+#include "stsp/integrate/variational_flow.hpp"
 #include "stsp/lyapunov/spectrum.hpp"
 #include "stsp/model/stsp_network.hpp"
 #include "stsp/orbit/floquet.hpp"
@@ -92,15 +92,17 @@ void BM_NetworkMonodromy(benchmark::State& state) {
   integ->reset(0.0, m.default_initial_state());
   integ->advance(1.0);
   const stsp::Vec x = integ->state();
-  stsp::FlowMap flow(m, stsp::ShootingOptions::default_integrator());
-  stsp::Vec end(m.dim());
-  stsp::Mat M;
+  // The flow as shooting configures it.
+  stsp::ShootingProblem shooting(m, 1, stsp::ShootingOptions::default_integrator());
+  stsp::VariationalFlow& flow = shooting.flow();
+  const stsp::Mat I = stsp::Mat::Identity(m.dim(), m.dim());
   long steps = 0;
   for (auto _ : state) {
-    const long before = flow.steps();
-    flow.evaluate(x, 1.0, end, &M);
-    steps = flow.steps() - before;
-    benchmark::DoNotOptimize(M.data());
+    const long before = flow.stats().steps;
+    flow.reset(0.0, x, I);
+    flow.advance(1.0);
+    steps = flow.stats().steps - before;
+    benchmark::DoNotOptimize(flow.tangents().data());
   }
   state.counters["n"] = static_cast<double>(state.range(0));
   state.counters["simulated_s"] = 1.0;
@@ -114,11 +116,12 @@ BENCHMARK(BM_NetworkMonodromy)
 // O(N^3)); the matrix is the flow's over 1 s.
 void BM_NetworkFloquet(benchmark::State& state) {
   const auto m = network(static_cast<int>(state.range(0)));
-  stsp::FlowMap flow(m, stsp::ShootingOptions::default_integrator());
   const stsp::Vec x = m.default_initial_state();
-  stsp::Vec end(m.dim());
-  stsp::Mat M;
-  flow.evaluate(x, 1.0, end, &M);
+  stsp::ShootingProblem shooting(m, 1, stsp::ShootingOptions::default_integrator());
+  stsp::VariationalFlow& flow = shooting.flow();
+  flow.reset(0.0, x, stsp::Mat::Identity(m.dim(), m.dim()));
+  flow.advance(1.0);
+  const stsp::Mat M = flow.tangents();
   for (auto _ : state) {
     const auto fl = stsp::floquet_analysis(m, x, 1.0, M);
     benchmark::DoNotOptimize(fl.multipliers.data());

@@ -41,7 +41,9 @@ def markdown(results):
            f"load average {' / '.join(map(str, results['load_before']))} before and "
            f"{' / '.join(map(str, results['load_after']))} after (1, 5, 15 min); "
            f"{results['elapsed_s']:.0f} s in all. Python {m['python']}, NumPy {m['numpy']}, "
-           f"SciPy {m['scipy']}.", "",
+           f"SciPy {m['scipy']}."
+           + (" **Quick mode (smoke test): not the documented figures.**"
+              if results.get("quick") else ""), "",
            "| work | toolkit | CPU | wall | baseline | baseline CPU | baseline / toolkit (CPU) |",
            "|---|---|---|---|---|---|---|"]
     for key in SECTIONS:
@@ -54,13 +56,17 @@ def markdown(results):
                        f"{fmt_time(r['baseline_cpu_s'])} | {fmt_ratio(r['ratio'])} |")
     net = results["sections"].get("network")
     if net:
-        out += ["", "| network of N neurons | N | CPU per simulated second at the largest N "
-                "| fitted exponent of N (N ≥ 30) |", "|---|---|---|---|"]
+        ns = sorted({n for s in net["series"] for n in s["n"]})
+        out += ["", "CPU time per simulated second (Floquet: per call) against the number of "
+                "neurons N; the exponent of N is the least-squares slope of log cost against "
+                "log N over N ≥ 30:", "",
+                "| network of N neurons | " + " | ".join(f"N = {n}" for n in ns)
+                + " | exponent of N |", "|---|" + "---|" * (len(ns) + 1)]
         for s in net["series"]:
-            unit = "per call" if s["unit"] == "per call" else ""
+            cost = dict(zip(s["n"], s["cpu_s"]))
             exp = "—" if s["exponent"] is None else f"{s['exponent']:.2f}"
-            out.append(f"| {s['label']} | {s['n'][0]}..{s['n'][-1]} | "
-                       f"{fmt_time(s['cpu_s'][-1])} {unit} | {exp} |")
+            out.append(f"| {s['label']} | "
+                       + " | ".join(fmt_time(cost.get(n)) for n in ns) + f" | {exp} |")
     out += ["", "Checks of the same run:", ""]
     for key in SECTIONS + ["network"]:
         for c in results["sections"].get(key, {}).get("checks", []):

@@ -16,8 +16,8 @@ WORLDS = [("OpenGround", "BM_OpenGroundC1", "open ground, C1"),
           ("Maze", "BM_MazeChaosU4", "maze (`data/maze.txt`), chaos-U4")]
 
 
-def measure(build):
-    res = bc.gbench(build, "bench_robot", ".", repetitions=3)
+def measure(build, quick=False):
+    res = bc.gbench(build, "bench_robot", ".", repetitions=1 if quick else 3)
     rows, checks = [], []
     for env, loop_name, label in WORLDS:
         loop, plain = res[loop_name], res[f"BM_{env}PhysicsOnly"]
@@ -33,7 +33,8 @@ def measure(build):
                      "baseline_realtime_factor": 10.0 / plain["cpu_s"]})
         checks.append(f"{label}: closed loop {10.0 / loop['cpu_s']:.0f}x real time, physics "
                       f"only {10.0 / plain['cpu_s']:.0f}x; the loop costs "
-                      f"{loop['cpu_s'] / plain['cpu_s']:.2f} times the physics")
+                      f"{loop['cpu_s'] / plain['cpu_s']:.2f} times the physics "
+                      f"({100 * (loop['cpu_s'] / plain['cpu_s'] - 1):+.0f} %)")
     return {"rows": rows, "checks": checks}
 
 

@@ -19,13 +19,14 @@ METHODS = [("bdf", "CVODES BDF"), ("adams", "CVODES Adams"), ("dopri5", "Odeint 
            ("rosenbrock4", "Odeint Rosenbrock4")]
 
 
-def measure(build):
+def measure(build, quick=False):
+    reps = 1 if quick else 5
     x0 = default_start()
     sol, wall, cpu = bc.timed(lambda: solve_ivp(rhs, (0.0, 100.0), x0, method="LSODA",
                                                 jac=lambda t, s: jac(s), rtol=1e-10,
-                                                atol=1e-10), repetitions=5)
+                                                atol=1e-10), repetitions=reps)
     assert sol.success, sol.message
-    res = bc.gbench(build, "bench_integrate", "BM_(IntegrateC1|Rhs)", repetitions=5)
+    res = bc.gbench(build, "bench_integrate", "BM_(IntegrateC1|Rhs)", repetitions=reps)
     csv = subprocess.run([str(build / "tools" / "stsp"), "simulate", "--preset", "C1", "--t-end",
                           "100", "--dt", "100", "--rtol", "1e-10", "--atol", "1e-10", "--format",
                           "csv"], check=True, capture_output=True, text=True).stdout

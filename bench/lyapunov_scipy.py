@@ -5,11 +5,10 @@ adaptive re-orthonormalisation rule, Dormand-Prince 5(4) via solve_ivp RK45
 on the augmented system (x, q, V), rtol 1e-8, atol 1e-10, 100 s transient,
 20 s alignment), next to the toolkit's bench_lyapunov in the same run.
 
-SciPy needs about a minute for the 1000 s averaging of the default; so that
-the whole benchmark stays short, both sides run the same job with a shorter
-averaging time (--duration, 100 s by default) and the ratio of their CPU
-times is the ratio per unit of work; the toolkit's full 1000 s run is timed
-beside it. Prints both spectra.
+Both sides run the same job, 1000 s of averaging by default (SciPy needs
+a minute or two; --duration 100 for a shorter one). Beside it the toolkit's
+other error controls (strict: tangents as tightly as the state; the state
+alone) and the Lorenz spectrum over 1000 s. Prints both spectra.
 
 usage: bench/lyapunov_scipy.py [BUILD_DIR] [--duration SECONDS]
 """
@@ -85,58 +84,102 @@ def spectrum(duration):
     return lam, se, div / duration, intervals
 
 
-def measure(build, duration=100.0):
+def _compare(ours, lam):
+    """Largest deviation of the singly resolved exponents, and per cluster of
+    close ones (the three degenerate near -1/T_u with a fourth close by, which
+    split differently for different initial tangent vectors over a finite
+    average): (size, deviation of the means, largest member deviation)."""
+    a, b = np.sort(ours), np.sort(lam)
+    clusters, start = [], 0
+    for i in range(1, len(a) + 1):
+        if i == len(a) or a[i] - a[i - 1] > 0.5:
+            clusters.append((start, i))
+            start = i
+    single = [abs(a[lo] - b[lo]) for lo, hi in clusters if hi - lo == 1]
+    grouped = [(hi - lo, abs(a[lo:hi].mean() - b[lo:hi].mean()),
+                np.max(np.abs(a[lo:hi] - b[lo:hi]))) for lo, hi in clusters if hi - lo > 1]
+    return float(max(single)), grouped
+
+
+def _exponents(b, k):
+    return np.array([b[f"lambda{i + 1}"] for i in range(k)])
+
+
+def _row(work, toolkit, b, baseline=None, cpu=None, wall=None):
+    return {"work": work, "toolkit": toolkit, "cpu_s": b["cpu_s"], "wall_s": b["wall_s"],
+            "baseline": baseline, "baseline_cpu_s": cpu, "baseline_wall_s": wall,
+            "ratio": cpu / b["cpu_s"] if cpu else None}
+
+
+def measure(build, duration=None, quick=False):
+    """SciPy and the toolkit on the same job (C1, `duration` s of averaging:
+    1000, the default of `stsp lyapunov`, or 100 in the quick mode), the
+    toolkit's other error controls beside it, and Lorenz over 1000 s."""
+    if duration is None:
+        duration = 100.0 if quick else 1000.0
     if duration not in TOOLKIT_DURATIONS:
         raise ValueError(f"--duration {duration:g}: bench_lyapunov runs "
                          f"{', '.join(f'{d:g}' for d in TOOLKIT_DURATIONS)} s")
     (lam, se, mean_div, intervals), wall, cpu = bc.timed(lambda: spectrum(duration))
-    res = bc.gbench(build, "bench_lyapunov", "BM_LyapunovC1/dopri5", repetitions=1)
-    same = res[f"BM_LyapunovC1/dopri5_{duration:g}s"]
-    full = res["BM_LyapunovC1/dopri5_1000s"]
-    ours = np.array([same[f"lambda{i + 1}"] for i in range(n)])
-    # The exponents near -1/T_u (three degenerate, with a fourth close by)
-    # split differently for different initial tangent vectors over a short
-    # average: compared as a cluster (its mean), the others one by one.
-    a, b = np.sort(ours), np.sort(lam)
-    clusters, start = [], 0
-    for i in range(1, n + 1):
-        if i == n or a[i] - a[i - 1] > 0.5:
-            clusters.append((start, i))
-            start = i
-    single = [abs(a[i] - b[i]) for lo, hi in clusters if hi - lo == 1 for i in [lo]]
-    grouped = [(hi - lo, abs(a[lo:hi].mean() - b[lo:hi].mean()), np.max(np.abs(a[lo:hi] - b[lo:hi])))
-               for lo, hi in clusters if hi - lo > 1]
-    dev = float(max(single))
+    names = [f"BM_LyapunovC1/dopri5_{duration:g}s"]
+    if not quick:
+        names += ["BM_LyapunovC1/dopri5_strict_1000s", "BM_LyapunovC1/dopri5_state_only_1000s",
+                  "BM_LyapunovLorenz/dopri5_1000s", "BM_LyapunovLorenz/dopri5_strict_1000s"]
+    res = bc.gbench(build, "bench_lyapunov", f"^({'|'.join(names)})(/|$)", repetitions=1)
+    same = res[names[0]]
+    ours = _exponents(same, n)
+    dev, grouped = _compare(ours, lam)
     work = f"C1 spectrum, 9 exponents, {duration:g} s averaging"
-    rows = [{"work": work, "toolkit": "Dopri5 (default)", "cpu_s": same["cpu_s"],
-             "wall_s": same["wall_s"], "baseline": "SciPy RK45 + numpy QR",
-             "baseline_cpu_s": cpu, "baseline_wall_s": wall, "ratio": cpu / same["cpu_s"]},
-            {"work": "C1 spectrum, 9 exponents, 1000 s averaging (`stsp lyapunov --preset C1`)",
-             "toolkit": "Dopri5 (default)", "cpu_s": full["cpu_s"], "wall_s": full["wall_s"],
-             "baseline": None, "baseline_cpu_s": None, "baseline_wall_s": None, "ratio": None}]
-    return {"rows": rows, "exponents_toolkit": ours.tolist(), "exponents_scipy": lam.tolist(),
-            "scipy_standard_errors": se.tolist(), "largest_deviation": dev,
-            "intervals_scipy": intervals, "intervals_toolkit": int(same["intervals"]),
-            "checks": [f"Lyapunov spectra of SciPy and the toolkit ({duration:g} s averaging) "
-                       f"agree to {dev:.1e}"
-                       + "".join(f"; a cluster of {k} close exponents to {m:.1e} in its mean "
-                                 f"({x:.1e} member by member)" for k, m, x in grouped)
-                       + f"; QR intervals: SciPy {intervals}, toolkit {int(same['intervals'])}"]}
+    rows = [_row(work + (" (`stsp lyapunov --preset C1`)" if duration == 1000 else ""),
+                 "Dopri5, tangents at 20x tol (default)", same, "SciPy RK45 + numpy QR", cpu,
+                 wall)]
+    checks = [f"Lyapunov spectra of SciPy and the toolkit ({duration:g} s averaging) "
+              f"agree to {dev:.1e}"
+              + "".join(f"; a cluster of {k} close exponents to {m:.1e} in its mean "
+                        f"({x:.1e} member by member)" for k, m, x in grouped)
+              + f"; QR intervals: SciPy {intervals}, toolkit {int(same['intervals'])}"]
+    out = {"exponents_toolkit": ours.tolist(), "exponents_scipy": lam.tolist(),
+           "scipy_standard_errors": se.tolist(), "largest_deviation": dev,
+           "intervals_scipy": intervals, "intervals_toolkit": int(same["intervals"])}
+    if not quick:
+        strict = res["BM_LyapunovC1/dopri5_strict_1000s"]
+        for key, label in [("BM_LyapunovC1/dopri5_strict_1000s", "Dopri5, tangents at tol (strict)"),
+                           ("BM_LyapunovC1/dopri5_state_only_1000s", "Dopri5, state-only error control")]:
+            b = res[key]
+            rows.append(_row(work, label, b, "SciPy RK45 + numpy QR", cpu, wall))
+            d, g = _compare(_exponents(b, n), _exponents(strict, n))
+            if key != "BM_LyapunovC1/dopri5_strict_1000s":
+                checks.append(f"C1, {label}: {int(b['steps'])} steps against the strict path's "
+                              f"{int(strict['steps'])}; exponents within {d:.1e} of it"
+                              + "".join(f" (cluster of {k}: means {m:.1e})" for k, m, _ in g))
+        d, g = _compare(ours, _exponents(strict, n))
+        checks.append(f"C1, default control: {int(same['steps'])} steps; exponents within "
+                      f"{d:.1e} of the strict path"
+                      + "".join(f" (cluster of {k}: means {m:.1e})" for k, m, _ in g))
+        lor, lor_strict = res["BM_LyapunovLorenz/dopri5_1000s"], res["BM_LyapunovLorenz/dopri5_strict_1000s"]
+        rows.append(_row("Lorenz spectrum, 3 exponents, 1000 s averaging",
+                         "Dopri5, tangents at 20x tol (default)", lor))
+        rows.append(_row("Lorenz spectrum, 3 exponents, 1000 s averaging",
+                         "Dopri5, tangents at tol (strict)", lor_strict))
+        checks.append("Lorenz 1000 s: exponents " + " ".join(f"{v:+.4f}" for v in _exponents(lor, 3))
+                      + f", {int(lor['steps'])} steps (strict: {int(lor_strict['steps'])})")
+    out.update(rows=rows, checks=checks)
+    return out
 
 
 def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("build", nargs="?")
-    ap.add_argument("--duration", type=float, default=100.0,
+    ap.add_argument("--duration", type=float, default=1000.0,
                     help="averaging time [s] of both sides: 100 or 1000")
     args = ap.parse_args()
     r = measure(bc.build_dir(args.build), args.duration)
-    same, full = r["rows"]
+    same = r["rows"][0]
     print(f"SciPy RK45 + numpy QR, C1, {args.duration:g} s averaging: "
           f"{same['baseline_cpu_s']:8.2f} s CPU ({r['intervals_scipy']} intervals)")
-    print(f"toolkit Dopri5, {args.duration:g} s averaging: {same['cpu_s']:8.3f} s CPU "
-          f"({r['intervals_toolkit']} intervals); SciPy / toolkit = {same['ratio']:.1f}x")
-    print(f"toolkit Dopri5, 1000 s averaging: {full['cpu_s']:8.3f} s CPU")
+    for row in r["rows"]:
+        ratio = f"; SciPy / toolkit = {row['ratio']:.1f}x" if row["ratio"] else ""
+        print(f"{row['work']}, {row['toolkit']}: {row['cpu_s']:8.3f} s CPU{ratio}")
     print("exponent   toolkit        SciPy      SciPy s.e.")
     for i in range(n):
         print(f"  {i + 1}    {r['exponents_toolkit'][i]:+11.6f}  {r['exponents_scipy'][i]:+11.6f}"

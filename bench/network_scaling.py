@@ -35,9 +35,11 @@ def fit_exponent(ns, costs):
     return float(np.polyfit(x, y, 1)[0])
 
 
-def measure(build):
+def measure(build, quick=False):
+    sizes = "(3|10|30)" if quick else "[0-9]+"
     res = bc.gbench(build, "bench_network",
-                    "BM_Network(Simulate|Lyapunov/dopri5|Monodromy|Floquet)", repetitions=1)
+                    f"^BM_Network(Simulate/(krylov|dense)|Lyapunov/dopri5|Monodromy|Floquet)/{sizes}$",
+                    repetitions=1)
     series = []
     for prefix, label, unit in SERIES:
         pts = sorted((int(b["n"]), b["cpu_s"] / b.get("simulated_s", 1.0), b.get("steps"))

@@ -83,10 +83,10 @@ PARTS = [("BM_OrbitFloquetC1/dopri5", "variational equations (Dopri5, default)")
          ("BM_MonodromyC1/adams", "one period with the monodromy, CVODES Adams")]
 
 
-def measure(build):
-    (T_scipy, mu_scipy), wall, cpu = bc.timed(orbit, repetitions=3)
+def measure(build, quick=False):
+    (T_scipy, mu_scipy), wall, cpu = bc.timed(orbit, repetitions=1 if quick else 3)
     res = bc.gbench(build, "bench_orbit", "BM_(OrbitFloquetC1|TransientC1|MonodromyC1)",
-                    repetitions=5)
+                    repetitions=1 if quick else 5)
     csv = subprocess.run([str(build / "tools" / "stsp"), "orbit", "--preset", "C1",
                           "--multipliers", "--format", "csv", "--precision", "15"],
                          check=True, capture_output=True, text=True).stdout.strip().splitlines()

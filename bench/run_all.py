@@ -9,7 +9,12 @@ Figures are CPU times, the least of a few repetitions (SciPy's too): on a
 shared machine the least disturbed one. Only a run on a quiet machine (load
 average well under the number of cores) should be committed.
 
-usage: bench/run_all.sh BUILD_DIR [--no-docs] [--only SECTION,...]
+--quick runs the same plumbing on small jobs (one repetition, the 100 s
+Lyapunov job, no 100 x 100 scan, networks up to N = 30) in about a minute,
+for smoke tests: its figures are not the documented ones, so it never
+touches docs/.
+
+usage: bench/run_all.sh BUILD_DIR [--quick] [--no-docs] [--only SECTION,...] [--json FILE]
 """
 import argparse
 import json
@@ -41,6 +46,9 @@ def main():
     ap.add_argument("build")
     ap.add_argument("--no-docs", action="store_true", help="leave docs/ as it is")
     ap.add_argument("--only", help="comma-separated sections: " + ", ".join(SECTIONS))
+    ap.add_argument("--quick", action="store_true",
+                    help="small jobs, for smoke tests (implies --no-docs)")
+    ap.add_argument("--json", help="where to write the results (default BUILD_DIR/bench/results.json)")
     args = ap.parse_args()
     build = Path(args.build).resolve()
     for exe in ["tools/stsp"] + [f"bench/{t}" for t in ("bench_integrate", "bench_orbit",
@@ -53,22 +61,23 @@ def main():
         if c not in SECTIONS:
             sys.exit(f"bench: unknown section '{c}' (known: {', '.join(SECTIONS)})")
 
-    results = {"machine": bc.machine(), "build": str(build), "load_before": bc.load_average(),
-               "sections": {}}
+    results = {"machine": bc.machine(), "build": str(build), "quick": args.quick,
+               "load_before": bc.load_average(), "sections": {}}
     t0 = time.perf_counter()
     for name in chosen:
         print(f"bench: {name} ...", file=sys.stderr, flush=True)
         s0 = time.perf_counter()
-        results["sections"][name] = SECTIONS[name](build)
+        results["sections"][name] = SECTIONS[name](build, quick=args.quick)
         results["sections"][name]["elapsed_s"] = time.perf_counter() - s0
     results["elapsed_s"] = time.perf_counter() - t0
     results["load_after"] = bc.load_average()
 
-    out = build / "bench" / "results.json"
+    out = Path(args.json) if args.json else build / "bench" / "results.json"
+    out.parent.mkdir(parents=True, exist_ok=True)
     out.write_text(json.dumps(results, indent=1) + "\n")
     print(bench_report.markdown(results))
     print(f"\nbench: wrote {out}", file=sys.stderr)
-    if not args.no_docs and args.only is None:
+    if not args.no_docs and not args.quick and args.only is None:
         doc = bc.ROOT / "docs" / "benchmarks.md"
         bench_report.rewrite_doc(doc, bench_report.markdown(results))
         fig = bc.ROOT / "docs" / "figures" / "network_scaling.png"

@@ -78,14 +78,15 @@ def scipy_line(z0s, w0=190.0):
     return rows
 
 
-def measure(build, grid=True):
+def measure(build, grid=True, quick=False):
+    grid = grid and not quick
     stsp = build / "tools" / "stsp"
     z0s = np.linspace(450, 700, 40)
     rows, checks = [], []
     with tempfile.TemporaryDirectory(prefix="stsp-bench-") as tmp:
         line = os.path.join(tmp, "line.csv")
         best = (float("inf"), float("inf"))
-        for _ in range(3):
+        for _ in range(1 if quick else 3):
             if os.path.exists(line):
                 os.remove(line)
             wall, cpu = bc.run_timed([stsp, "scan", "--w0", "190", "--z0", "450:700:40",

@@ -15,6 +15,7 @@
 #include "stsp/io/table.hpp"
 #include "stsp/model/model.hpp"
 #include "stsp/model/presets.hpp"
+#include "stsp/io/output_file.hpp"
 #include "stsp/report/record.hpp"
 
 namespace stsp::cli {
@@ -97,8 +98,16 @@ class ProgressLine {
   int last_percent_ = -1;
 };
 
+// Validators for options whose text has a form: not empty (a state, a
+// preset, a path); a seed, a whole number in [0, 2^64 - 1].
+CLI::Validator non_empty();
+CLI::Validator seed_text();
+
 // --seed: one name for every seeded draw.
 void add_seed_option(CLI::App& app, std::uint64_t& seed, const std::string& what);
+
+// The name=value pairs of --set, in the order given; names are not checked.
+std::vector<std::pair<std::string, double>> parse_sets(const std::vector<std::string>& set);
 
 // Parses "x1,x2,..." into a state of the model, naming the bad entry.
 Vec parse_state(const std::string& text, const Model& m, const std::string& what);

@@ -20,6 +20,7 @@ void run_analyse(AnalyseOptions& o, const Invocation& inv) {
   o.set.integrator = o.integrator.resolve();
   o.set.validate();
   (void)o.output.resolve_format();
+  check_output_path(o.output.output);
   std::vector<report::Record> rows;
   ProgressLine progress(o.progress.enabled(), "analyse");
   for (std::size_t ci = 0; ci < cases.size(); ++ci) {
@@ -48,6 +49,21 @@ void register_analyse(CLI::App& root, const Invocation& inv) {
       ->capture_default_str();
   sub->add_option("--lyapunov-duration", opts->set.lyapunov_duration,
                   "averaging time of the Lyapunov columns [s] (0: skip them)")
+      ->capture_default_str();
+  sub->add_option("--robot-t-end", opts->set.robot.t_end,
+                  "simulated time of each robot run, on the ground and in air [s] (0: no robot "
+                  "columns)")
+      ->capture_default_str();
+  sub->add_option("--robot-transient", opts->set.robot.transient,
+                  "part of each robot run discarded [s]")
+      ->capture_default_str();
+  sub->add_option("--robot-starts", opts->set.robot.starts,
+                  "K random starts on the ground besides the default one: every embodied mode "
+                  "they reach (column embodied_modes)")
+      ->capture_default_str();
+  add_seed_option(*sub, opts->set.robot.seed, "the robot's random starts");
+  sub->add_option("--threads", opts->set.robot.threads,
+                  "threads for the robot's random starts (results do not depend on it)")
       ->capture_default_str();
   sub->callback([opts, &inv] { run_analyse(*opts, inv); });
 }

@@ -22,14 +22,13 @@ struct LyapunovCliOptions {
   OutputOptions output;
   LyapunovOptions lyap;
   ProgressOptions progress;
-  std::string x0, running;
+  std::string x0, running, error_control = error_control_name(LyapunovOptions{}.error_control);
   bool floquet = false;
 };
 
-// The cross-check of item 5: the cycle found by `stsp orbit`'s machinery
-// (transient + shooting) from the same start, and its Floquet exponents by
-// product QR over short segments of it: the monodromy's own eigenvalues
-// cannot resolve multipliers like e^{-30 T} next to the trivial one.
+// The cross-check: the cycle `stsp orbit` finds from the same start
+// (transient + shooting) and its Floquet exponents ln|mu|/T, from the
+// periodic QR of its monodromy factors, as `stsp orbit --multipliers` gives them.
 struct FloquetCheck {
   std::string status;  // "cycle", or why there is no cycle to compare with
   double period = NAN;
@@ -44,24 +43,8 @@ FloquetCheck floquet_check(const Model& m, ConstVecRef start) {
     return c;
   }
   c.period = a.orbit.period;
-  FlowMap flow(m, ShootingOptions::default_integrator());
-  // Segments short enough that none contracts a direction by more than ~e^3
-  // relative to another at the rates of the toolkit's models (|lambda| < 30).
-  const int segments = std::max(8, static_cast<int>(std::ceil(c.period / 0.1)));
-  std::vector<Mat> segs;
-  Vec x = a.orbit.x0(), next(m.dim());
-  try {
-    for (int i = 0; i < segments; ++i) {
-      Mat A;
-      flow.evaluate(x, c.period / segments, next, &A);
-      segs.push_back(std::move(A));
-      x = next;
-    }
-    c.exponents = floquet_exponents_product_qr(segs, c.period);
-  } catch (const NumericalError& e) {
-    c.status = fmt::format("failed: {}", e.what());
-    return c;
-  }
+  c.exponents.assign(a.floquet.exponents.data(),
+                     a.floquet.exponents.data() + a.floquet.exponents.size());
   c.status = "cycle";
   return c;
 }
@@ -69,6 +52,7 @@ FloquetCheck floquet_check(const Model& m, ConstVecRef start) {
 void run_lyapunov(LyapunovCliOptions& o, const Invocation& inv) {
   auto cases = o.model.resolve(true);
   o.lyap.integrator = o.integrator.resolve();
+  o.lyap.error_control = parse_error_control(o.error_control);
   o.lyap.validate();
   (void)o.output.resolve_format();
   const int dim = cases.front().model->dim();
@@ -161,7 +145,16 @@ void register_lyapunov(CLI::App& root, const Invocation& inv) {
   sub->add_option("--zero-tolerance", l.zero_tolerance,
                   "exponents with |lambda| <= max(this, 3 s.e.) count as zero [1/s]")
       ->capture_default_str();
-  sub->add_option("--x0", o->x0, "initial state, comma-separated (default: the model's)");
+  sub->add_option("--error-control", o->error_control,
+                  "what the step-size control watches: state (the tangent vectors ride on its "
+                  "steps) or state+tangents")
+      ->capture_default_str();
+  sub->add_option("--tangent-tolerance", l.tangent_tolerance,
+                  "with state+tangents: the tangent vectors' tolerances as a multiple of "
+                  "--rtol and --atol (>= 1; 0: 20 for dopri5, 1 for bdf and adams)")
+      ->capture_default_str();
+  sub->add_option("--x0", o->x0, "initial state, comma-separated (default: the model's)")
+      ->check(non_empty());
   sub->add_option("--running", o->running,
                   "also write the running estimate (CSV: set, t, lambda...) to this file");
   sub->add_option("--running-every", l.running_every,

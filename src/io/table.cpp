@@ -1,17 +1,12 @@
 #include "stsp/io/table.hpp"
 
-#include <sys/stat.h>
-#include <unistd.h>
-
-#include <cerrno>
 #include <cmath>
-#include <cstdlib>
-#include <cstring>
 #include <fmt/format.h>
-#include <iostream>
 #include <nlohmann/json.hpp>
+#include <ostream>
 
 #include "stsp/core/error.hpp"
+#include "stsp/io/csv.hpp"
 
 namespace stsp {
 
@@ -33,13 +28,6 @@ std::string format_name(Format f) {
 
 namespace {
 constexpr std::size_t kWidthSampleRows = 2000;
-
-std::string csv_quote(const std::string& s) {
-  if (s.find_first_of(",\"\n") == std::string::npos) return s;
-  std::string q = "\"";
-  for (char c : s) q += (c == '"') ? std::string("\"\"") : std::string(1, c);
-  return q + "\"";
-}
 }  // namespace
 
 TableWriter::TableWriter(std::ostream& out, Format format, std::vector<std::string> columns,
@@ -49,9 +37,7 @@ TableWriter::TableWriter(std::ostream& out, Format format, std::vector<std::stri
   widths_.resize(columns_.size());
   for (std::size_t i = 0; i < columns_.size(); ++i) widths_[i] = columns_[i].size();
   if (format_ == Format::Csv) {
-    for (std::size_t i = 0; i < columns_.size(); ++i)
-      out_ << (i ? "," : "") << csv_quote(columns_[i]);
-    out_ << '\n';
+    CsvWriter(out_).row(columns_);
   } else if (format_ == Format::Json) {
     out_ << (json_metadata_.empty() ? "[" : "{\"metadata\": " + json_metadata_ + ",\n\"rows\": [");
   }
@@ -65,11 +51,11 @@ TableWriter::~TableWriter() {
   }
 }
 
-std::string TableWriter::text(const Cell& c) const {
+std::string format_cell(const Cell& c, int precision) {
   if (std::holds_alternative<std::monostate>(c)) return "";
   if (const auto* d = std::get_if<double>(&c)) {
     if (std::isnan(*d)) return "nan";
-    return fmt::format("{:.{}g}", *d, precision_);
+    return fmt::format("{:.{}g}", *d, precision);
   }
   if (const auto* i = std::get_if<std::int64_t>(&c)) return std::to_string(*i);
   return std::get<std::string>(c);
@@ -81,8 +67,10 @@ void TableWriter::row(const std::vector<Cell>& cells) {
                             columns_.size()));
   ++rows_;
   if (format_ == Format::Csv) {
-    for (std::size_t i = 0; i < cells.size(); ++i) out_ << (i ? "," : "") << csv_quote(text(cells[i]));
-    out_ << '\n';
+    std::vector<std::string> t;
+    t.reserve(cells.size());
+    for (const auto& c : cells) t.push_back(format_cell(c, precision_));
+    CsvWriter(out_).row(t);
     return;
   }
   if (format_ == Format::Json) {
@@ -99,7 +87,7 @@ void TableWriter::row(const std::vector<Cell>& cells) {
   }
   std::vector<std::string> t;
   t.reserve(cells.size());
-  for (const auto& c : cells) t.push_back(text(c));
+  for (const auto& c : cells) t.push_back(format_cell(c, precision_));
   if (!widths_fixed_) {
     for (std::size_t i = 0; i < t.size(); ++i) widths_[i] = std::max(widths_[i], t[i].size());
     buffer_.push_back(std::move(t));
@@ -132,56 +120,6 @@ void TableWriter::finish() {
   if (format_ == Format::Json)
     out_ << (rows_ ? "\n]" : "]") << (json_metadata_.empty() ? "\n" : "}\n");
   out_.flush();
-}
-
-OutputFile::OutputFile(const std::string& path) {
-  if (path.empty() || path == "-") {
-    to_stdout_ = true;
-    return;
-  }
-  path_ = path;
-  if (std::filesystem::is_directory(path_))
-    throw InputError(fmt::format("cannot write output file '{}': it is a directory", path));
-  const auto dir = path_.has_parent_path() ? path_.parent_path() : std::filesystem::path(".");
-  std::string templ = (dir / fmt::format(".{}.tmp-XXXXXX", path_.filename().string())).string();
-  const int fd = mkstemp(templ.data());
-  if (fd < 0)
-    throw InputError(fmt::format("cannot write output file '{}': {}", path, std::strerror(errno)));
-  ::fchmod(fd, 0644);  // mkstemp's 0600 would otherwise survive the rename
-  ::close(fd);
-  tmp_ = templ;
-  file_ = std::make_unique<std::ofstream>(tmp_, std::ios::trunc);
-  if (!*file_) {
-    std::filesystem::remove(tmp_);
-    throw InputError(fmt::format("cannot write output file '{}'", path));
-  }
-}
-
-OutputFile::~OutputFile() {
-  if (!to_stdout_ && !committed_) {
-    file_.reset();
-    std::error_code ec;
-    std::filesystem::remove(tmp_, ec);
-  }
-}
-
-std::ostream& OutputFile::stream() { return to_stdout_ ? std::cout : *file_; }
-
-void OutputFile::commit() {
-  if (to_stdout_) {
-    std::cout.flush();
-    committed_ = true;
-    return;
-  }
-  file_->flush();
-  const bool ok = file_->good();
-  file_->close();
-  if (!ok) throw InputError(fmt::format("writing output file '{}' failed", path_.string()));
-  std::error_code ec;
-  std::filesystem::rename(tmp_, path_, ec);
-  if (ec)
-    throw InputError(fmt::format("cannot write output file '{}': {}", path_.string(), ec.message()));
-  committed_ = true;
 }
 
 }  // namespace stsp

@@ -9,10 +9,22 @@
 #include "stsp/model/factory.hpp"
 #include "stsp/orbit/character.hpp"
 #include "stsp/signal/period.hpp"
+#include "stsp/signal/waveform.hpp"
 
 namespace stsp {
 
+void EmbodiedOptions::validate() const {
+  if (!(std::isfinite(t_end) && t_end >= 0))
+    throw InputError(fmt::format("--robot-t-end {} must be >= 0 s", t_end));
+  if (t_end > 0 && !(std::isfinite(transient) && transient >= 0 && transient < t_end))
+    throw InputError(fmt::format("--robot-transient {} s must lie in [0, --robot-t-end {} s)",
+                                 transient, t_end));
+  if (starts < 0) throw InputError(fmt::format("--robot-starts {} must be >= 0", starts));
+  if (threads < 1) throw InputError(fmt::format("--threads {} must be >= 1", threads));
+}
+
 void SetAnalysisOptions::validate() const {
+  robot.validate();
   integrator.validate();
   if (!(lyapunov_duration >= 0 && std::isfinite(lyapunov_duration)))
     throw InputError(fmt::format("--lyapunov-duration {} must be >= 0 s", lyapunov_duration));
@@ -82,7 +94,72 @@ SetAnalysis analyse_set(const Model& m, const StspParameters* stsp_params,
     }
   }
   a.attractor = find_attractor(m, m.default_initial_state(), OrbitOptions{});
+  if (stsp_params && stsp_params->n == 3 && o.robot.t_end > 0)
+    a.robot = analyse_embodied(*stsp_params, o.robot);
   return a;
+}
+
+std::string EmbodiedAnalysis::modes_text() const {
+  std::string s;
+  for (const auto& g : modes) {
+    const auto& m = runs[g.example].mode;
+    if (!s.empty()) s += "; ";
+    s += robot::mode_name(m.mode) + " " + robot::symmetry_name(m.symmetry);
+    if (std::isfinite(m.period)) s += fmt::format(" {:.4g} s", m.period);
+    s += fmt::format(" {}/{}", g.count, runs.size());
+  }
+  return s;
+}
+
+EmbodiedAnalysis analyse_embodied(const StspParameters& p, const EmbodiedOptions& o) {
+  using namespace robot;
+  o.validate();
+  EmbodiedAnalysis e;
+  e.done = true;
+  e.status = "ok";
+  SurveyOptions so;
+  so.t_end = o.t_end;
+  so.transient = o.transient;
+  const double window = o.t_end - o.transient;
+  so.tau_min = std::min(10.0, window / 40.0);
+  so.tau_max = 0.25 * window;
+  so.threads = o.threads;
+  WorldConfig ground;
+  ground.robots.front().network = p;
+  const RobotStart home{OpenNetwork(p).default_initial_state(), 0.0};
+  e.ground = survey_starts(ground, {home}, so).front();
+  if (o.starts > 0) {
+    // The default start first, then the random ones.
+    e.runs = {e.ground};
+    for (auto& r : survey_starts(ground, random_robot_starts(p, o.starts, o.seed), so))
+      e.runs.push_back(std::move(r));
+    e.modes = distinct_modes(e.runs);
+  }
+  // Suspended: the targets' cycle against the isolated network's.
+  WorldConfig air = ground;
+  air.layout = open_layout(false);
+  air.gravity = 0.0;
+  try {
+    World w(air);
+    const auto rec = run(w, o.t_end, so.sample);
+    const auto& tr = rec.tracks.front();
+    std::size_t k0 = 0;
+    while (k0 < tr.t.size() && tr.t[k0] < o.transient - 1e-12) ++k0;
+    const std::vector<double> t(tr.t.begin() + static_cast<long>(k0), tr.t.end());
+    const std::vector<std::array<double, 3>> xt(tr.xt.begin() + static_cast<long>(k0),
+                                                tr.xt.end());
+    const auto suspended = signal::oscillation(t, xt);
+    const auto iso_series = isolated_targets(p, o.transient, o.t_end, so.sample);
+    const auto iso = signal::oscillation(iso_series.t, iso_series.xt);
+    if (!suspended.cycle[0].empty() && !iso.cycle[0].empty()) {
+      e.air_correlation = signal::match_waveforms(iso.cycle, suspended.cycle).correlation;
+      e.air_period_ratio = suspended.period.period / iso.period.period;
+    }
+  } catch (const NumericalError& err) {
+    e.status = fmt::format("failed in air: {}", err.what());
+  }
+  if (!e.ground.failure.empty()) e.status = fmt::format("failed on the ground: {}", e.ground.failure);
+  return e;
 }
 
 }  // namespace stsp

@@ -29,9 +29,22 @@ Record set_analysis_record(const std::string& set, const StspParameters* p,
       .set("mu_trivial_err", cyc ? Cell(fl.trivial_distance) : Cell())
       .set("mu_lead_abs", cyc && fl.leading >= 0 ? Cell(fl.modulus[fl.leading]) : Cell())
       .set("stability", cyc  ? Cell(stability_name(fl.stability))
-                        : eq ? Cell(stability_name(at.equilibrium.stability))
+                        : eq ? Cell(stability_name(at.equilibrium.spectrum.stability))
                              : Cell())
-      .set("symmetry", cyc ? Cell(at.character.symmetry) : eq ? Cell(at.equilibrium.symmetry) : Cell());
+      .set("symmetry", cyc ? Cell(at.character.symmetry) : eq ? Cell(at.equilibrium.symmetry.fixed_by) : Cell());
+  // The robot beside it.
+  const auto& e = a.robot;
+  const auto& m = e.ground.mode;
+  const bool ran = e.done && e.ground.failure.empty();
+  const double iso_period = cyc ? at.orbit.period : a.run.period;
+  r.set("mode", ran ? Cell(robot::mode_name(m.mode)) : Cell())
+      .set("weight_symmetry", ran ? Cell(robot::symmetry_name(m.symmetry)) : Cell())
+      .num("mode_period_s", ran ? m.period : NAN)
+      .num("mode_period_ratio", ran ? m.period / iso_period : NAN)
+      .num("air_waveform_correlation", e.air_correlation)
+      .num("air_period_ratio", e.air_period_ratio)
+      .set("embodied_modes", e.modes.empty() ? Cell() : Cell(e.modes_text()))
+      .set("robot_status", e.done ? Cell(e.status) : Cell());
   return r;
 }
 

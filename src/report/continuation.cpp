@@ -22,7 +22,7 @@ std::vector<Record> equilibrium_branch_records(const Model& m, const Equilibrium
     r.set("index", static_cast<std::int64_t>(k))
         .set("type", pt.type)
         .set_var("{parameter}", br.parameter, pt.p)
-        .set("stability", pt.spectrum.stability)
+        .set("stability", stability_name(pt.spectrum.stability))
         .set("unstable", std::int64_t{pt.spectrum.unstable})
         .set("residual", pt.residual)
         .set("eig_lead_re", pt.spectrum.eigenvalues[0].real())

@@ -2,9 +2,9 @@
 
 #include <cmath>
 #include <fmt/format.h>
-#include <random>
 
 #include "stsp/core/error.hpp"
+#include "stsp/core/random.hpp"
 #include "stsp/lyapunov/spectrum.hpp"
 
 namespace stsp {
@@ -41,13 +41,18 @@ void PhaseScanOptions::validate() const {
 std::string PhaseScanOptions::describe() const {
   const auto& t = orbit.transient;
   const auto& s = orbit.shooting;
+  auto integrator = [](const IntegratorOptions& i) {
+    return fmt::format("{} rtol={:.17g} atol={:.17g} max_step={:.17g} max_steps={}",
+                       method_name(i.method), i.rtol, i.atol, i.max_step, i.max_steps);
+  };
   return fmt::format(
-      "mode={} starts={} seed={} samples={} lyapunov={:.17g} transient=({} {:.3g} {:.3g} "
-      "settle={:.17g} tmax={:.17g} ret={:.3g}) shooting=({} {:.3g} {:.3g} m={} tol={:.3g})",
-      mode, starts, seed, character_samples, lyapunov_duration, method_name(t.integrator.method),
-      t.integrator.rtol, t.integrator.atol, t.settle, t.t_max, t.return_tolerance,
-      method_name(s.integrator.method), s.integrator.rtol, s.integrator.atol, s.segments,
-      s.tolerance);
+      "mode={} starts={} seed={} samples={} lyapunov={:.17g} transient=({} settle={:.17g} "
+      "tmax={:.17g} ret={:.17g} mult={} rest={:.17g}) shooting=({} m={} tol={:.17g} iter={} "
+      "dT={:.17g} speed={:.17g}) orbit=(samples={} sym={:.17g} eq={:.17g})",
+      mode, starts, seed, character_samples, lyapunov_duration, integrator(t.integrator), t.settle,
+      t.t_max, t.return_tolerance, t.max_multiplicity, t.rest_speed, integrator(s.integrator),
+      s.segments, s.tolerance, s.max_iterations, s.max_period_change, s.min_speed, orbit.samples,
+      orbit.symmetry_tolerance, orbit.equilibrium_tolerance);
 }
 
 PhaseScan::PhaseScan(StspParameters base, ScanAxis outer, ScanAxis inner, PhaseScanOptions opts)
@@ -103,21 +108,23 @@ void fill_cycle(PhasePoint& r, const Model& m, const ShootingResult& orbit,
   r.amplitude = amp;
 }
 
-void fill_equilibrium(PhasePoint& r, const EquilibriumResult& e) {
+void fill_equilibrium(PhasePoint& r, const Equilibrium& e) {
   r.kind = "equilibrium";
-  r.stability = e.stability;
-  r.eq_symmetry = e.symmetry;
-  if (e.eigenvalues.size()) r.eq_max_re = e.eigenvalues[0].real();
+  r.stability = e.spectrum.stability;
+  r.eq_symmetry = e.symmetry.fixed_by;
+  if (e.spectrum.eigenvalues.size()) r.eq_max_re = e.spectrum.eigenvalues[0].real();
 }
 
-// A small deterministic kick off an equilibrium or cycle that lost
-// stability, seeded by the grid index so the row does not depend on threads.
-Vec kicked(ConstVecRef x, std::uint64_t seed) {
-  std::mt19937_64 rng(seed);
+// The random streams of a grid point (stsp/core/random.hpp): keyed by what
+// they are for and by the grid index, so a row depends neither on the thread
+// that computed it nor on the other points.
+enum Stream : std::uint64_t { kKickStream = 1, kStartsStream = 2, kLyapunovStream = 3 };
+
+// A small kick off an equilibrium or cycle that lost stability.
+Vec kicked(ConstVecRef x, Random rng) {
   Vec y = x;
   for (Eigen::Index i = 0; i < y.size(); ++i)
-    y[i] += 1e-3 * (1.0 + std::abs(y[i])) *
-            (static_cast<double>(rng() >> 11) * 0x1.0p-53 - 0.5);  // portable uniform
+    y[i] += 1e-3 * (1.0 + std::abs(y[i])) * rng.uniform(-0.5, 0.5);
   return y;
 }
 
@@ -128,7 +135,8 @@ std::vector<PhasePoint> PhaseScan::line(int l) const {
   Carry carry;
   const bool continuation = o_.mode == "continuation";
   for (int k = 0; k < inner_.count; ++k) {
-    const long index = static_cast<long>(l) * inner_.count + k;
+    const auto point = static_cast<std::uint64_t>(l) * static_cast<std::uint64_t>(inner_.count) +
+                       static_cast<std::uint64_t>(k);
     PhasePoint r;
     r.outer = outer_.value(l);
     r.inner = inner_.value(k);
@@ -159,28 +167,26 @@ std::vector<PhasePoint> PhaseScan::line(int l) const {
           lost = "cycle not continued: " + s.message;
         }
       } else if (continuation && carry.kind == AttractorKind::Equilibrium) {
-        const EquilibriumResult e =
-            refine_equilibrium(m, carry.x, o_.orbit.equilibrium_tolerance);
-        if (e.converged && e.stability == Stability::Stable) {
+        const Equilibrium e = refine_equilibrium(m, carry.x, o_.orbit.equilibrium_tolerance);
+        if (e.converged && e.spectrum.stability == Stability::Stable) {
           fill_equilibrium(r, e);
           r.source = "continued";
           carry = {AttractorKind::Equilibrium, e.x, 0.0};
           done = true;
         } else {
-          lost = e.converged ? "continued equilibrium " + stability_name(e.stability)
+          lost = e.converged ? "continued equilibrium " + stability_name(e.spectrum.stability)
                              : "equilibrium not continued: " + e.message;
         }
       }
       if (!done) {
         const bool from_carry = continuation && carry.x.size() == m.dim();
-        const Vec start = from_carry ? kicked(carry.x, o_.seed ^ (0x9e3779b97f4a7c15ULL * (index + 1)))
+        const Vec start = from_carry ? kicked(carry.x, Random(o_.seed, {kKickStream, point}))
                                      : m.default_initial_state();
         std::vector<AttractorClass> classes;
         if (!continuation && o_.starts > 1) {
           std::vector<Vec> starts{m.default_initial_state()};
-          for (auto& s : random_initial_states(m, o_.starts - 1,
-                                               o_.seed ^ (0x9e3779b97f4a7c15ULL * (index + 1))))
-            starts.push_back(s);
+          Random rng(o_.seed, {kStartsStream, point});
+          for (auto& s : random_initial_states(m, o_.starts - 1, rng)) starts.push_back(s);
           classes = attractor_census(m, starts, o_.orbit);
           std::int64_t real = 0;
           for (const auto& c : classes)
@@ -215,7 +221,8 @@ std::vector<PhasePoint> PhaseScan::line(int l) const {
               LyapunovOptions lo;
               lo.transient = 0.0;  // the attractor search already ran one
               lo.duration = o_.lyapunov_duration;
-              lo.seed = o_.seed ^ (0x2545f4914f6cdd1dULL * (index + 1));
+              // The spectrum takes a seed: the first draw of the point's stream.
+              lo.seed = Random(o_.seed, {kLyapunovStream, point}).bits();
               lo.integrator = o_.orbit.transient.integrator;
               try {
                 const auto ly = lyapunov_spectrum(m, a->transient.x, lo);

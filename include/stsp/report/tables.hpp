@@ -5,7 +5,7 @@
 #include <string>
 #include <vector>
 
-#include "stsp/equilibria/equilibria.hpp"
+#include "stsp/equilibria/search.hpp"
 #include "stsp/integrate/integrator.hpp"
 #include "stsp/lyapunov/spectrum.hpp"
 #include "stsp/report/record.hpp"

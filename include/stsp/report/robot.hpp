@@ -1,0 +1,66 @@
+#pragma once
+// Records of `stsp robot`: the summary of each robot of a run (distance,
+// speed, MSD exponent and transport, weight period, the run's bound checks)
+// and the state of every robot at a sample of the time series.
+#include <string>
+#include <vector>
+
+#include "stsp/model/stsp_network.hpp"
+#include "stsp/report/record.hpp"
+#include "stsp/robot/lyapunov.hpp"
+#include "stsp/robot/mode.hpp"
+#include "stsp/robot/starts.hpp"
+#include "stsp/robot/summary.hpp"
+
+namespace stsp::report {
+
+// What ran: the set and its network, the paper's mode for it, the world.
+struct RobotRunId {
+  std::string set;
+  StspParameters params;
+  std::string paper_mode;  // the preset's ground mode; empty for custom parameters
+  std::string environment, actuator;
+};
+
+// The paper's transport for its mode names: loops (tori) and circles stay
+// bounded, snakes move ballistically, chaos diffuses; "" for other names.
+std::string paper_transport(const std::string& mode);
+// From the fitted MSD exponent: d² ~ τ² ballistic, τ diffusive, τ⁰ bounded,
+// with the thresholds halfway between; "at rest" when the robot hardly moved.
+std::string transport(const robot::RunSummary& s);
+
+// Robot `robot` (from 1) of a run that completed: its summary, its bound
+// checks, its embodied mode with the evidence and, when it was measured, the
+// closed loop's largest Lyapunov exponent.
+Record robot_summary_record(const RobotRunId& id, int robot, const robot::RunSummary& s,
+                            const robot::RunRecord& run, long solver_messages,
+                            const robot::ModeResult& mode,
+                            const robot::ClosedLoopLyapunovResult* lyapunov = nullptr);
+// A run that failed: its status says why.
+Record robot_failure_record(const RobotRunId& id, const std::string& why);
+// The columns of both, in order.
+std::vector<std::string> robot_summary_columns();
+
+// The mode and its evidence (mode, weight_symmetry, mode_period_s, the
+// section's returns, the rigid motion per period, per weight its mean,
+// amplitude, period and up-time, the weights' shifts).
+Record robot_mode_record(const robot::ModeResult& m);
+// lyap_max, lyap_max_se, lyap_reduction (empty cells without a result).
+Record robot_lyapunov_record(const robot::ClosedLoopLyapunovResult* r);
+
+// One distinct embodied mode of a `--starts` survey: how many of the starts
+// reached it, the first start that did (number `start`, to repeat with --x0
+// and --heading), its mode and transport; `index` and `start` count from 1.
+Record robot_mode_group_record(const RobotRunId& id, int index, int start,
+                               const robot::SurveyRun& example, int count, int starts,
+                               int failed);
+// A set none of whose starts completed.
+Record robot_survey_failure_record(const RobotRunId& id, int starts, int failed);
+std::vector<std::string> robot_mode_group_columns();
+
+// Robot i (from 0) of the world now: time, pose, velocities, the weights'
+// positions and targets, the network's state.
+Record robot_sample_record(const robot::World& world, int i);
+std::vector<std::string> robot_sample_columns();
+
+}  // namespace stsp::report
