@@ -3,7 +3,8 @@
 // Dopri5, tangent vectors at 20x the state's tolerances), the run
 // bench/lyapunov_scipy.py repeats in SciPy; the same for Lorenz; and, for
 // comparison, the strict (tangents as strictly controlled as the state) and
-// the state-only error control.
+// the state-only error control. The 100 s averaging is the quick mode's job
+// (bench/run_all.sh --quick).
 #include <benchmark/benchmark.h>
 
 #include "stsp/lyapunov/spectrum.hpp"
@@ -50,6 +51,9 @@ BENCHMARK_CAPTURE(BM_LyapunovC1, dopri5_strict_1000s, stsp::Method::Dopri5, 1000
     ->Iterations(3);
 BENCHMARK_CAPTURE(BM_LyapunovC1, dopri5_state_only_1000s, stsp::Method::Dopri5, 1000.0,
                   Control::StateOnly)
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(3);
+BENCHMARK_CAPTURE(BM_LyapunovC1, dopri5_100s, stsp::Method::Dopri5, 100.0, Control::Default)
     ->Unit(benchmark::kMillisecond)
     ->Iterations(3);
 // CVODE restarts at every QR; one short run shows its cost per model second.

@@ -1,35 +1,31 @@
 #!/usr/bin/python3
-"""Issue 4 baseline: the full Lyapunov spectrum of C1 in SciPy, the same
-computation as `stsp lyapunov --preset C1` with its defaults (the QR method
-with the same adaptive re-orthonormalisation rule, Dormand-Prince 5(4) via
-solve_ivp RK45 on the augmented system (x, q, V), rtol 1e-8, atol 1e-10,
-100 s transient, 20 s alignment, 1000 s averaging), next to the toolkit's
-bench_lyapunov in the same run; prints the time ratio and both spectra.
+"""Lyapunov baseline: the full spectrum of C1 in SciPy, the computation of
+`stsp lyapunov --preset C1` with its defaults (the QR method with the same
+adaptive re-orthonormalisation rule, Dormand-Prince 5(4) via solve_ivp RK45
+on the augmented system (x, q, V), rtol 1e-8, atol 1e-10, 100 s transient,
+20 s alignment), next to the toolkit's bench_lyapunov in the same run.
 
-usage: /usr/bin/python3 bench/lyapunov_scipy.py [BUILD_DIR] [--duration SECONDS]
+Both sides run the same job, 1000 s of averaging by default (SciPy needs
+a minute or two; --duration 100 for a shorter one). Beside it the toolkit's
+other error controls (strict: tangents as tightly as the state; the state
+alone) and the Lorenz spectrum over 1000 s. Prints both spectra.
+
+usage: bench/lyapunov_scipy.py [BUILD_DIR] [--duration SECONDS]
 """
 import argparse
-import json
-import subprocess
-import time
-from pathlib import Path
 
+import bench_common as bc  # first: it selects Debian's Python
 import numpy as np
 from scipy.integrate import solve_ivp
 
-ap = argparse.ArgumentParser()
-ap.add_argument("build", nargs="?", default=str(Path(__file__).resolve().parents[1] / "build"))
-ap.add_argument("--duration", type=float, default=1000.0,
-                help="averaging time [s]; the toolkit's benchmark always does 1000 s")
-args = ap.parse_args()
-build = Path(args.build)
-
-from c1_scipy import N, default_start, jac_parts, rate, rhs, rhs_parts, split  # noqa: E402
+from c1_scipy import N, default_start, jac_parts, rate, rhs, rhs_parts, split
 
 n = 3 * N
 RTOL, ATOL = 1e-8, 1e-10
-TRANSIENT, ALIGN, DURATION, BLOCKS = 100.0, 20.0, args.duration, 20
+TRANSIENT, ALIGN, BLOCKS = 100.0, 20.0, 20
 MAX_INTERVAL, LOG_TARGET = 1.0, np.log(1e3)
+# The averaging times bench_lyapunov has a benchmark for.
+TOOLKIT_DURATIONS = (100.0, 1000.0)
 
 
 def augmented(t, z):
@@ -40,15 +36,15 @@ def augmented(t, z):
     return np.concatenate([rhs_parts(x, u, phi, y), [np.trace(J)], (J @ V).ravel()])
 
 
-def spectrum():
+def spectrum(duration):
     x0 = default_start()
     x = solve_ivp(rhs, (0, TRANSIENT), x0, method="RK45", rtol=RTOL, atol=ATOL).y[:, -1]
     # The same seeded start is not needed: the spectrum does not depend on it.
     Q = np.linalg.qr(np.random.default_rng(1).standard_normal((n, n)))[0]
     t, h = TRANSIENT, 0.01
     t_avg0 = TRANSIENT + ALIGN
-    t_end = t_avg0 + DURATION
-    block_len = DURATION / BLOCKS
+    t_end = t_avg0 + duration
+    block_len = duration / BLOCKS
     bounds = [t_avg0] + [t_avg0 + (b + 1) * block_len for b in range(BLOCKS - 1)] + [t_end]
     block = -1
     sums = np.zeros((BLOCKS, n))
@@ -83,31 +79,114 @@ def spectrum():
         x, Q, t = z[:n], q, stop
         if stop == boundary:
             block += 1
-    lam = sums.sum(axis=0) / DURATION
+    lam = sums.sum(axis=0) / duration
     se = (sums / block_len).std(axis=0, ddof=1) / np.sqrt(BLOCKS)
-    return lam, se, div / DURATION, intervals
+    return lam, se, div / duration, intervals
 
 
-t0, c0 = time.perf_counter(), time.process_time()
-lam, se, mean_div, intervals = spectrum()
-scipy_s, scipy_cpu = time.perf_counter() - t0, time.process_time() - c0
+def _compare(ours, lam):
+    """Largest deviation of the singly resolved exponents, and per cluster of
+    close ones (the three degenerate near -1/T_u with a fourth close by, which
+    split differently for different initial tangent vectors over a finite
+    average): (size, deviation of the means, largest member deviation)."""
+    a, b = np.sort(ours), np.sort(lam)
+    clusters, start = [], 0
+    for i in range(1, len(a) + 1):
+        if i == len(a) or a[i] - a[i - 1] > 0.5:
+            clusters.append((start, i))
+            start = i
+    single = [abs(a[lo] - b[lo]) for lo, hi in clusters if hi - lo == 1]
+    grouped = [(hi - lo, abs(a[lo:hi].mean() - b[lo:hi].mean()),
+                np.max(np.abs(a[lo:hi] - b[lo:hi]))) for lo, hi in clusters if hi - lo > 1]
+    return float(max(single)), grouped
 
-out = subprocess.run([str(build / "bench" / "bench_lyapunov"), "--benchmark_format=json",
-                      "--benchmark_filter=BM_LyapunovC1/dopri5_1000s/"],
-                     check=True, capture_output=True, text=True).stdout
-b = json.loads(out)["benchmarks"][0]
-ours_s = b["real_time"] / 1e3 if b["time_unit"] == "ms" else b["real_time"] / 1e9
-ours_cpu = b["cpu_time"] / 1e3 if b["time_unit"] == "ms" else b["cpu_time"] / 1e9
-ours = np.array([b[f"lambda{i + 1}"] for i in range(n)])
 
-print(f"SciPy RK45 + numpy QR, C1, {DURATION:g} s averaging: {scipy_s:8.2f} s wall, "
-      f"{scipy_cpu:.2f} s CPU ({intervals} intervals)")
-print(f"toolkit Dopri5 (bench_lyapunov), 1000 s averaging:  {ours_s:8.3f} s wall, "
-      f"{ours_cpu:.3f} s CPU ({int(b['intervals'])} intervals)")
-scale = 1000.0 / DURATION
-print(f"SciPy / toolkit (same model time) = {scipy_s * scale / ours_s:7.1f}x wall, "
-      f"{scipy_cpu * scale / ours_cpu:7.1f}x CPU")
-print("exponent   toolkit        SciPy      SciPy s.e.")
-for i in range(n):
-    print(f"  {i + 1}    {ours[i]:+11.6f}  {lam[i]:+11.6f}  {se[i]:9.2e}")
-print(f"SciPy: sum {lam.sum():.8f}, mean divergence {mean_div:.8f}")
+def _exponents(b, k):
+    return np.array([b[f"lambda{i + 1}"] for i in range(k)])
+
+
+def _row(work, toolkit, b, baseline=None, cpu=None, wall=None):
+    return {"work": work, "toolkit": toolkit, "cpu_s": b["cpu_s"], "wall_s": b["wall_s"],
+            "baseline": baseline, "baseline_cpu_s": cpu, "baseline_wall_s": wall,
+            "ratio": cpu / b["cpu_s"] if cpu else None}
+
+
+def measure(build, duration=None, quick=False):
+    """SciPy and the toolkit on the same job (C1, `duration` s of averaging:
+    1000, the default of `stsp lyapunov`, or 100 in the quick mode), the
+    toolkit's other error controls beside it, and Lorenz over 1000 s."""
+    if duration is None:
+        duration = 100.0 if quick else 1000.0
+    if duration not in TOOLKIT_DURATIONS:
+        raise ValueError(f"--duration {duration:g}: bench_lyapunov runs "
+                         f"{', '.join(f'{d:g}' for d in TOOLKIT_DURATIONS)} s")
+    (lam, se, mean_div, intervals), wall, cpu = bc.timed(lambda: spectrum(duration))
+    names = [f"BM_LyapunovC1/dopri5_{duration:g}s"]
+    if not quick:
+        names += ["BM_LyapunovC1/dopri5_strict_1000s", "BM_LyapunovC1/dopri5_state_only_1000s",
+                  "BM_LyapunovLorenz/dopri5_1000s", "BM_LyapunovLorenz/dopri5_strict_1000s"]
+    res = bc.gbench(build, "bench_lyapunov", f"^({'|'.join(names)})(/|$)", repetitions=1)
+    same = res[names[0]]
+    ours = _exponents(same, n)
+    dev, grouped = _compare(ours, lam)
+    work = f"C1 spectrum, 9 exponents, {duration:g} s averaging"
+    rows = [_row(work + (" (`stsp lyapunov --preset C1`)" if duration == 1000 else ""),
+                 "Dopri5, tangents at 20x tol (default)", same, "SciPy RK45 + numpy QR", cpu,
+                 wall)]
+    checks = [f"Lyapunov spectra of SciPy and the toolkit ({duration:g} s averaging) "
+              f"agree to {dev:.1e}"
+              + "".join(f"; a cluster of {k} close exponents to {m:.1e} in its mean "
+                        f"({x:.1e} member by member)" for k, m, x in grouped)
+              + f"; QR intervals: SciPy {intervals}, toolkit {int(same['intervals'])}"]
+    out = {"exponents_toolkit": ours.tolist(), "exponents_scipy": lam.tolist(),
+           "scipy_standard_errors": se.tolist(), "largest_deviation": dev,
+           "intervals_scipy": intervals, "intervals_toolkit": int(same["intervals"])}
+    if not quick:
+        strict = res["BM_LyapunovC1/dopri5_strict_1000s"]
+        for key, label in [("BM_LyapunovC1/dopri5_strict_1000s", "Dopri5, tangents at tol (strict)"),
+                           ("BM_LyapunovC1/dopri5_state_only_1000s", "Dopri5, state-only error control")]:
+            b = res[key]
+            rows.append(_row(work, label, b, "SciPy RK45 + numpy QR", cpu, wall))
+            d, g = _compare(_exponents(b, n), _exponents(strict, n))
+            if key != "BM_LyapunovC1/dopri5_strict_1000s":
+                checks.append(f"C1, {label}: {int(b['steps'])} steps against the strict path's "
+                              f"{int(strict['steps'])}; exponents within {d:.1e} of it"
+                              + "".join(f" (cluster of {k}: means {m:.1e})" for k, m, _ in g))
+        d, g = _compare(ours, _exponents(strict, n))
+        checks.append(f"C1, default control: {int(same['steps'])} steps; exponents within "
+                      f"{d:.1e} of the strict path"
+                      + "".join(f" (cluster of {k}: means {m:.1e})" for k, m, _ in g))
+        lor, lor_strict = res["BM_LyapunovLorenz/dopri5_1000s"], res["BM_LyapunovLorenz/dopri5_strict_1000s"]
+        rows.append(_row("Lorenz spectrum, 3 exponents, 1000 s averaging",
+                         "Dopri5, tangents at 20x tol (default)", lor))
+        rows.append(_row("Lorenz spectrum, 3 exponents, 1000 s averaging",
+                         "Dopri5, tangents at tol (strict)", lor_strict))
+        checks.append("Lorenz 1000 s: exponents " + " ".join(f"{v:+.4f}" for v in _exponents(lor, 3))
+                      + f", {int(lor['steps'])} steps (strict: {int(lor_strict['steps'])})")
+    out.update(rows=rows, checks=checks)
+    return out
+
+
+def main():
+    ap = argparse.ArgumentParser()
+    ap.add_argument("build", nargs="?")
+    ap.add_argument("--duration", type=float, default=1000.0,
+                    help="averaging time [s] of both sides: 100 or 1000")
+    args = ap.parse_args()
+    r = measure(bc.build_dir(args.build), args.duration)
+    same = r["rows"][0]
+    print(f"SciPy RK45 + numpy QR, C1, {args.duration:g} s averaging: "
+          f"{same['baseline_cpu_s']:8.2f} s CPU ({r['intervals_scipy']} intervals)")
+    for row in r["rows"]:
+        ratio = f"; SciPy / toolkit = {row['ratio']:.1f}x" if row["ratio"] else ""
+        print(f"{row['work']}, {row['toolkit']}: {row['cpu_s']:8.3f} s CPU{ratio}")
+    print("exponent   toolkit        SciPy      SciPy s.e.")
+    for i in range(n):
+        print(f"  {i + 1}    {r['exponents_toolkit'][i]:+11.6f}  {r['exponents_scipy'][i]:+11.6f}"
+              f"  {r['scipy_standard_errors'][i]:9.2e}")
+    for c in r["checks"]:
+        print(c)
+
+
+if __name__ == "__main__":
+    main()
