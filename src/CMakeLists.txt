@@ -49,6 +49,7 @@ add_library(stsp SHARED
   robot/mode.cpp
   robot/lyapunov.cpp
   robot/starts.cpp
+  robot/continuation.cpp
   signal/msd.cpp
   signal/period.cpp
   signal/waveform.cpp

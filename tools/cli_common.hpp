@@ -121,6 +121,7 @@ void register_orbit(CLI::App& root, const Invocation& inv);
 void register_equilibria(CLI::App& root, const Invocation& inv);
 void register_continue(CLI::App& root, const Invocation& inv);
 void register_scan(CLI::App& root, const Invocation& inv);
+void register_robot_scan(CLI::App& root, const Invocation& inv);
 void register_robot(CLI::App& root, const Invocation& inv);
 void register_lyapunov(CLI::App& root, const Invocation& inv);
 void register_columns(CLI::App& root, const Invocation& inv);

@@ -13,7 +13,9 @@
 #include "stsp/core/error.hpp"
 #include "stsp/io/parse.hpp"
 #include "stsp/orbit/attractor.hpp"
+#include "stsp/scan/engine.hpp"
 #include "stsp/report/robot.hpp"
+#include "stsp/robot/continuation.hpp"
 #include "stsp/robot/lyapunov.hpp"
 #include "stsp/robot/mode.hpp"
 #include "stsp/robot/starts.hpp"
@@ -52,6 +54,8 @@ struct RobotOptions {
   int starts = 0, threads = 1;
   std::string ramp_from;
   std::optional<double> ramp_time;
+  std::string noise_ramp;
+  double hold = 200.0;
 };
 
 // The ramp of --ramp-from and --ramp-time, starting with the run.
@@ -380,6 +384,102 @@ void run_starts(const RobotOptions& o, std::vector<ModelCase>& cases) {
   std::fprintf(stderr, "%s\n", mode_rule().c_str());
 }
 
+std::string mode_text(const ModeResult& m) {
+  std::string t = fmt::format("{} {}", mode_name(m.mode), symmetry_name(m.symmetry));
+  if (std::isfinite(m.period)) t += fmt::format(" T {:.4f} s", m.period);
+  return t;
+}
+
+// --noise-ramp lo:hi:N --hold S: the run of --t-end (from the default start,
+// --load-state, --ramp-from as usual) is level 0; then sigma takes the N
+// values in turn, each held S s with the complete state carried over and the
+// mode classified over the second half of the hold. The ramp's noise is the
+// stream of --seed from level 1 on, whatever the start's generator was, so
+// seeds differ even from one saved state.
+void run_noise_ramp(const RobotOptions& o, std::vector<ModelCase>& cases) {
+  double transient;
+  check_times(o, transient);
+  const Format f = o.output.resolve_format();
+  if (cases.size() != 1)
+    throw InputError("--noise-ramp continues the state of one run: select a single preset");
+  if (!o.series.empty() || !o.save_state.empty() || o.lyapunov || o.compare || o.starts > 0)
+    throw InputError("--noise-ramp does not combine with --series, --save-state, --lyapunov, "
+                     "--compare or --starts");
+  if (o.robots != 1) throw InputError("--noise-ramp follows one robot: use --robots 1");
+  if (o.quick > 0)
+    throw InputError("--noise-ramp carries the state over: use the direct solver (--quick-step 0)");
+  const ScanAxis sig = ScanAxis::parse("noise-ramp", o.noise_ramp);
+  if (!(sig.lo >= 0 && sig.hi >= 0 && std::isfinite(sig.lo) && std::isfinite(sig.hi)))
+    throw InputError(fmt::format("--noise-ramp {}: sigma must be >= 0", o.noise_ramp));
+  if (!(std::isfinite(o.hold) && o.hold > 0))
+    throw InputError(fmt::format("--hold {} s must be > 0", o.hold));
+  const EnvironmentKind env = parse_environment(o.environment);
+  const auto& c = cases.front();
+  const WorldConfig config = world_config(o, c.params, env);
+  StageOptions start;
+  start.settle = transient;
+  start.measure = o.t_end - transient;
+  start.sample = o.sample;
+  msd_lags(o, transient, start.tau_min, start.tau_max);
+  start.ramp = ramp_of(o);
+  start.validate(config.dt);
+  StageOptions level;
+  level.settle = 0.5 * o.hold;
+  level.measure = 0.5 * o.hold;
+  level.sample = o.sample;
+  try {
+    level.validate(config.dt);
+  } catch (const InputError& e) {
+    throw InputError(fmt::format("--hold {} s: {}", o.hold, e.what()));
+  }
+  std::optional<WorldSnapshot> loaded;
+  if (!o.load_state.empty()) {
+    World w(config);
+    load_state(w, o.load_state);
+    loaded = w.snapshot();
+  }
+  OutputFile out(o.output.output);
+  TableWriter w(out.stream(), f, report::noise_level_columns(), o.output.precision);
+  const StageResult first = run_stage(config, loaded ? &*loaded : nullptr, start);
+  w.row(report::cells_in_order(
+      report::noise_level_record(c.label, 0, o.noise, o.seed, first,
+                                 first.failure.empty() ? &first.mode : nullptr),
+      w.columns()));
+  std::string summary;
+  if (!first.failure.empty()) {
+    summary = fmt::format("{} seed {}: the starting run failed: {}", c.label, o.seed,
+                          first.failure);
+  } else {
+    summary = fmt::format("{} seed {}: starting mode {}; ", c.label, o.seed, mode_text(first.mode));
+    WorldSnapshot state = first.end;
+    // The ramp's own noise stream: that of a fresh world of this seed.
+    state.robots.front().noise_state = World(config).snapshot().robots.front().noise_state;
+    std::optional<std::string> lost;
+    double last_kept = o.noise;
+    for (int k = 0; k < sig.count; ++k) {
+      WorldConfig ck = config;
+      ck.robots.front().noise_sigma = sig.value(k);
+      const StageResult r = run_stage(ck, &state, level);
+      w.row(report::cells_in_order(
+          report::noise_level_record(c.label, k + 1, sig.value(k), o.seed, r, &first.mode),
+          w.columns()));
+      if (!r.failure.empty()) {
+        if (!lost) lost = fmt::format("the run failed at sigma {}: {}", sig.value(k), r.failure);
+        break;
+      }
+      if (!lost && !same_mode(r.mode, first.mode))
+        lost = fmt::format("lost at sigma {} (kept up to {}), becomes {}", sig.value(k), last_kept,
+                           mode_text(r.mode));
+      if (!lost) last_kept = sig.value(k);
+      state = r.end;
+    }
+    summary += lost ? *lost : fmt::format("kept up to sigma {}", last_kept);
+  }
+  w.finish();
+  out.commit();
+  std::fprintf(stderr, "%s\n", summary.c_str());
+}
+
 void run_compare(const RobotOptions& o, std::vector<ModelCase>& cases) {
   double transient;
   check_times(o, transient);
@@ -538,6 +638,13 @@ void register_robot(CLI::App& root, const Invocation& /*inv*/) {
                   "W0,Z0: start at (w0, z0) = (W0, Z0) and move linearly to the set's values "
                   "over --ramp-time, then measure (the default transient starts after it)");
   sub->add_option("--ramp-time", o->ramp_time, "duration of the --ramp-from ramp [s]");
+  sub->add_option("--noise-ramp", o->noise_ramp,
+                  "lo:hi:N: after the run of --t-end, raise sigma through N levels, each held "
+                  "--hold s with the state carried over; one row per level, the critical sigma "
+                  "on stderr");
+  sub->add_option("--hold", o->hold,
+                  "time each --noise-ramp level is held [s]; its second half is classified")
+      ->capture_default_str();
   sub->add_flag("--explain", o->explain, "print each row's mode with the numbers behind it");
   sub->add_flag("--compare", o->compare,
                 "isolated network vs robot in air vs robot on the ground: periods, waveforms");
@@ -547,7 +654,8 @@ void register_robot(CLI::App& root, const Invocation& /*inv*/) {
       throw InputError(fmt::format("the robot is driven by the stsp model, not '{}'",
                                    o->model.model));
     if (o->starts < 0) throw InputError(fmt::format("--starts {} must be >= 1", o->starts));
-    if (o->compare) run_compare(*o, cases);
+    if (!o->noise_ramp.empty()) run_noise_ramp(*o, cases);
+    else if (o->compare) run_compare(*o, cases);
     else if (o->starts > 0) run_starts(*o, cases);
     else run_summary(*o, cases);
   });

@@ -34,6 +34,7 @@ int main(int argc, char** argv) {
   stsp::cli::register_continue(app, inv);
   stsp::cli::register_robot(app, inv);
   stsp::cli::register_scan(app, inv);
+  stsp::cli::register_robot_scan(app, inv);
   stsp::cli::register_lyapunov(app, inv);
   stsp::cli::register_columns(app, inv);
   try {

@@ -157,6 +157,94 @@ std::vector<std::string> robot_summary_columns() {
       .names();
 }
 
+namespace {
+
+// One sweep's cells, each name with `suffix`.
+void sweep_cells(Record& r, const robot::SweepCell* c, const std::string& suffix,
+                 bool lyapunov) {
+  const auto name = [&](const char* base) { return std::string(base) + suffix; };
+  const bool ok = c && c->result.failure.empty();
+  r.set(name("status"), c ? Cell(ok ? std::string("ok")
+                                    : fmt::format("failed: {}", c->result.failure))
+                          : Cell());
+  r.set(name("start_from"),
+        c ? Cell(c->from < 0 ? std::string("default start") : fmt::format("index {}", c->from))
+          : Cell());
+  const auto& m = c ? c->result.mode : robot::ModeResult{};
+  r.set(name("mode"), ok ? Cell(robot::mode_name(m.mode)) : Cell());
+  r.set(name("weight_symmetry"), ok ? Cell(robot::symmetry_name(m.symmetry)) : Cell());
+  r.num(name("mode_period_s"), ok ? m.period : NAN);
+  r.num(name("mean_speed_m_s"), ok ? c->result.summary.mean_speed : NAN);
+  r.num(name("msd_exponent"), ok ? c->result.summary.msd.exponent : NAN);
+  if (lyapunov) {
+    const auto* l = ok && c->result.lyapunov ? &*c->result.lyapunov : nullptr;
+    r.num(name("lyap_max"), l ? l->exponent : NAN);
+    r.num(name("lyap_max_se"), l ? l->standard_error : NAN);
+  }
+}
+
+}  // namespace
+
+Record robot_scan_record(const robot::RobotScanPoint& p, robot::SweepDirection d, bool lyapunov) {
+  Record r;
+  r.set_var("{parameter}", "w0", p.w0).set_var("{parameter}", "z0", p.z0);
+  switch (d) {
+    case robot::SweepDirection::Up: sweep_cells(r, p.up ? &*p.up : nullptr, "", lyapunov); break;
+    case robot::SweepDirection::Down:
+      sweep_cells(r, p.down ? &*p.down : nullptr, "", lyapunov);
+      break;
+    case robot::SweepDirection::Both: {
+      const auto h = robot::hysteresis(p);
+      r.set("hysteresis", h ? Cell(std::string(*h ? "yes" : "no")) : Cell());
+      sweep_cells(r, p.up ? &*p.up : nullptr, "_up", lyapunov);
+      sweep_cells(r, p.down ? &*p.down : nullptr, "_down", lyapunov);
+      break;
+    }
+  }
+  return r;
+}
+
+std::vector<std::string> robot_scan_columns(robot::SweepDirection d, bool lyapunov) {
+  return robot_scan_record(robot::RobotScanPoint{}, d, lyapunov).names();
+}
+
+std::vector<std::string> robot_scan_text_columns(robot::SweepDirection d) {
+  std::vector<std::string> base{"status", "start_from", "mode", "weight_symmetry"};
+  if (d != robot::SweepDirection::Both) return base;
+  std::vector<std::string> out{"hysteresis"};
+  for (const char* s : {"_up", "_down"})
+    for (const auto& b : base) out.push_back(b + s);
+  return out;
+}
+
+Record noise_level_record(const std::string& set, int level, double sigma, std::uint64_t seed,
+                          const robot::StageResult& st, const robot::ModeResult* start) {
+  Record r;
+  const bool ok = st.failure.empty();
+  r.set("set", set)
+      .set("level", std::int64_t{level})
+      .set("sigma", sigma)
+      .set("seed", static_cast<std::int64_t>(seed))
+      .set("t", st.start_time)
+      .set("status", ok ? std::string("ok") : fmt::format("failed: {}", st.failure))
+      .set("mode", ok ? Cell(robot::mode_name(st.mode.mode)) : Cell())
+      .set("weight_symmetry", ok ? Cell(robot::symmetry_name(st.mode.symmetry)) : Cell())
+      .num("mode_period_s", ok ? st.mode.period : NAN)
+      .num("mean_speed_m_s", ok ? st.summary.mean_speed : NAN)
+      .num("msd_exponent", ok ? st.summary.msd.exponent : NAN)
+      .num("turn_per_period_rad", ok ? st.mode.turn_per_period : NAN)
+      .num("return_spread", ok ? st.mode.returns.spread : NAN)
+      .set("same_as_start", ok && start ? Cell(std::string(robot::same_mode(st.mode, *start)
+                                                               ? "yes"
+                                                               : "no"))
+                                        : Cell());
+  return r;
+}
+
+std::vector<std::string> noise_level_columns() {
+  return noise_level_record("", 0, 0, 0, robot::StageResult{}, nullptr).names();
+}
+
 Record robot_sample_record(const robot::World& world, int i) {
   const auto s = world.robot(i);
   Record r;

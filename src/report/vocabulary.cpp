@@ -2,12 +2,39 @@
 
 #include <algorithm>
 
+#include <fmt/format.h>
+
 namespace stsp::report {
+
+namespace {
+
+// A robot scan in both directions writes some columns once per sweep, with
+// the suffix _up (increasing z0) or _down; they follow the originals.
+std::vector<ColumnInfo> with_sweeps(std::vector<ColumnInfo> v) {
+  const char* per_sweep[] = {"status",         "start_from",    "mode",     "weight_symmetry",
+                             "mode_period_s",  "mean_speed_m_s", "msd_exponent", "lyap_max",
+                             "lyap_max_se"};
+  for (const char* name : per_sweep) {
+    const auto it = std::find_if(v.begin(), v.end(), [&](const ColumnInfo& c) { return c.name == name; });
+    const ColumnInfo base = *it;  // every name above is in the vocabulary
+    std::vector<ColumnInfo> both;
+    for (const char* dir : {"up", "down"})
+      both.push_back({base.name + "_" + dir, base.unit,
+                      fmt::format("{}, of the {} sweep", base.meaning,
+                                  std::string(dir) == "up" ? "upward (increasing z0)" : "downward"),
+                      "robot-scan --direction both"});
+    v.insert(std::find_if(v.begin(), v.end(), [&](const ColumnInfo& c) { return c.name == name; }) + 1,
+             both.begin(), both.end());
+  }
+  return v;
+}
+
+}  // namespace
 
 // Grouped by what they describe; within a group, in the order commands write
 // them. Units: SI; "1" a pure number; "" text or a label.
 const std::vector<ColumnInfo>& vocabulary() {
-  static const std::vector<ColumnInfo> v = {
+  static const std::vector<ColumnInfo> v = with_sweeps({
       // What a row is about.
       {"set", "", "parameter set: a preset name, 'custom', or the model's name", "all"},
       {"index", "1", "row index: grid point, branch point or special point, from 0",
@@ -217,6 +244,22 @@ const std::vector<ColumnInfo>& vocabulary() {
        "robot --starts"},
       {"start_heading_rad", "rad", "its heading (for --heading)", "robot --starts"},
       {"failed_starts", "1", "starts whose run failed", "robot --starts"},
+      // Robot scans (adiabatic continuation along z0) and noise ramps.
+      {"start_from", "",
+       "where a robot-scan point's run started: 'default start', or 'index N', the grid point "
+       "whose final state it continued",
+       "robot-scan"},
+      {"hysteresis", "",
+       "yes when the upward and downward sweeps reach different modes at the point, no when "
+       "the same, empty unless both completed",
+       "robot-scan --direction both"},
+      {"level", "1", "noise level number, from 0 (0: the starting run, before the ramp)",
+       "robot --noise-ramp"},
+      {"sigma", "1", "relative sensor noise sigma of the level", "robot --noise-ramp"},
+      {"seed", "1", "seed of the sensor noise", "robot --noise-ramp"},
+      {"same_as_start", "",
+       "yes when the level's mode is the starting run's (name, symmetry, period within 1 %)",
+       "robot --noise-ramp"},
       // The robot's time series.
       {"x", "m", "position of the robot's centre", "robot --series"},
       {"y", "m", "position of the robot's centre", "robot --series"},
@@ -244,7 +287,7 @@ const std::vector<ColumnInfo>& vocabulary() {
       {"unit", "", "its SI unit (1: a pure number; empty: text)", "columns"},
       {"meaning", "", "what it holds", "columns"},
       {"commands", "", "the subcommands that write it", "columns"},
-  };
+  });
   return v;
 }
 

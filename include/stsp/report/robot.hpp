@@ -7,6 +7,7 @@
 
 #include "stsp/model/stsp_network.hpp"
 #include "stsp/report/record.hpp"
+#include "stsp/robot/continuation.hpp"
 #include "stsp/robot/lyapunov.hpp"
 #include "stsp/robot/mode.hpp"
 #include "stsp/robot/starts.hpp"
@@ -57,6 +58,22 @@ Record robot_mode_group_record(const RobotRunId& id, int index, int start,
 // A set none of whose starts completed.
 Record robot_survey_failure_record(const RobotRunId& id, int starts, int failed);
 std::vector<std::string> robot_mode_group_columns();
+
+// A grid point of `stsp robot-scan`: w0, z0, then per sweep its status,
+// start, mode, weight symmetry, mode period, mean speed, MSD exponent and,
+// with `lyapunov`, lyap_max and lyap_max_se. One sweep: plain names; both:
+// hysteresis, then the names with _up and _down.
+Record robot_scan_record(const robot::RobotScanPoint& p, robot::SweepDirection d, bool lyapunov);
+std::vector<std::string> robot_scan_columns(robot::SweepDirection d, bool lyapunov);
+// Those of the columns that hold text (the row file checks the others parse).
+std::vector<std::string> robot_scan_text_columns(robot::SweepDirection d);
+
+// One level of a noise ramp: its number, sigma and seed, the stage's status,
+// mode, weight symmetry, period, mean speed, MSD exponent, and whether the
+// mode is the starting run's (`start`: the mode of level 0).
+Record noise_level_record(const std::string& set, int level, double sigma, std::uint64_t seed,
+                          const robot::StageResult& r, const robot::ModeResult* start);
+std::vector<std::string> noise_level_columns();
 
 // Robot i (from 0) of the world now: time, pose, velocities, the weights'
 // positions and targets, the network's state.
