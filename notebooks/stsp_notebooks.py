@@ -113,3 +113,36 @@ def draw_phase_diagram(ax, w, z, grid, marks=(), title=""):
 def phase_legend(fig):
     handles = [plt.Rectangle((0, 0), 1, 1, color=c) for c in PHASE_COLORS]
     fig.legend(handles, PHASE_CLASSES, loc="lower center", ncol=len(PHASE_CLASSES), fontsize=8)
+
+
+# The robot's phase diagram: the rows of an `stsp robot-scan` file (the
+# engine's CSV, its definition on the first line), one marker per embodied
+# mode, drawn over an isolated-network diagram.
+ROBOT_MARKERS = {"circle": ("o", "#1f77b4"), "torus": ("*", "#2ca02c"), "snake": ("s", "#ff7f0e"),
+                 "chaos": ("X", "#d62728"), "rest": (".", "#555555"), "other": ("d", "#9467bd")}
+
+
+def read_robot_scan(path):
+    """{column: list of text} of a robot-scan row file."""
+    import csv
+    with open(path) as f:
+        rows = list(csv.reader(line for line in f if not line.startswith("#")))
+    head, body = rows[0], rows[1:]
+    return {name: [r[i] for r in body] for i, name in enumerate(head)}
+
+
+def draw_robot_modes(ax, rows, sweep=""):
+    """Markers of each point's mode (column mode, or mode_up / mode_down with
+    sweep "_up" / "_down"); with both sweeps, points where they disagree ringed."""
+    w0 = np.array(rows["w0"], dtype=float)
+    z0 = np.array(rows["z0"], dtype=float)
+    modes = np.array(rows["mode" + sweep])
+    for mode, (marker, color) in ROBOT_MARKERS.items():
+        keep = modes == mode
+        if keep.any():
+            ax.scatter(w0[keep], z0[keep], marker=marker, c=color, s=28, label=mode,
+                       edgecolors="k", linewidths=0.3, zorder=3)
+    if "hysteresis" in rows:
+        hyst = np.array(rows["hysteresis"]) == "yes"
+        ax.scatter(w0[hyst], z0[hyst], marker="o", s=90, facecolors="none", edgecolors="r",
+                   linewidths=0.8, label="sweeps differ", zorder=4)
