@@ -118,7 +118,7 @@ def phase_legend(fig):
 # The robot's phase diagram: the rows of an `stsp robot-scan` file (the
 # engine's CSV, its definition on the first line), one marker per embodied
 # mode, drawn over an isolated-network diagram.
-ROBOT_MARKERS = {"circle": ("o", "#1f77b4"), "torus": ("*", "#2ca02c"), "snake": ("s", "#ff7f0e"),
+ROBOT_MARKERS = {"circle": ("o", "#ffffff"), "torus": ("*", "#2ca02c"), "snake": ("s", "#ff7f0e"),
                  "chaos": ("X", "#d62728"), "rest": (".", "#555555"), "other": ("d", "#9467bd")}
 
 
