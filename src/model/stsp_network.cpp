@@ -1,5 +1,7 @@
 #include "stsp/model/stsp_network.hpp"
 
+#include <utility>
+
 #include <cmath>
 #include <fmt/format.h>
 #include <vector>
@@ -10,31 +12,34 @@ namespace stsp {
 
 namespace {
 
-void require(bool ok, const std::string& what) {
-  if (!ok) throw InputError(what);
+// The message is formatted only when the check fails: validate() runs at
+// every step of a parameter ramp.
+template <typename... Args>
+void require(bool ok, fmt::format_string<Args...> what, Args&&... args) {
+  if (!ok) throw InputError(fmt::format(what, std::forward<Args>(args)...));
 }
 
 void require_finite(const char* name, double v) {
-  require(std::isfinite(v), fmt::format("parameter {} = {} is not finite", name, v));
+  require(std::isfinite(v), "parameter {} = {} is not finite", name, v);
 }
 
 }  // namespace
 
 void StspParameters::validate() const {
-  require(n >= 2, fmt::format("parameter n = {} must be at least 2 neurons", n));
+  require(n >= 2, "parameter n = {} must be at least 2 neurons", n);
   const std::pair<const char*, double> all[] = {{"gamma", gamma}, {"a", a},       {"w0", w0},
                                                 {"z0", z0},       {"umax", umax}, {"tu", tu},
                                                 {"tphi", tphi},   {"p", p},       {"r", r}};
   for (const auto& [name, v] : all) require_finite(name, v);
-  require(gamma > 0, fmt::format("parameter gamma = {} must be > 0 (1/s)", gamma));
-  require(a > 0, fmt::format("parameter a = {} must be > 0", a));
-  require(w0 >= 0, fmt::format("parameter w0 = {} must be >= 0", w0));
-  require(z0 >= 0, fmt::format("parameter z0 = {} must be >= 0", z0));
-  require(umax >= 1, fmt::format("parameter umax = {} must be >= 1", umax));
-  require(tu > 0, fmt::format("parameter tu = {} must be > 0 (s)", tu));
-  require(tphi > 0, fmt::format("parameter tphi = {} must be > 0 (s)", tphi));
-  require(p > 0 && p <= 1, fmt::format("parameter p = {} must lie in (0, 1]", p));
-  require(r > 0, fmt::format("parameter r = {} must be > 0 (m)", r));
+  require(gamma > 0, "parameter gamma = {} must be > 0 (1/s)", gamma);
+  require(a > 0, "parameter a = {} must be > 0", a);
+  require(w0 >= 0, "parameter w0 = {} must be >= 0", w0);
+  require(z0 >= 0, "parameter z0 = {} must be >= 0", z0);
+  require(umax >= 1, "parameter umax = {} must be >= 1", umax);
+  require(tu > 0, "parameter tu = {} must be > 0 (s)", tu);
+  require(tphi > 0, "parameter tphi = {} must be > 0 (s)", tphi);
+  require(p > 0 && p <= 1, "parameter p = {} must lie in (0, 1]", p);
+  require(r > 0, "parameter r = {} must be > 0 (m)", r);
 }
 
 std::vector<std::string> StspParameters::names() {

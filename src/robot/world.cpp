@@ -574,9 +574,9 @@ void World::set_network_parameters(int i, const StspParameters& p) {
   auto& r = impl_->robots.at(static_cast<std::size_t>(i));
   const auto& old = r.net.params();
   p.validate();
-  require(p.n == old.n && p.p == old.p && p.r == old.r,
-          fmt::format("robot {}: n, p and r are tied to the body and cannot change in a run",
-                      i + 1));
+  if (!(p.n == old.n && p.p == old.p && p.r == old.r))
+    throw InputError(fmt::format(
+        "robot {}: n, p and r are tied to the body and cannot change in a run", i + 1));
   r.net.mutable_params() = p;
 }
 
