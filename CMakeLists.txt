@@ -10,10 +10,11 @@ option(STSP_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer
 option(STSP_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(STSP_BUILD_BENCHMARKS "Build the Google Benchmark targets" ON)
 option(STSP_BUILD_PYTHON "Build the Python module (pybind11)" ON)
+option(STSP_FUZZ "Build the libFuzzer targets of the readers (clang only; tests/fuzz)" OFF)
 
 # A sanitized libstsp.so can be loaded only by a sanitized executable:
 # python3 is not one, nor is the example built against the installation.
-if(STSP_SANITIZE)
+if(STSP_SANITIZE OR STSP_FUZZ)
   set(STSP_PYTHON OFF)
 else()
   set(STSP_PYTHON ${STSP_BUILD_PYTHON})

@@ -8,3 +8,15 @@ if(STSP_SANITIZE)
   target_compile_options(stsp_sanitize INTERFACE -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   target_link_options(stsp_sanitize INTERFACE -fsanitize=address,undefined)
 endif()
+
+# Fuzzing: the library is instrumented for libFuzzer's coverage and built with
+# the address and undefined-behaviour sanitizers; the targets link libFuzzer.
+if(STSP_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "STSP_FUZZ needs clang's libFuzzer: configure with "
+                        "-DCMAKE_CXX_COMPILER=clang++ -DCMAKE_C_COMPILER=clang")
+  endif()
+  target_compile_options(stsp_sanitize INTERFACE -fsanitize=fuzzer-no-link,address,undefined
+                         -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  target_link_options(stsp_sanitize INTERFACE -fsanitize=address,undefined)
+endif()

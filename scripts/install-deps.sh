@@ -7,6 +7,7 @@ packages=(
   libcli11-dev libfmt-dev nlohmann-json3-dev libgtest-dev libbenchmark-dev
   python3 python3-dev python3-numpy python3-scipy python3-matplotlib
   pybind11-dev python3-pybind11 python3-pytest python3-nbclient python3-ipykernel
+  clang libclang-rt-dev
 )
 missing=()
 for p in "${packages[@]}"; do

@@ -9,6 +9,7 @@ add_library(stsp SHARED
   core/stability.cpp
   core/random.cpp
   core/version.cpp
+  core/limits.cpp
   model/model.cpp
   model/stsp_network.cpp
   model/reference_models.cpp

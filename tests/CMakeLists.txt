@@ -32,6 +32,8 @@ stsp_test(test_lyapunov_long lyapunov/test_lyapunov_long.cpp LABEL long)
 stsp_test(test_cli tools/test_cli.cpp)
 stsp_test(test_bad_inputs tools/test_bad_inputs.cpp)
 stsp_test(test_golden tools/test_golden.cpp)
+stsp_test(test_signals tools/test_signals.cpp)
+add_dependencies(test_signals stsp_tool)
 add_dependencies(test_golden stsp_tool)
 add_dependencies(test_bad_inputs stsp_tool)
 stsp_test(test_robot robot/test_robot.cpp robot/test_mode.cpp robot/test_lyapunov_robot.cpp
@@ -67,4 +69,8 @@ if(NOT STSP_SANITIZE)
                    -DPYTHON_DIR=${STSP_PYTHON_INSTALL_DIR}
                    -P ${CMAKE_CURRENT_SOURCE_DIR}/install/check_install.cmake)
   set_tests_properties(install_example PROPERTIES LABELS install TIMEOUT 600)
+endif()
+
+if(STSP_FUZZ)
+  add_subdirectory(fuzz)
 endif()

@@ -79,6 +79,15 @@ void run_continue(const ContinueCliOptions& o, const Invocation& inv) {
   co.ds_max = o.ds_max;
   co.max_points = o.max_points;
   co.validate();
+  co.check_range(m);
+  if (o.branch != "cycle" && o.branch != "equilibrium")
+    throw InputError(fmt::format("--branch '{}' is not one of: cycle, equilibrium", o.branch));
+  if (o.branch == "cycle") {
+    CycleContinuationOptions cc;
+    cc.base = co;
+    cc.segments = o.segments;
+    cc.validate();
+  }
   (void)o.output.resolve_format();
   check_output_path(o.output.output);
   const auto meta = metadata(inv, cases);

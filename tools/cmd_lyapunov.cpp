@@ -24,6 +24,7 @@ struct LyapunovCliOptions {
   ProgressOptions progress;
   std::string x0, running, error_control = error_control_name(LyapunovOptions{}.error_control);
   bool floquet = false;
+  std::optional<double> running_every;  // default: duration / 100
 };
 
 // The cross-check: the cycle `stsp orbit` finds from the same start
@@ -65,7 +66,12 @@ void run_lyapunov(LyapunovCliOptions& o, const Invocation& inv) {
   for (const auto& c : cases)
     starts.push_back(o.x0.empty() ? c.model->default_initial_state()
                                   : parse_state(o.x0, *c.model, "--x0"));
-  if (!o.running.empty() && o.lyap.running_every == 0) o.lyap.running_every = o.lyap.duration / 100;
+  if (o.running_every && !(*o.running_every > 0))
+    throw InputError(fmt::format("--running-every {} s must be > 0", *o.running_every));
+  if (o.running_every && o.running.empty())
+    throw InputError("--running-every applies to --running FILE");
+  if (!o.running.empty()) o.lyap.running_every = o.running_every.value_or(o.lyap.duration / 100);
+  o.lyap.validate();
   // Opened before the work: an unwritable path fails before minutes of it.
   OutputFile out(o.output.output);
   std::unique_ptr<OutputFile> running_out;
@@ -157,7 +163,7 @@ void register_lyapunov(CLI::App& root, const Invocation& inv) {
       ->check(non_empty());
   sub->add_option("--running", o->running,
                   "also write the running estimate (CSV: set, t, lambda...) to this file");
-  sub->add_option("--running-every", l.running_every,
+  sub->add_option("--running-every", o->running_every,
                   "spacing of the running estimate [s] (default: duration / 100)");
   sub->add_flag("--floquet", o->floquet,
                 "cross-check: find the cycle by shooting from the same start and add its "

@@ -32,11 +32,11 @@ struct RobotOptions {
   ModelOptions model;
   OutputOptions output;
   double t_end = 600.0, dt = 0.001, sample = 0.01;
-  double transient = -1.0;  // negative: a tenth of t_end
-  double tau_min = -1.0, tau_max = -1.0;  // negative: the defaults below
+  std::optional<double> transient;         // default: a tenth of t_end
+  std::optional<double> tau_min, tau_max;  // default: see msd_lags
   std::string series, environment = "open", map, actuator = "spring", controller_step = "rk4";
-  double cell = 1.0, arena_width = 6.0, arena_height = 6.0, noise = 0.0, servo_kd = -1.0,
-         servo_ki = 0.0;
+  double cell = 1.0, arena_width = 6.0, arena_height = 6.0, noise = 0.0, servo_ki = 0.0;
+  std::optional<double> servo_kd;  // default: critical damping
   std::optional<double> gravity;
   int blocks = 0, robots = 1, quick = 0;
   double world_limit = 1e4;
@@ -135,7 +135,12 @@ WorldConfig world_config(const RobotOptions& o, const StspParameters& p, Environ
   c.dt = o.dt;
   c.actuator = parse_actuator(o.actuator);
   c.controller_step = parse_controller_step(o.controller_step);
-  c.servo.kd = o.servo_kd;
+  if (o.servo_kd) {
+    // The library reads a negative gain as "the default"; a user's is an error.
+    if (!(*o.servo_kd >= 0))
+      throw InputError(fmt::format("--servo-kd {} s must be >= 0", *o.servo_kd));
+    c.servo.kd = *o.servo_kd;
+  }
   c.servo.ki = o.servo_ki;
   c.seed = o.seed;
   c.quick_iterations = o.quick;
@@ -171,7 +176,9 @@ void check_times(const RobotOptions& o, double& transient) {
     throw InputError(fmt::format("--t-end {} must be > 0 s", o.t_end));
   const auto ramp = ramp_of(o);
   const double ramp_end = ramp ? ramp->duration : 0.0;
-  transient = o.transient < 0 ? ramp_end + 0.1 * (o.t_end - ramp_end) : o.transient;
+  transient = o.transient ? *o.transient : ramp_end + 0.1 * (o.t_end - ramp_end);
+  if (!(std::isfinite(transient) && transient >= 0))
+    throw InputError(fmt::format("--transient {} s must be >= 0", transient));
   if (!(transient < o.t_end))
     throw InputError(
         fmt::format("--transient {} s must be shorter than --t-end {} s", transient, o.t_end));
@@ -183,8 +190,8 @@ void check_times(const RobotOptions& o, double& transient) {
 
 void msd_lags(const RobotOptions& o, double transient, double& tau_min, double& tau_max) {
   const double window = o.t_end - transient;
-  tau_min = o.tau_min < 0 ? std::min(10.0, window / 40.0) : o.tau_min;
-  tau_max = o.tau_max < 0 ? 0.25 * window : o.tau_max;
+  tau_min = o.tau_min ? *o.tau_min : std::min(10.0, window / 40.0);
+  tau_max = o.tau_max ? *o.tau_max : 0.25 * window;
   if (!(tau_min > 0 && tau_max > tau_min && tau_max <= 0.5 * window))
     throw InputError(fmt::format(
         "MSD lags --msd-tau-min {} s and --msd-tau-max {} s must satisfy 0 < min < max <= "
@@ -236,6 +243,7 @@ void run_summary(const RobotOptions& o, std::vector<ModelCase>& cases) {
   std::vector<WorldConfig> configs;
   for (const auto& c : cases) configs.push_back(world_config(o, c.params, env));
   (void)steps_in(o.sample, o.dt, "--sample");
+  check_run_length(o.t_end, o.dt, o.sample, o.robots);
   double tau_min, tau_max;
   msd_lags(o, transient, tau_min, tau_max);
   // A loaded state is read before any output exists.
@@ -255,6 +263,7 @@ void run_summary(const RobotOptions& o, std::vector<ModelCase>& cases) {
   OutputFile out(o.output.output);
   TableWriter w(out.stream(), f, report::robot_summary_columns(), o.output.precision);
   std::unique_ptr<OutputFile> state_file;
+  int failed = 0;
   for (std::size_t ci = 0; ci < cases.size(); ++ci) {
     const auto& c = cases[ci];
     const report::RobotRunId id{c.label, c.params, c.preset ? c.preset->ground_mode : "",
@@ -281,8 +290,11 @@ void run_summary(const RobotOptions& o, std::vector<ModelCase>& cases) {
       rec = run(world, t0 + o.t_end, ro);
       if (tracker) lyap = tracker->result();
     } catch (const NumericalError& e) {
-      if (series || stateful) throw;  // a single run: fail as a whole, nothing written
+      // A single run fails as a whole, nothing written; of several, the
+      // failed one is a row and the status says that one failed.
+      if (series || stateful || cases.size() == 1) throw;
       w.row(report::cells_in_order(report::robot_failure_record(id, e.what()), w.columns()));
+      ++failed;
       continue;
     }
     for (std::size_t r = 0; r < rec.tracks.size(); ++r) {
@@ -316,6 +328,9 @@ void run_summary(const RobotOptions& o, std::vector<ModelCase>& cases) {
   out.commit();
   // The rule after the results: a failure stays one line.
   std::fprintf(stderr, "%s\n", mode_rule().c_str());
+  if (failed)
+    throw NumericalError(fmt::format("{} of {} runs failed; see the status column", failed,
+                                     cases.size()));
 }
 
 // --starts K: one row per distinct embodied mode reached from K seeded starts.
@@ -337,6 +352,7 @@ void run_starts(const RobotOptions& o, std::vector<ModelCase>& cases) {
   so.transient = transient;
   so.sample = o.sample;
   (void)steps_in(o.sample, o.dt, "--sample");
+  check_run_length(o.t_end, o.dt, o.sample, o.robots);
   msd_lags(o, transient, so.tau_min, so.tau_max);
   so.ramp = ramp_of(o);
   if (const auto lo = lyapunov_of(o)) {
@@ -388,12 +404,14 @@ void run_compare(const RobotOptions& o, std::vector<ModelCase>& cases) {
   if (!o.save_state.empty() || !o.load_state.empty())
     throw InputError("--save-state and --load-state do not apply to --compare");
   (void)steps_in(o.sample, o.dt, "--sample");
+  check_run_length(o.t_end, o.dt, o.sample, o.robots);
   OutputFile out(o.output.output);
   TableWriter w(out.stream(), f,
                 {"set", "system", "status", "period_s", "period_jitter", "cycles",
                  "period_ratio", "xt1_amplitude_m", "waveform_correlation", "best_shift_cycles",
                  "waveform_rms_m", "shooting_period_s", "trivial_multiplier_distance"},
                 o.output.precision);
+  int failed = 0;
   for (const auto& c : cases) {
     const auto iso_series = isolated_targets(c.params, transient, o.t_end, o.sample);
     const Oscillation iso = oscillation(iso_series.t, iso_series.xt);
@@ -436,6 +454,7 @@ void run_compare(const RobotOptions& o, std::vector<ModelCase>& cases) {
                                                     tr.xt.end());
         emit(name, oscillation(t, xt));
       } catch (const NumericalError& e) {
+        ++failed;
         std::vector<Cell> row{c.label, name, fmt::format("failed: {}", e.what())};
         row.resize(w.columns().size());
         w.row(row);
@@ -444,6 +463,9 @@ void run_compare(const RobotOptions& o, std::vector<ModelCase>& cases) {
   }
   w.finish();
   out.commit();
+  if (failed)
+    throw NumericalError(fmt::format("{} of {} robot runs failed; see the status column", failed,
+                                     2 * cases.size()));
 }
 
 }  // namespace
@@ -547,6 +569,7 @@ void register_robot(CLI::App& root, const Invocation& /*inv*/) {
       throw InputError(fmt::format("the robot is driven by the stsp model, not '{}'",
                                    o->model.model));
     if (o->starts < 0) throw InputError(fmt::format("--starts {} must be >= 1", o->starts));
+    if (o->threads < 1) throw InputError(fmt::format("--threads {} must be >= 1", o->threads));
     if (o->compare) run_compare(*o, cases);
     else if (o->starts > 0) run_starts(*o, cases);
     else run_summary(*o, cases);

@@ -200,10 +200,8 @@ CycleBranch continue_cycle(const Model& m, ConstVecRef x0, double period,
   CycleBranch br;
   br.parameter = o.base.parameter;
   const double p0 = m.parameter(o.base.parameter);
+  o.base.check_range(m);
   const double span = std::abs(o.base.target - p0);
-  if (span == 0)
-    throw InputError(fmt::format("continuation target {} equals the start value of {}",
-                                 o.base.target, o.base.parameter));
   ShootingOptions so;
   so.segments = o.segments;
   so.integrator = o.integrator;

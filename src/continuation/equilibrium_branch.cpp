@@ -27,6 +27,21 @@ void ContinuationOptions::validate() const {
   if (std::isinf(p_min) || std::isinf(p_max) || p_min >= p_max) bad("p_min/p_max", p_min);
 }
 
+void ContinuationOptions::check_range(const Model& m) const {
+  const double p0 = m.parameter(parameter);
+  const double span = std::abs(target - p0);
+  if (span == 0)
+    throw InputError(
+        fmt::format("continuation target {} equals the start value of {}", target, parameter));
+  // The default window is the range widened by its length on both sides.
+  if (!std::isfinite(std::max(std::abs(p0), std::abs(target)) + 2 * span))
+    throw InputError(fmt::format("continuation target {} = {} is too far from the start {}: the "
+                                 "window around the range is not finite",
+                                 parameter, target, p0));
+  const auto at_target = m.clone();
+  at_target->set_parameter(parameter, target);  // an invalid value throws, naming it
+}
+
 namespace {
 
 // The parameter range from start to target spans this much arclength.
@@ -241,9 +256,8 @@ EquilibriumBranch continue_equilibrium(const Model& m, ConstVecRef x0,
   EquilibriumBranch br;
   br.parameter = opts.parameter;
   const double p0 = m.parameter(opts.parameter);
+  opts.check_range(m);
   const double span = std::abs(opts.target - p0);
-  if (span == 0) throw InputError(fmt::format("continuation target {} equals the start value of {}",
-                                              opts.target, opts.parameter));
   Extended ext(m, opts.parameter, span / kRangeArclength);
   const int n = m.dim();
   const double ds_max = opts.ds_max > 0 ? opts.ds_max : kRangeArclength / 20.0;

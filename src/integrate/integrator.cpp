@@ -5,6 +5,7 @@
 
 #include "stsp/integrate/cvode_integrator.hpp"
 #include "stsp/core/error.hpp"
+#include "stsp/core/limits.hpp"
 #include "stsp/integrate/odeint_integrator.hpp"
 
 namespace stsp {
@@ -56,9 +57,14 @@ Trajectory integrate_grid(const Model& m, ConstVecRef x0, double t0, double t_en
     throw InputError(fmt::format("sampling interval dt = {} must be > 0", dt));
   const double span = t_end - t0;
   // Grid times are t0 + k dt (not accumulated, so no drift); t_end closes the grid.
-  auto count = static_cast<long>(std::floor(span / dt * (1.0 + 1e-12)));
-  if (count > 50'000'000)
-    throw InputError(fmt::format("dt = {} gives {} samples; choose a larger dt", dt, count));
+  // Counted in double first: span / dt may exceed every integer type.
+  const double samples = std::floor(span / dt * (1.0 + 1e-12));
+  limits::check_limit((samples + 2) * (m.dim() + 1), limits::kMaxSeriesValues,
+                      fmt::format("the series from {} s to {} s at dt = {} s ({:.4g} samples of "
+                                  "{} numbers)",
+                                  t0, t_end, dt, samples + 2, m.dim() + 1),
+                      "numbers held in memory", "choose a larger dt or a shorter run");
+  const auto count = static_cast<long>(samples);
   std::vector<double> times;
   times.reserve(count + 2);
   for (long k = 0; k <= count; ++k) times.push_back(t0 + static_cast<double>(k) * dt);

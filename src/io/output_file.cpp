@@ -40,11 +40,27 @@ static_assert(std::atomic<int>::is_always_lock_free);
 std::array<TempSlot, 64> g_temp_slots;
 constexpr int kCleanupSignals[] = {SIGINT, SIGTERM, SIGHUP, SIGPIPE};
 
+// Files written in place at their end (Mode::Append, the resumable scan
+// files): the length up to the end of the last complete flush, to which a
+// signal cuts the file back, so that it never ends in half a record.
+struct AppendSlot {
+  std::atomic<int> state{kFree};
+  std::atomic<int> fd{-1};
+  std::atomic<off_t> complete{0};
+};
+static_assert(std::atomic<off_t>::is_always_lock_free);
+std::array<AppendSlot, 16> g_append_slots;
+
 extern "C" void remove_temporaries_and_reraise(int sig) {
   const int saved = errno;
   for (auto& s : g_temp_slots) {
     int live = kLive;
     if (s.state.compare_exchange_strong(live, kClaimed)) ::unlink(s.path.data());
+  }
+  for (auto& s : g_append_slots) {
+    int live = kLive;
+    if (s.state.compare_exchange_strong(live, kClaimed))
+      (void)::ftruncate(s.fd.load(), s.complete.load());
   }
   errno = saved;
   // SA_RESETHAND restored the default action; the signal is blocked until
@@ -85,6 +101,34 @@ int register_temporary(const std::string& path) {
     return static_cast<int>(i);
   }
   return -1;
+}
+
+int register_append(int fd) {
+  install_cleanup_handlers();
+  struct stat st {};
+  if (::fstat(fd, &st) != 0 || !S_ISREG(st.st_mode)) return -1;
+  for (std::size_t i = 0; i < g_append_slots.size(); ++i) {
+    auto& s = g_append_slots[i];
+    int expected = kFree;
+    if (!s.state.compare_exchange_strong(expected, kFilling)) continue;
+    s.fd.store(fd);
+    s.complete.store(st.st_size);
+    s.state.store(kLive);
+    return static_cast<int>(i);
+  }
+  return -1;
+}
+
+void mark_append_complete(int slot, int fd) {
+  if (slot < 0) return;
+  const off_t end = ::lseek(fd, 0, SEEK_END);
+  if (end >= 0) g_append_slots[static_cast<std::size_t>(slot)].complete.store(end);
+}
+
+void release_append(int slot) {
+  if (slot < 0) return;
+  int live = kLive;
+  g_append_slots[static_cast<std::size_t>(slot)].state.compare_exchange_strong(live, kFree);
 }
 
 void release_temporary(int slot) {
@@ -233,6 +277,7 @@ class FdBuf : public std::streambuf {
     reset();
     return error_ == 0;
   }
+  void discard() { reset(); }
 
  protected:
   int_type overflow(int_type c) override {
@@ -269,6 +314,7 @@ struct OutputFile::Impl {
   std::string name;
   bool to_stdout = false;
   int fd = -1;  // a file written in place (device, append)
+  int append_slot = -1;
   Temp temp;
   fs::path target;
   std::unique_ptr<FdBuf> buf;
@@ -323,6 +369,7 @@ OutputFile::OutputFile(const std::string& path, Mode mode) : impl_(std::make_uni
       refuse(path, std::strerror(errno));
     }
     m.attach(m.fd);
+    if (mode == Mode::Append) m.append_slot = register_append(m.fd);
     return;
   }
   m.temp = create_temporary(t, path);
@@ -332,11 +379,15 @@ OutputFile::OutputFile(const std::string& path, Mode mode) : impl_(std::make_uni
 OutputFile::~OutputFile() {
   Impl& m = *impl_;
   if (m.to_stdout) {
-    m.buffer().drain();
+    // A failed run adds nothing more to standard output: what is still
+    // buffered (often all of it) is dropped.
+    if (m.committed) m.buffer().drain();
+    else m.buffer().discard();
     return;
   }
   m.os.reset();
   m.buf.reset();  // writes out what is buffered
+  release_append(m.append_slot);
   if (m.fd >= 0) ::close(m.fd);
   if (!m.committed) remove_temporary(m.temp);
 }
@@ -350,6 +401,7 @@ void OutputFile::flush() {
   m.stream().flush();
   if (const int e = m.buffer().error())
     throw InputError(fmt::format("writing {} failed: {}", m.what(), std::strerror(e)));
+  mark_append_complete(m.append_slot, m.fd);
 }
 
 void OutputFile::commit() {
@@ -360,6 +412,8 @@ void OutputFile::commit() {
     return;
   }
   const int fd = m.fd >= 0 ? m.fd : m.temp.fd;
+  release_append(m.append_slot);
+  m.append_slot = -1;
   m.fd = -1;
   m.temp.fd = -1;
   if (::close(fd) != 0)

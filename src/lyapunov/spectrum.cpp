@@ -6,6 +6,7 @@
 #include <limits>
 
 #include "stsp/core/error.hpp"
+#include "stsp/core/limits.hpp"
 #include "stsp/integrate/variational_flow.hpp"
 #include "stsp/core/random.hpp"
 
@@ -34,6 +35,16 @@ void LyapunovOptions::validate() const {
   if (!(tangent_tolerance == 0 || tangent_tolerance >= 1) || !std::isfinite(tangent_tolerance))
     bad(fmt::format("tangent tolerance factor {} must be >= 1 (0: the integrator's default)",
                     tangent_tolerance));
+  limits::check_limit(transient + align + duration, limits::kMaxLyapunovSeconds,
+                      fmt::format("transient {} s + alignment {} s + averaging time {} s",
+                                  transient, align, duration),
+                      "s of simulated time", "one average; the standard error falls only as "
+                      "1/sqrt(duration)");
+  if (running_every > 0)
+    limits::check_limit(duration / running_every, limits::kMaxTrackSamples,
+                        fmt::format("averaging time {} s at running-estimate spacing {} s",
+                                    duration, running_every),
+                        "running-estimate rows", "a larger spacing");
   VariationalFlowOptions(integrator, error_control).validate();
 }
 

@@ -20,7 +20,11 @@ StspParameters Preset::apply(StspParameters base) const {
 std::filesystem::path default_presets_path() { return data_file("presets.csv"); }
 
 std::vector<Preset> load_presets(const std::filesystem::path& path) {
-  const CsvTable table = CsvTable::parse(read_text_file(path, "preset table"), path.string());
+  return parse_presets(read_text_file(path, "preset table"), path.string());
+}
+
+std::vector<Preset> parse_presets(const std::string& text, const std::string& source) {
+  const CsvTable table = CsvTable::parse(text, source);
   for (const char* required : {"name", "umax", "w0", "z0"}) (void)table.column(required);
   const bool has_mode = table.has_column("ground_mode");
   const bool has_description = table.has_column("description");
@@ -33,7 +37,7 @@ std::vector<Preset> load_presets(const std::filesystem::path& path) {
     p.z0 = row.number("z0");
     if (has_mode) p.ground_mode = row.text("ground_mode");
     if (has_description) p.description = row.text("description");
-    const auto where = fmt::format("{}:{}", path.string(), row.line());
+    const auto where = fmt::format("{}:{}", source, row.line());
     if (p.name.empty()) throw InputError(fmt::format("{}: the preset has no name", where));
     try {
       (void)p.apply();
@@ -45,7 +49,7 @@ std::vector<Preset> load_presets(const std::filesystem::path& path) {
         throw InputError(fmt::format("{}: preset {} is defined twice", where, p.name));
     out.push_back(std::move(p));
   }
-  if (out.empty()) throw InputError(fmt::format("preset table '{}' is empty", path.string()));
+  if (out.empty()) throw InputError(fmt::format("preset table '{}' is empty", source));
   return out;
 }
 

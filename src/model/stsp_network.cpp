@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "stsp/core/error.hpp"
+#include "stsp/core/limits.hpp"
 
 namespace stsp {
 
@@ -22,6 +23,10 @@ void require_finite(const char* name, double v) {
 
 void StspParameters::validate() const {
   require(n >= 2, fmt::format("parameter n = {} must be at least 2 neurons", n));
+  require(n <= limits::kMaxNeurons,
+          fmt::format("parameter n = {} neurons exceeds the limit of {} (the dense (3n)^2 "
+                      "Jacobian's memory and O(n^3) factorisation)",
+                      n, limits::kMaxNeurons));
   const std::pair<const char*, double> all[] = {{"gamma", gamma}, {"a", a},       {"w0", w0},
                                                 {"z0", z0},       {"umax", umax}, {"tu", tu},
                                                 {"tphi", tphi},   {"p", p},       {"r", r}};

@@ -56,6 +56,14 @@ Layout parse_maze(const std::string& text, const std::string& source, double cel
     rows.pop_back();
   if (rows.empty()) throw InputError(fmt::format("{}: the maze map has no rows", source));
 
+  // A rectangle of cells with walls all round: a short row or a gap in the
+  // edge would be a hole the robot leaves the maze through.
+  const std::size_t w = rows.front().second.size();
+  for (const auto& [lineno, s] : rows)
+    if (s.size() != w)
+      throw InputError(fmt::format("{}: line {}: the row has {} cells, the map's first row {}: "
+                                   "every row must have the same length",
+                                   source, lineno, s.size(), w));
   Layout l;
   const int h = static_cast<int>(rows.size());
   for (int r = 0; r < h; ++r) {
@@ -86,6 +94,16 @@ Layout parse_maze(const std::string& text, const std::string& source, double cel
       close_run(c);
     }
     close_run(static_cast<int>(s.size()));
+  }
+  for (std::size_t r = 0; r < rows.size(); ++r) {
+    const auto& [lineno, s] = rows[r];
+    for (std::size_t c = 0; c < w; ++c) {
+      const bool edge = r == 0 || r + 1 == rows.size() || c == 0 || c + 1 == w;
+      if (edge && s[c] != '#')
+        throw InputError(fmt::format("{}: line {}, column {}: the edge of the map must be wall "
+                                     "'#', not '{}'",
+                                     source, lineno, c + 1, s[c]));
+    }
   }
   if (l.starts.empty())
     throw InputError(fmt::format("{}: the maze map has no robot start 'R'", source));

@@ -12,6 +12,7 @@
 #include <unsupported/Eigen/FFT>
 
 #include "stsp/core/error.hpp"
+#include "stsp/core/limits.hpp"
 #include "stsp/integrate/integrator.hpp"
 
 namespace stsp::robot {
@@ -27,6 +28,16 @@ long steps_in(double interval, double dt, const std::string& what) {
     throw InputError(
         fmt::format("{} = {} s is not a whole multiple of the step {} s", what, interval, dt));
   return n;
+}
+
+void check_run_length(double duration, double dt, double track_interval, int robots) {
+  limits::check_limit(duration / dt, limits::kMaxPhysicsSteps,
+                      fmt::format("a run of {} s at the step {} s", duration, dt), "physics steps",
+                      "a shorter run or a larger step");
+  limits::check_limit(duration / track_interval * robots, limits::kMaxTrackSamples,
+                      fmt::format("a run of {} s sampled every {} s for {} robot(s)", duration,
+                                  track_interval, robots),
+                      "track samples held in memory", "a shorter run or a larger --sample");
 }
 
 void ParameterRamp::validate() const {
@@ -70,8 +81,12 @@ RunRecord run(World& world, double t_end, const RunOptions& o) {
       world.set_network_parameters(i, p);
     }
   };
+  if (!(std::isfinite(t_end) && t_end >= world.time()))
+    throw InputError(fmt::format("end time {} s lies before the world's time {} s", t_end,
+                                 world.time()));
+  check_run_length(t_end - world.time(), dt, o.track_interval, world.robot_count());
   const long end = std::lround(t_end / dt);
-  if (!(std::isfinite(t_end) && static_cast<double>(end) * dt >= world.time()))
+  if (!(static_cast<double>(end) * dt >= world.time()))
     throw InputError(fmt::format("end time {} s lies before the world's time {} s", t_end,
                                  world.time()));
   RunRecord rec;

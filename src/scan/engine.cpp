@@ -18,6 +18,7 @@
 #include <thread>
 
 #include "stsp/core/error.hpp"
+#include "stsp/core/limits.hpp"
 #include "stsp/core/version.hpp"
 #include "stsp/io/csv.hpp"
 #include "stsp/io/output_file.hpp"
@@ -135,6 +136,9 @@ struct ScanHeader {
     if (grid.size() != 2) throw bad(fmt::format("grid '{}' is not LxM", value(1, "grid")));
     h.lines = whole(grid[0], "grid lines", 1);
     h.line_length = whole(grid[1], "grid line length", 1);
+    if (static_cast<double>(h.lines) * h.line_length > limits::kMaxScanPoints)
+      throw bad(fmt::format("grid {}x{} exceeds the limit of {:.4g} points", h.lines,
+                            h.line_length, limits::kMaxScanPoints));
     h.precision = whole(value(2, "precision"), "precision", 1);
     const std::string texts = value(3, "text columns");
     if (texts != "none")
@@ -287,9 +291,19 @@ class Progress {
 
 }  // namespace
 
+long check_scan_file(const std::string& text, const std::string& source) {
+  const RowFile f = parse_row_file(text, source);
+  const ScanHeader h = ScanHeader::parse(f.header, source);
+  check_rows(f, h, source);
+  return static_cast<long>(f.rows.size());
+}
+
 ScanSummary run_scan(const ScanRun& run, const ScanLineFunction& line_fn) {
   if (run.lines < 1 || run.line_length < 1)
     throw InputError(fmt::format("scan grid {} x {} is empty", run.lines, run.line_length));
+  limits::check_limit(static_cast<double>(run.lines) * run.line_length, limits::kMaxScanPoints,
+                      fmt::format("the scan grid {} x {}", run.lines, run.line_length),
+                      "points", "a smaller grid, or several scans");
   if (run.threads < 1) throw InputError(fmt::format("--threads {} must be >= 1", run.threads));
   if (run.shard.count > run.lines)
     throw InputError(fmt::format("--shard {} has more shards than the {} grid lines",

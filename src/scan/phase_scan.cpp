@@ -4,6 +4,7 @@
 #include <fmt/format.h>
 
 #include "stsp/core/error.hpp"
+#include "stsp/core/limits.hpp"
 #include "stsp/core/random.hpp"
 #include "stsp/lyapunov/spectrum.hpp"
 
@@ -61,6 +62,10 @@ PhaseScan::PhaseScan(StspParameters base, ScanAxis outer, ScanAxis inner, PhaseS
   o_.validate();
   if (outer_.name == inner_.name)
     throw InputError(fmt::format("the two scan axes are both '{}'", outer_.name));
+  limits::check_limit(static_cast<double>(outer_.count) * inner_.count, limits::kMaxScanPoints,
+                      fmt::format("the scan grid --{} {} x --{} {}", outer_.name, outer_.count,
+                                  inner_.name, inner_.count),
+                      "points", "a smaller grid, or several scans");
   // Every grid corner must be a valid parameter set; errors name the value.
   for (double a : {outer_.lo, outer_.hi})
     for (double b : {inner_.lo, inner_.hi}) {

@@ -96,7 +96,7 @@ bool wait_for_temporary(const fs::path& target) {
 
 // Runs long enough to be interrupted: its output file is opened first.
 std::string long_run(const fs::path& out) {
-  return "lyapunov --model lorenz --transient 0 --duration 1e6 -o " + out.string();
+  return "lyapunov --model lorenz --transient 0 --duration 5e5 -o " + out.string();
 }
 
 }  // namespace

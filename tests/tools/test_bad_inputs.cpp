@@ -71,7 +71,8 @@ TEST_P(BadInputs, OneLineRightStatusNoFile) {
   fs::create_directories(dir);
   const std::string keep = "keep,me\n1,2\n";
   std::ofstream(dir / "keep.csv") << keep;
-  const std::string args = replace_all(c.args, "{dir}", dir.string());
+  const std::string args = replace_all(replace_all(c.args, "{dir}", dir.string()), "{src}",
+                                       STSP_SOURCE_DIR);
   const auto r = stsp_test::run_cli(args);
   SCOPED_TRACE("bad_inputs.tsv:" + std::to_string(c.line) + ": stsp " + args);
   EXPECT_EQ(r.status, c.status) << r.err;

@@ -259,10 +259,12 @@ TEST(CliRobot, BadInputAndBlowUp) {
   EXPECT_NE(r.err.find("left the world"), std::string::npos) << r.err;
   EXPECT_NE(r.err.find("t = 2.0"), std::string::npos) << r.err;
   EXPECT_FALSE(fs::exists(out));
-  // With several presets the failure is a row, and the other rows still come.
+  // With several presets the failure is a row, the other rows still come, and
+  // the status says that a run failed.
   const auto all = run("robot --preset C1,S2 --environment air --gravity -9.81 --world-limit 20 "
                        "--t-end 3 --format csv");
-  EXPECT_EQ(all.status, 0) << all.err;
+  EXPECT_EQ(all.status, 3) << all.err;
+  EXPECT_NE(all.err.find("2 of 2 runs failed"), std::string::npos) << all.err;
   EXPECT_EQ(lines(all.out), 3);
   EXPECT_NE(all.out.find("failed: robot 1 left the world"), std::string::npos) << all.out;
   fs::remove_all(dir);

@@ -29,6 +29,10 @@ struct ContinuationOptions {
   double max_turn = 0.3;      // largest angle between successive tangents [rad]
   double locate_tol = 1e-11;  // relative arclength accuracy of special points
   void validate() const;      // throws InputError naming the bad option
+  // The run from the model's value of `parameter` to `target`: a different,
+  // valid value of the parameter whose window (see p_min) is finite. Throws
+  // InputError naming the value; callers check it before any work.
+  void check_range(const Model& m) const;
 };
 
 // One point of an equilibrium branch: the equilibrium at parameter value p

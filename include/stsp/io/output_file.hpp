@@ -33,11 +33,15 @@ class OutputFile {
   enum class Mode {
     Replace,  // a temporary file renamed onto the target by commit()
     Append,   // written in place, at the end (created if missing): what was
-              // written survives an interruption, for files that are resumed
+              // written survives an interruption, for files that are resumed;
+              // SIGINT, SIGTERM, SIGHUP and SIGPIPE cut the file back to the
+              // end of its last flush(), so it holds only whole records
   };
   // "" or "-": standard output. Throws InputError as check_output_path does.
   explicit OutputFile(const std::string& path, Mode mode = Mode::Replace);
-  ~OutputFile();  // without commit(): the temporary file is removed
+  // Without commit(): the temporary file is removed; on standard output,
+  // what is not yet written out is dropped.
+  ~OutputFile();
   OutputFile(const OutputFile&) = delete;
   OutputFile& operator=(const OutputFile&) = delete;
 

@@ -22,6 +22,8 @@ std::filesystem::path default_presets_path();
 
 // Throws InputError naming file, line and field on any malformed entry.
 std::vector<Preset> load_presets(const std::filesystem::path& path = default_presets_path());
+// The same from the table's text; `source` names it in error messages.
+std::vector<Preset> parse_presets(const std::string& text, const std::string& source);
 
 // "all" selects every preset; otherwise a comma-separated list of names.
 // Throws InputError naming an unknown preset and listing the known ones.

@@ -31,6 +31,11 @@ struct Track {
 // unless the interval is a positive whole multiple of dt.
 long steps_in(double interval, double dt, const std::string& what);
 
+// The limits of one run of `duration` seconds (core/limits.hpp): physics
+// steps of length dt, and track samples every track_interval over all robots.
+// Throws InputError naming the value and the limit.
+void check_run_length(double duration, double dt, double track_interval, int robots);
+
 struct RunRecord {
   std::vector<Track> tracks;  // one per robot
   // Largest values seen at the track samples, the whole world's.

@@ -80,4 +80,10 @@ ScanSummary run_scan(const ScanRun& run, const ScanLineFunction& line_fn);
 // shard's, a shard is missing, repeated or incomplete.
 void merge_scan_files(const std::vector<std::string>& inputs, const std::string& output);
 
+// Reads the text of a row file as --resume and --merge do: the header, the
+// column line and every row are checked (field count, index, numbers); a
+// truncated last line is allowed. Returns the number of complete rows; throws
+// InputError naming `source` and the line.
+long check_scan_file(const std::string& text, const std::string& source);
+
 }  // namespace stsp

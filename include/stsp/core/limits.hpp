@@ -1,0 +1,43 @@
+#pragma once
+// The largest problems the toolkit accepts, in one place. Each is checked
+// before any work starts and refused with an InputError naming the value and
+// the limit, so a typo (--dt 1e-300, --t-end 1e12) is one line instead of an
+// exhausted memory or a run that never ends. The numbers are argued from a
+// machine with a few GB of memory and from the measured cost of the work:
+//
+//  - kMaxNeurons: the STSP network's Jacobian is a dense (3N)^2 matrix that
+//    the BDF integrator factorises (O(N^3)); N = 1000 is 72 MB per matrix and
+//    seconds per factorisation, beyond that memory and time run out.
+//  - kMaxSeriesValues: numbers of a time series held in memory (samples times
+//    the state's dimension plus time): 5e8 doubles are 4 GB; for the
+//    3-neuron network (9 states) that is 5e7 samples.
+//  - kMaxTrackSamples: samples of the robot's tracks, over all robots (19
+//    numbers each: time, path, position, sliders, network; 1e7 are 1.5 GB and
+//    up to twice that while the vectors grow); 1e5 s at the default 0.01 s.
+//  - kMaxPhysicsSteps: ODE world steps of one robot run; a step of the sphere
+//    robot costs a few microseconds, so 1e9 steps are hours (1e6 s at the
+//    default 1 ms).
+//  - kMaxLyapunovSeconds: simulated time of one Lyapunov average; the
+//    spectrum of the 3-neuron network costs about 1 ms of computing per
+//    simulated second, so 1e6 s is a quarter of an hour per set, and the
+//    standard error falls only as 1/sqrt(duration).
+//  - kMaxScanPoints: grid points of one scan (the grid index is a 32-bit
+//    integer and a point takes 10 ms or more: 1e7 points are days of cores).
+#include <string>
+
+namespace stsp::limits {
+
+inline constexpr int kMaxNeurons = 1000;
+inline constexpr double kMaxSeriesValues = 5e8;
+inline constexpr double kMaxTrackSamples = 1e7;
+inline constexpr double kMaxPhysicsSteps = 1e9;
+inline constexpr double kMaxLyapunovSeconds = 1e6;
+inline constexpr double kMaxScanPoints = 1e7;
+
+// Throws InputError "<what> gives <count> <unit>; the limit is <limit>
+// (<hint>)" unless count <= limit. Counts are doubles so that a count too
+// large for any integer type is still compared, never overflowed.
+void check_limit(double count, double limit, const std::string& what, const std::string& unit,
+                 const std::string& hint);
+
+}  // namespace stsp::limits
