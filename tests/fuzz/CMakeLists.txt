@@ -11,7 +11,7 @@ foreach(target presets maze scan_file robot_state)
   set(scratch ${CMAKE_CURRENT_BINARY_DIR}/corpus/${target})
   file(MAKE_DIRECTORY ${scratch})
   add_test(NAME fuzz_${target}
-           COMMAND fuzz_${target} -max_total_time=${STSP_FUZZ_SECONDS} -max_len=4096
+           COMMAND fuzz_${target} -max_total_time=${STSP_FUZZ_SECONDS} -max_len=16384
                    -rss_limit_mb=2048 -print_final_stats=1
                    ${scratch} ${CMAKE_CURRENT_SOURCE_DIR}/corpus/${target})
   set_tests_properties(fuzz_${target} PROPERTIES LABELS fuzz

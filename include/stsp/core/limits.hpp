@@ -12,15 +12,16 @@
 //    the state's dimension plus time): 5e8 doubles are 4 GB; for the
 //    3-neuron network (9 states) that is 5e7 samples.
 //  - kMaxTrackSamples: samples of the robot's tracks, over all robots (19
-//    numbers each: time, path, position, sliders, network; 1e7 are 1.5 GB and
-//    up to twice that while the vectors grow); 1e5 s at the default 0.01 s.
-//  - kMaxPhysicsSteps: ODE world steps of one robot run; a step of the sphere
-//    robot costs a few microseconds, so 1e9 steps are hours (1e6 s at the
-//    default 1 ms).
-//  - kMaxLyapunovSeconds: simulated time of one Lyapunov average; the
-//    spectrum of the 3-neuron network costs about 1 ms of computing per
-//    simulated second, so 1e6 s is a quarter of an hour per set, and the
-//    standard error falls only as 1/sqrt(duration).
+//    numbers each: time, path, position, sliders, network; measured 275
+//    bytes a sample with the vectors' growth, C1 2000 s: 67 MB), so 1e7 are
+//    about 3 GB; 1e5 s at the default 0.01 s.
+//  - kMaxPhysicsSteps: ODE world steps of one robot run; a step of one
+//    sphere robot costs about 15 us (C1, 2000 s at 1 ms: 32 s), so 1e9 steps
+//    are about 4 hours (1e6 s at the default 1 ms).
+//  - kMaxLyapunovSeconds: simulated time of one Lyapunov average; the full
+//    spectrum of the 3-neuron network costs about 1.5 ms of computing per
+//    simulated second (C1, 1120 s: 1.6 s), so 1e6 s is about 25 minutes per
+//    set, and the standard error falls only as 1/sqrt(duration).
 //  - kMaxScanPoints: grid points of one scan (the grid index is a 32-bit
 //    integer and a point takes 10 ms or more: 1e7 points are days of cores).
 #include <string>
