@@ -27,6 +27,9 @@ using State = std::vector<double>;
 class StateErrorChecker {
  public:
   using value_type = double;
+  // Odeint's controlled stepper names error_checker_type() as a default
+  // argument, which clang instantiates; every use passes the tolerances.
+  StateErrorChecker() : StateErrorChecker(1e-6, 1e-6, 0, 0, 1.0) {}
   StateErrorChecker(double eps_abs, double eps_rel, std::size_t n, std::size_t derivatives,
                     double derivative_factor)
       : abs_(eps_abs), rel_(eps_rel), n_(n), end_(n + derivatives),

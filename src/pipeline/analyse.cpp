@@ -6,6 +6,7 @@
 #include <cmath>
 
 #include "stsp/core/error.hpp"
+#include "stsp/core/limits.hpp"
 #include "stsp/model/factory.hpp"
 #include "stsp/orbit/character.hpp"
 #include "stsp/signal/period.hpp"
@@ -21,6 +22,10 @@ void EmbodiedOptions::validate() const {
                                  transient, t_end));
   if (starts < 0) throw InputError(fmt::format("--robot-starts {} must be >= 0", starts));
   if (threads < 1) throw InputError(fmt::format("--threads {} must be >= 1", threads));
+  if (t_end > 0) {
+    const robot::SurveyOptions defaults;
+    robot::check_run_length(t_end, robot::WorldConfig{}.dt, defaults.sample, 1);
+  }
 }
 
 void SetAnalysisOptions::validate() const {
@@ -28,6 +33,13 @@ void SetAnalysisOptions::validate() const {
   integrator.validate();
   if (!(lyapunov_duration >= 0 && std::isfinite(lyapunov_duration)))
     throw InputError(fmt::format("--lyapunov-duration {} must be >= 0 s", lyapunov_duration));
+  limits::check_limit(lyapunov_duration, limits::kMaxLyapunovSeconds,
+                      fmt::format("--lyapunov-duration {} s", lyapunov_duration),
+                      "s of simulated time", "one average per set");
+  // The analysed window is sampled every 1 ms (3-neuron network: 10 numbers).
+  limits::check_limit((window / 1e-3 + 2) * 10, limits::kMaxSeriesValues,
+                      fmt::format("--window {} s sampled every 1 ms", window),
+                      "numbers held in memory", "a shorter window");
   if (!(transient >= 0 && std::isfinite(transient) && window > 1 && std::isfinite(window)))
     throw InputError(
         fmt::format("--transient {} must be >= 0 and --window {} > 1 s", transient, window));

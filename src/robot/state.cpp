@@ -216,6 +216,10 @@ void restore_state_json(World& world, const std::string& text, const std::string
     // nlohmann's message carries its own "[json.exception...]" prefix; the
     // byte position is what a reader needs.
     throw InputError(fmt::format("{}: not JSON (syntax error at byte {})", source, e.byte));
+  } catch (const nlohmann::json::exception& e) {
+    // Valid syntax the parser cannot hold, e.g. a number beyond a double.
+    throw InputError(fmt::format("{}: not a state file this toolkit reads ({})", source,
+                                 e.what()));
   }
   const Reader in(source);
   if (!doc.is_object()) in.fail("document", "is not a JSON object");
