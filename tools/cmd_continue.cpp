@@ -141,6 +141,9 @@ void run_continue(const ContinueCliOptions& o, const Invocation& inv) {
   co.max_points = o.max_points;
   co.at = o.at;
   co.validate();
+  if (o.branch != "cycle" && o.branch != "equilibrium")
+    throw InputError(fmt::format("--branch '{}' is not one of: cycle, equilibrium", o.branch));
+  if (o.branch == "cycle") cycle_options(o, co).validate();
   if (o.from_hopf < 0) throw InputError(fmt::format("--from-hopf {} must be >= 1", o.from_hopf));
   if (o.from_hopf > 0 && o.branch != "cycle")
     throw InputError("--from-hopf starts a cycle branch: it needs --branch cycle");
@@ -149,6 +152,11 @@ void run_continue(const ContinueCliOptions& o, const Invocation& inv) {
   if (o.switch_at < 0) throw InputError(fmt::format("--switch {} must be >= 1", o.switch_at));
   if (o.direction != 1 && o.direction != -1)
     throw InputError(fmt::format("--direction {} must be 1 or -1", o.direction));
+  // From a Hopf point the cycle branch starts at the point, not at the
+  // model's value: the range to check is the equilibrium branch's.
+  ContinuationOptions first = co;
+  if (o.from_hopf > 0) first.target = o.hopf_to;
+  first.check_range(m);
   (void)o.output.resolve_format();
   check_output_path(o.output.output);
   const auto meta = metadata(inv, cases);

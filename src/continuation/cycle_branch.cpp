@@ -57,9 +57,7 @@ CycleBranch continue_cycle(const Model& m, ConstVecRef x0, double period,
   m.check_state(x0, "cycle continuation start");
   if (!(period > 0)) throw InputError(fmt::format("start period {} must be > 0", period));
   const double p0 = m.parameter(o.base.parameter);
-  if (o.base.target == p0)
-    throw InputError(fmt::format("continuation target {} equals the start value of {}",
-                                 o.base.target, o.base.parameter));
+  o.base.check_range(m);
   CycleBranch br;
   br.parameter = o.base.parameter;
   ShootingOptions so;

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "stsp/core/error.hpp"
+#include "stsp/core/limits.hpp"
 
 namespace stsp {
 
@@ -28,7 +29,9 @@ void require_finite(const char* name, double v) {
 
 void StspParameters::validate() const {
   require(n >= 2, "parameter n = {} must be at least 2 neurons", n);
-  require(n <= kMaxNeurons, "parameter n = {} exceeds the limit of {} neurons", n, kMaxNeurons);
+  require(n <= limits::kMaxNeurons,
+          "parameter n = {} neurons exceeds the limit of {} (the series and Lyapunov memory, see core/limits.hpp)",
+          n, limits::kMaxNeurons);
   const std::pair<const char*, double> all[] = {{"gamma", gamma}, {"a", a},       {"w0", w0},
                                                 {"z0", z0},       {"umax", umax}, {"tu", tu},
                                                 {"tphi", tphi},   {"p", p},       {"r", r}};

@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <fstream>
 
+#include "stsp/core/limits.hpp"
 #include "stsp/core/error.hpp"
 #include "stsp/core/random.hpp"
 #include "stsp/model/factory.hpp"
@@ -239,17 +240,17 @@ TEST(Models, ParameterValidationNamesTheValue) {
   p = {};
   p.n = 1;
   EXPECT_THROW(p.validate(), InputError);
-  p.n = kMaxNeurons + 1;
+  p.n = limits::kMaxNeurons + 1;
   try {
     p.validate();
-    FAIL() << "more than kMaxNeurons accepted";
+    FAIL() << "more than limits::kMaxNeurons accepted";
   } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find(std::to_string(kMaxNeurons + 1)), std::string::npos);
-    EXPECT_NE(std::string(e.what()).find("limit of " + std::to_string(kMaxNeurons)),
+    EXPECT_NE(std::string(e.what()).find(std::to_string(limits::kMaxNeurons + 1)), std::string::npos);
+    EXPECT_NE(std::string(e.what()).find("limit of " + std::to_string(limits::kMaxNeurons)),
               std::string::npos)
         << e.what();
   }
-  p.n = kMaxNeurons;
+  p.n = limits::kMaxNeurons;
   EXPECT_NO_THROW(p.validate());
   EXPECT_THROW(make_model("no-such-model"), InputError);
 }

@@ -4,17 +4,13 @@
 #include <string>
 #include <vector>
 
+#include "stsp/core/limits.hpp"
 #include "stsp/model/model.hpp"
 
 namespace stsp {
 
-// The largest network accepted: its state (3N numbers) and the O(N) work per
-// step of the structured paths stay small, while everything dense in N (the
-// monodromy of an orbit, a full Lyapunov spectrum) is far beyond memory there.
-inline constexpr int kMaxNeurons = 100'000;
-
 struct StspParameters {
-  int n = 3;             // number of neurons (2 .. kMaxNeurons)
+  int n = 3;             // number of neurons (2 .. limits::kMaxNeurons)
   double gamma = 20.0;   // membrane relaxation rate Γ [1/s]
   double a = 0.4;        // sigmoid slope
   double w0 = 190.0;     // excitatory weight from the position sensor
