@@ -25,6 +25,7 @@ from pathlib import Path
 import bench_common as bc  # first: it selects Debian's Python
 import bench_report
 import bench_robot
+import continuation_bench
 import integrate_scipy
 import lyapunov_scipy
 import network_scaling
@@ -36,6 +37,7 @@ SECTIONS = {
     "orbit": orbit_scipy.measure,
     "lyapunov": lyapunov_scipy.measure,
     "scan": scan_scipy.measure,
+    "continuation": continuation_bench.measure,
     "robot": bench_robot.measure,
     "network": network_scaling.measure,
 }

@@ -14,6 +14,7 @@
 #include <thread>
 
 #include "cli_run.hpp"
+#include "scratch.hpp"
 #include "stsp/core/error.hpp"
 #include "stsp/io/output_file.hpp"
 
@@ -21,33 +22,12 @@ using namespace stsp;
 namespace fs = std::filesystem;
 using stsp_test::run_cli;
 
+using stsp_test::TempDir;
+
+using stsp_test::slurp;
+
 namespace {
 
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
-
-// A fresh, empty directory per test.
-struct TempDir {
-  fs::path path;
-  explicit TempDir(const std::string& name)
-      : path(fs::temp_directory_path() /
-             ("stsp_out_" + name + "_" + std::to_string(::getpid()))) {
-    fs::remove_all(path);
-    fs::create_directories(path);
-  }
-  ~TempDir() { fs::remove_all(path); }
-  fs::path operator/(const std::string& n) const { return path / n; }
-  std::vector<std::string> names() const {
-    std::vector<std::string> v;
-    for (const auto& e : fs::directory_iterator(path)) v.push_back(e.path().filename().string());
-    std::sort(v.begin(), v.end());
-    return v;
-  }
-};
 
 std::string refusal(const std::function<void()>& f) {
   try {

@@ -6,36 +6,22 @@
 #include <cmath>
 
 #include "stsp/core/error.hpp"
+#include "closed_loop.hpp"
 #include "stsp/model/presets.hpp"
 #include "stsp/robot/lyapunov.hpp"
 #include "stsp/robot/summary.hpp"
 
 using namespace stsp;
 using namespace stsp::robot;
+using stsp_test::exponent;
+using stsp_test::loop;
 
 namespace {
-
-WorldConfig loop(const std::string& name) {
-  WorldConfig c;
-  c.robots.front().network = select_presets(load_presets(), name).front().apply();
-  return c;
-}
 
 WorldConfig suspended(WorldConfig c) {
   c.layout = open_layout(false);
   c.gravity = 0.0;
   return c;
-}
-
-ClosedLoopLyapunovResult exponent(const WorldConfig& c, double transient, double t_end) {
-  World w(c);
-  ClosedLoopLyapunovOptions o;
-  o.start = transient;
-  ClosedLoopLyapunov lyap(w, o);
-  RunOptions ro;
-  ro.after_step = [&](const World& x) { lyap.after_step(x); };
-  run(w, t_end, ro);
-  return lyap.result();
 }
 
 void advance(World& w, double t) {

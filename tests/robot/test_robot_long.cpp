@@ -5,6 +5,7 @@
 
 #include <cmath>
 
+#include "closed_loop.hpp"
 #include "stsp/model/presets.hpp"
 #include "stsp/robot/lyapunov.hpp"
 #include "stsp/robot/starts.hpp"
@@ -12,27 +13,8 @@
 
 using namespace stsp;
 using namespace stsp::robot;
-
-namespace {
-
-WorldConfig loop(const std::string& name) {
-  WorldConfig c;
-  c.robots.front().network = select_presets(load_presets(), name).front().apply();
-  return c;
-}
-
-ClosedLoopLyapunovResult exponent(const WorldConfig& c, double transient, double t_end) {
-  World w(c);
-  ClosedLoopLyapunovOptions o;
-  o.start = transient;
-  ClosedLoopLyapunov lyap(w, o);
-  RunOptions ro;
-  ro.after_step = [&](const World& x) { lyap.after_step(x); };
-  run(w, t_end, ro);
-  return lyap.result();
-}
-
-}  // namespace
+using stsp_test::exponent;
+using stsp_test::loop;
 
 // The paper: the chaos survives a smaller step. Both chaotic sets from the
 // default start, at the default step and at half of it, over 600 s.

@@ -18,6 +18,7 @@
 #include <fmt/format.h>
 
 #include "cli_run.hpp"
+#include "scratch.hpp"
 #include "stsp/core/error.hpp"
 #include "stsp/core/version.hpp"
 #include "stsp/io/csv.hpp"
@@ -26,14 +27,9 @@
 using namespace stsp;
 namespace fs = std::filesystem;
 
-namespace {
+using stsp_test::slurp;
 
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
+namespace {
 
 fs::path temp(const std::string& name) {
   return fs::temp_directory_path() / ("stsp_test_scan_" + std::to_string(::getpid()) + "_" + name);

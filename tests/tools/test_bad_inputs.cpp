@@ -12,8 +12,11 @@
 #include <vector>
 
 #include "cli_run.hpp"
+#include "scratch.hpp"
 
 namespace fs = std::filesystem;
+
+using stsp_test::slurp;
 
 namespace {
 
@@ -40,13 +43,6 @@ std::vector<BadInput> corpus() {
                     text.substr(b + 1)});
   }
   return rows;
-}
-
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
 }
 
 std::string replace_all(std::string s, const std::string& from, const std::string& to) {

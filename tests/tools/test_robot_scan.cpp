@@ -12,20 +12,16 @@
 #include <sstream>
 
 #include "cli_run.hpp"
+#include "scratch.hpp"
 #include "stsp/io/csv.hpp"
 
 namespace fs = std::filesystem;
 
+using stsp_test::slurp;
+
 namespace {
 
 using stsp_test::run_cli;
-
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
 
 fs::path temp(const std::string& name) {
   return fs::temp_directory_path() /

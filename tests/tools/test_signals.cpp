@@ -20,34 +20,16 @@
 #include <vector>
 
 #include "cli_run.hpp"
+#include "scratch.hpp"
 
 namespace fs = std::filesystem;
 
+using stsp_test::TempDir;
+
+using stsp_test::slurp;
+
 namespace {
 
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
-
-struct TempDir {
-  fs::path path;
-  explicit TempDir(const std::string& name)
-      : path(fs::temp_directory_path() / ("stsp_sig_" + name + "_" + std::to_string(::getpid()))) {
-    fs::remove_all(path);
-    fs::create_directories(path);
-  }
-  ~TempDir() { fs::remove_all(path); }
-  fs::path operator/(const std::string& n) const { return path / n; }
-  std::vector<std::string> names() const {
-    std::vector<std::string> v;
-    for (const auto& e : fs::directory_iterator(path)) v.push_back(e.path().filename().string());
-    std::sort(v.begin(), v.end());
-    return v;
-  }
-};
 
 // Starts the binary with stderr into `err` (stdout discarded).
 pid_t spawn(const std::string& args, const fs::path& err) {
