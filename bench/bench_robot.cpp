@@ -6,6 +6,8 @@
 #include <benchmark/benchmark.h>
 
 #include "stsp/model/presets.hpp"
+#include "stsp/robot/lyapunov.hpp"
+#include "stsp/robot/summary.hpp"
 #include "stsp/robot/world.hpp"
 
 namespace {
@@ -40,6 +42,26 @@ void BM_OpenGroundC1(benchmark::State& state) {
   run_world(state, c);
 }
 BENCHMARK(BM_OpenGroundC1)->Unit(benchmark::kMillisecond);
+
+// The closed loop's largest Lyapunov exponent over the same 10 s (a second
+// world beside the first, renormalised every second): its cost against
+// BM_OpenGroundC1's.
+void BM_OpenGroundC1Lyapunov(benchmark::State& state) {
+  WorldConfig c;
+  c.robots.front().network = preset("C1");
+  for (auto _ : state) {
+    World w(c);
+    ClosedLoopLyapunov lyap(w, ClosedLoopLyapunovOptions{});
+    RunOptions ro;
+    ro.after_step = [&](const World& x) { lyap.after_step(x); };
+    run(w, kSimulated, ro);
+    benchmark::DoNotOptimize(lyap.result().exponent);
+  }
+  state.counters["realtime_factor"] =
+      benchmark::Counter(kSimulated * static_cast<double>(state.iterations()),
+                         benchmark::Counter::kIsRate);
+}
+BENCHMARK(BM_OpenGroundC1Lyapunov)->Unit(benchmark::kMillisecond);
 
 void BM_MazeChaosU4(benchmark::State& state) {
   WorldConfig c;

@@ -35,6 +35,15 @@ def measure(build, quick=False):
                       f"only {10.0 / plain['cpu_s']:.0f}x; the loop costs "
                       f"{loop['cpu_s'] / plain['cpu_s']:.2f} times the physics "
                       f"({100 * (loop['cpu_s'] / plain['cpu_s'] - 1):+.0f} %)")
+    ly, loop = res["BM_OpenGroundC1Lyapunov"], res["BM_OpenGroundC1"]
+    rows.append({"work": "robot, open ground, C1, 10 s simulated, with `--lyapunov`",
+                 "toolkit": f"closed loop + Lyapunov, {10.0 / ly['cpu_s']:.0f}× real time",
+                 "cpu_s": ly["cpu_s"], "wall_s": ly["wall_s"],
+                 "baseline": f"closed loop alone, {10.0 / loop['cpu_s']:.0f}× real time",
+                 "baseline_cpu_s": loop["cpu_s"], "baseline_wall_s": loop["wall_s"],
+                 "ratio": loop["cpu_s"] / ly["cpu_s"]})
+    checks.append(f"open ground, C1: the closed-loop Lyapunov exponent costs "
+                  f"{ly['cpu_s'] / loop['cpu_s']:.2f} times the plain run")
     return {"rows": rows, "checks": checks}
 
 
