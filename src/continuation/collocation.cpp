@@ -264,7 +264,12 @@ bool CyclicChain::factor(const std::vector<Mat>& P, const std::vector<Mat>& U, c
     const auto R = qr_[q].matrixQR().topLeftCorner(d, d).triangularView<Eigen::Upper>();
     S0_[q] = R.solve(rest.block(0, 0, d, d));
     S1_[q] = R.solve(rest.block(0, d, d, d));
-    Sz_[q] = R.solve(rest.block(0, 2 * d, d, nz));
+    // Without globals (nz = 0) the block is empty, and a triangular solve
+    // on an empty block binds a reference to its null data.
+    if (nz > 0)
+      Sz_[q] = R.solve(rest.block(0, 2 * d, d, nz));
+    else
+      Sz_[q].resize(d, 0);
     E = rest.block(d, 0, d, d);
     F = rest.block(d, d, d, d);
     Gr = rest.block(d, 2 * d, d, nz);
