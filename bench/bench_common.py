@@ -87,11 +87,12 @@ def timed(fn, repetitions=1):
     return result, wall, cpu
 
 
-def run_timed(cmd):
-    """Runs a command (output discarded); its wall and CPU time (children's
-    user + system) in seconds."""
+def run_timed(cmd, quiet=False):
+    """Runs a command (output discarded, and its stderr too if quiet); its
+    wall and CPU time (children's user + system) in seconds."""
     t0, r0 = time.perf_counter(), os.times()
-    subprocess.run([str(c) for c in cmd], check=True, stdout=subprocess.DEVNULL)
+    subprocess.run([str(c) for c in cmd], check=True, stdout=subprocess.DEVNULL,
+                   stderr=subprocess.DEVNULL if quiet else None)
     r1 = os.times()
     return time.perf_counter() - t0, (r1.children_user - r0.children_user) + (
         r1.children_system - r0.children_system)

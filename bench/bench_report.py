@@ -18,7 +18,7 @@ from pathlib import Path
 import bench_common as bc  # first: it selects Debian's Python
 
 BEGIN, END = "<!-- bench/run_all.sh: begin -->", "<!-- bench/run_all.sh: end -->"
-SECTIONS = ["integrate", "orbit", "lyapunov", "scan", "continuation", "robot"]
+SECTIONS = ["integrate", "orbit", "lyapunov", "scan", "continuation", "robot", "robot-scan"]
 
 
 def fmt_time(s):

@@ -30,6 +30,7 @@ import integrate_scipy
 import lyapunov_scipy
 import network_scaling
 import orbit_scipy
+import robot_scan_bench
 import scan_scipy
 
 SECTIONS = {
@@ -39,6 +40,7 @@ SECTIONS = {
     "scan": scan_scipy.measure,
     "continuation": continuation_bench.measure,
     "robot": bench_robot.measure,
+    "robot-scan": robot_scan_bench.measure,
     "network": network_scaling.measure,
 }
 

@@ -16,8 +16,9 @@ import tempfile
 from pathlib import Path
 
 HERE = Path(__file__).resolve().parent
-SECTIONS = ["integrate", "orbit", "lyapunov", "scan", "robot", "network"]
-WITH_BASELINE = {"integrate", "orbit", "lyapunov", "scan", "robot"}
+SECTIONS = ["integrate", "orbit", "lyapunov", "scan", "continuation", "robot", "robot-scan",
+            "network"]
+WITH_BASELINE = {"integrate", "orbit", "lyapunov", "scan", "robot", "robot-scan"}
 
 
 def fail(msg):
