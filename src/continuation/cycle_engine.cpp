@@ -6,10 +6,11 @@
 #include <numbers>
 #include <map>
 #include <numeric>
-#include <random>
+#include <cstdint>
 
 #include "roots.hpp"
 #include "stsp/core/error.hpp"
+#include "stsp/core/random.hpp"
 #include "stsp/equilibria/search.hpp"
 
 namespace stsp::detail {
@@ -26,6 +27,12 @@ constexpr double kMaxCrossingTolerance = 1e-4;
 // A trivial multiplier this far from 1 (away from a fold) means the Floquet
 // analysis no longer resolves the orbit.
 constexpr double kMaxTrivialError = 1e-4;
+// A doubled branch has rejoined its primary when x(t + T/2) - x(t) is this
+// small against the orbit's size (and shrinking): the quadratic extrapolation
+// in its square is then good to about its sixth power.
+constexpr double kDoublingEnd = 0.02;
+// Seed of the random start vectors of the inverse iterations at a switch.
+constexpr std::uint64_t kSwitchSeed = 20240611;
 
 // The size of a Newton increment relative to the solution, per block.
 double increment_size(const Discrete& U, const Discrete& dU) {
@@ -337,6 +344,7 @@ CyclePoint CycleEngine::describe(const Discrete& U, const Discrete& t, int itera
     for (int k = 0; k < s; ++k)
       dev += U.h(j) * g_.b[k] * (X.col(j * s + k).head(n) - mean).squaredNorm();
   pt.deviation = std::sqrt(dev);
+  if (doubled_ && pt.deviation > 0) pt.half_shift = half_shift(U) / pt.deviation;
   // Over the whole orbit: unit i takes the values of the units in its
   // orbit under S on the collocated segment. Each extremum is refined on
   // the polynomial around the best sample.
@@ -799,6 +807,66 @@ bool CycleEngine::hopf_end(const std::vector<CyclePoint>& pts, CycleBranch& br) 
   return true;
 }
 
+double CycleEngine::half_shift(const Discrete& U) const {
+  // Gauss quadrature over the first half of the period (k = 1 on a doubled
+  // branch: the whole period is collocated), the second half evaluated on
+  // the collocation polynomials.
+  const Mat X = stages(U);
+  const int N = U.intervals(), s = g_.s;
+  Vec y(U.dim()), dy(U.dim());
+  double sum = 0;
+  for (int j = 0; j < N && U.tau[j] < 0.5; ++j) {
+    const double a = U.tau[j], b = std::min(U.tau[j + 1], 0.5);
+    for (int k = 0; k < s; ++k) {
+      const double tau = a + g_.c[k] * (b - a);
+      U.eval(g_, tau, y, dy);
+      Vec first = y.head(n_);
+      U.eval(g_, tau + 0.5, y, dy);
+      sum += (b - a) * g_.b[k] * (y.head(n_) - first).squaredNorm();
+    }
+  }
+  // Twice the half-period integral: the norm over the whole period.
+  return std::sqrt(2.0 * sum);
+}
+
+bool CycleEngine::doubling_end(const std::vector<CyclePoint>& pts, CycleBranch& br) {
+  const std::size_t n = pts.size();
+  if (n < 3) return false;
+  const CyclePoint& a = pts[n - 3];
+  const CyclePoint& b = pts[n - 2];
+  const CyclePoint& c = pts[n - 1];
+  if (!(c.half_shift < kDoublingEnd && c.half_shift < b.half_shift &&
+        b.half_shift < a.half_shift))
+    return false;
+  // Near the period doubling p and T are smooth in the squared half shift:
+  // quadratic extrapolation to zero, as at a Hopf end.
+  const double u[3] = {a.half_shift * a.half_shift, b.half_shift * b.half_shift,
+                       c.half_shift * c.half_shift};
+  auto extrapolate = [&](double ya, double yb, double yc) {
+    const double y[3] = {ya, yb, yc};
+    double sum = 0;
+    for (int i = 0; i < 3; ++i) {
+      double w = 1;
+      for (int j = 0; j < 3; ++j)
+        if (j != i) w *= (0.0 - u[j]) / (u[i] - u[j]);
+      sum += w * y[i];
+    }
+    return sum;
+  };
+  CycleDoublingEnd end;
+  end.p_extrapolated = extrapolate(a.p, b.p, c.p);
+  end.period_extrapolated = 0.5 * extrapolate(a.period, b.period, c.period);
+  end.half_shift = c.half_shift;
+  end.multiplier_distance = std::abs(nearest_one(c.floquet) - 1.0);
+  br.doubling_end = end;
+  br.completed = true;
+  br.status = fmt::format(
+      "the doubled cycle rejoined a primary branch (its two halves one orbit traversed twice) at "
+      "{} = {:.10g}, at a period doubling of that branch (period {:.10g})",
+      o_.base.parameter, end.p_extrapolated, end.period_extrapolated);
+  return true;
+}
+
 int CycleEngine::wanted_intervals(const CyclePoint& pt, int intervals) const {
   const int k = field_.fraction();
   const int lo = reduced_intervals(), hi = std::max(lo, o_.max_intervals / k);
@@ -1002,12 +1070,13 @@ void CycleEngine::run(Discrete U, Discrete t, CollocationJacobian J, CycleBranch
       return finish();
     }
     br.points.push_back(pb);
-    if (hopf_end(br.points, br)) {
+    if (hopf_end(br.points, br) || (doubled_ && doubling_end(br.points, br))) {
       U = std::move(Ub);
       return finish();
     }
 
     const bool shrinking = pb.deviation < pa.deviation;
+    const double half_shift_before = pa.half_shift;
     U = std::move(Ub);
     t_prev = std::move(t);
     s_prev = s_b;
@@ -1044,6 +1113,11 @@ void CycleEngine::run(Discrete U, Discrete t, CollocationJacobian J, CycleBranch
     // Towards a Hopf point the deviation is the arclength's main part: halve
     // it at most per step so the branch is not stepped across its end.
     if (shrinking) ds = std::min(ds, 0.5 * pa.deviation);
+    // Towards the period doubling where a doubled branch rejoins its primary,
+    // the half shift falls linearly in arclength: approach it geometrically,
+    // each step covering a fixed share of the estimated remaining arclength.
+    if (doubled_ && pa.half_shift < half_shift_before && s_prev > 0)
+      ds = std::min(ds, 0.6 * pa.half_shift * s_prev / (half_shift_before - pa.half_shift));
   }
   br.status = fmt::format("stopped after {} points at {} = {:.10g}", o_.base.max_points,
                           o_.base.parameter, pa.p);
@@ -1172,6 +1246,7 @@ void CycleEngine::start_along(const Discrete& U0, const Discrete& dir, const Mat
 
 void CycleEngine::run_from_period_doubling(const CycleSpecialPoint& sp, int direction,
                                            CycleBranch& br) {
+  doubled_ = true;
   const Discrete U = from_profile(sp.orbit);
   const int N = U.intervals(), s = g_.s, d = n_;
   CollocationJacobian J;
@@ -1189,10 +1264,11 @@ void CycleEngine::run_from_period_doubling(const CycleSpecialPoint& sp, int dire
     br.status = "the antiperiodic problem could not be factored";
     return;
   }
-  std::mt19937_64 rng(20240611);
-  std::normal_distribution<double> gauss(0.0, 1.0);
+  // A fixed stream of the toolkit's generator: the start of the iteration,
+  // and so the branch, is the same on every platform.
+  Random rng(kSwitchSeed, {1});
   Mat w(d, N), v;
-  for (Eigen::Index k = 0; k < w.size(); ++k) w.data()[k] = gauss(rng);
+  for (Eigen::Index k = 0; k < w.size(); ++k) w.data()[k] = rng.normal();
   Vec znone;
   const std::vector<Mat> noC(static_cast<std::size_t>(N), Mat(0, d));
   for (int it = 0; it < 3; ++it) {
@@ -1255,13 +1331,12 @@ void CycleEngine::run_from_branch_point(const CycleSpecialPoint& sp, int directi
   // The second null vector of the (singular) extended Jacobian: inverse
   // iteration with the phase condition and orthogonality to the branch's
   // own tangent as side rows.
-  std::mt19937_64 rng(20240612);
-  std::normal_distribution<double> gauss(0.0, 1.0);
+  Random rng(kSwitchSeed, {2});
   Residual r;
   r.stage.resize(n_, U.K.cols());
   r.step.resize(n_, U.intervals());
-  for (Eigen::Index k = 0; k < r.stage.size(); ++k) r.stage.data()[k] = gauss(rng);
-  for (Eigen::Index k = 0; k < r.step.size(); ++k) r.step.data()[k] = gauss(rng);
+  for (Eigen::Index k = 0; k < r.stage.size(); ++k) r.stage.data()[k] = rng.normal();
+  for (Eigen::Index k = 0; k < r.step.size(); ++k) r.step.data()[k] = rng.normal();
   auto rows = evaluate({phase_lin(U, stages(U), U.K), arc_lin(U, tb, 0.0)}, U);
   rows[0].value = 0.0;
   rows[1].value = 0.0;

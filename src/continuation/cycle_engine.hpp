@@ -123,6 +123,9 @@ class CycleEngine {
               const CyclePoint& a, const CyclePoint& b, double s_b, CycleBranch& br,
               std::vector<std::pair<double, CycleSpecialPoint>>& found);
   bool hopf_end(const std::vector<CyclePoint>& pts, CycleBranch& br);
+  // On a doubled branch: the L2 deviation of x(t + T/2) from x(t).
+  double half_shift(const Discrete& U) const;
+  bool doubling_end(const std::vector<CyclePoint>& pts, CycleBranch& br);
   // The intervals pt's local error asks for (more above the mesh tolerance).
   int wanted_intervals(const CyclePoint& pt, int intervals) const;
   // U (with tangent t) on an adapted mesh of M intervals, corrected at its
@@ -137,6 +140,7 @@ class CycleEngine {
   CycleField field_;
   int n_ = 0;
   double p0_ = 0, sigma_ = 1, dir_ = 1, wT_ = 0, wp_ = 1;
+  bool doubled_ = false;  // the branch was switched onto at a period doubling
   int factorizations_ = 0;
   CollocationJacobian scratch_;
 };

@@ -134,6 +134,15 @@ std::string cycle_branch_summary(const CycleBranch& br) {
         std::abs(e.p_extrapolated - e.hopf.point.p), e.period_extrapolated,
         2 * std::numbers::pi / e.hopf.omega);
   }
+  if (br.doubling_end) {
+    const auto& e = *br.doubling_end;
+    s += fmt::format(
+        "  ends where its two halves are one orbit: x(t + T/2) - x(t) extrapolates to 0 at {} = "
+        "{:.12g}, a period doubling of the primary branch (period {:.12g}); the last point's half "
+        "shift is {:.1e} of the orbit's size, its multiplier nearest to 1 {:.1e} from it\n",
+        br.parameter, e.p_extrapolated, e.period_extrapolated, e.half_shift,
+        e.multiplier_distance);
+  }
   for (const auto& n : br.notes) s += "  note: " + n + "\n";
   return s;
 }

@@ -257,3 +257,31 @@ TEST(CycleContinuation, PeriodDoublingSwitchesOntoTheDoubledBranch) {
   EXPECT_NEAR(sh.period, far.period, 1e-8);
 }
 
+// C1's z0 branch has two period doublings (z0 = 196.946 and 188.723): the
+// doubled orbits form a bubble between them. From either one the doubled
+// branch ends at the other, where its two halves become one orbit again,
+// and the extrapolated end agrees with the PD the primary branch located.
+TEST(CycleContinuation, DoubledBranchEndsAtThePrimarysOtherPeriodDoubling) {
+  IsolatedNetwork m(preset("C1"));
+  const auto down = c1_branch(m, "z0", 150.0);
+  const auto pd = of_type(down, "PD");
+  ASSERT_EQ(pd.size(), 2u);
+  for (int from = 0; from < 2; ++from) {
+    const auto& other = *pd[1 - from];
+    const auto br = continue_cycle_from_special(m, *pd[from], c1_options("z0", 150.0));
+    ASSERT_TRUE(br.completed) << br.status;
+    ASSERT_TRUE(br.doubling_end.has_value()) << br.status;
+    const auto& e = *br.doubling_end;
+    EXPECT_NEAR(e.p_extrapolated, other.point.p, 1e-7);
+    EXPECT_NEAR(e.period_extrapolated, other.point.period, 1e-7);
+    EXPECT_LT(e.half_shift, 0.02);
+    // The primary's multiplier -1 is the doubled orbit's +1.
+    EXPECT_LT(e.multiplier_distance, 1e-2);
+    // On the way the bubble has its own fold and torus bifurcation, each
+    // found once (the branch is not traversed twice).
+    EXPECT_EQ(of_type(br, "LPC").size(), 1u);
+    EXPECT_EQ(of_type(br, "NS").size(), 1u);
+    for (const auto& pt : br.points) EXPECT_GE(pt.half_shift, 0.0);
+  }
+}
+

@@ -87,6 +87,10 @@ struct CyclePoint {
   Vec x0;                 // state at the start of the period
   double amplitude = 0;   // largest (max - min) / 2 over the period of a unit's first variable
   double deviation = 0;   // L2 norm over the period of x(t) - mean (0 at a Hopf point)
+  // On a branch switched at a period doubling: the L2 norm over the period
+  // of x(t + T/2) - x(t), relative to `deviation`; 0 where the doubled orbit
+  // is the primary one traversed twice. NaN on other branches.
+  double half_shift = NAN;
   double residual = 0;    // max-norm of the collocation equations
   FloquetResult floquet;  // from the periodic QR of the interval propagators
   int outside = 0;        // nontrivial multipliers off and outside the unit circle
@@ -122,11 +126,24 @@ struct CycleHopfEnd {
   std::string pattern;             // its symmetry pattern ("3", "2+1", ...)
 };
 
+// Where a branch switched at a period doubling rejoined a primary branch:
+// its two halves became one orbit traversed twice (half_shift -> 0), at a
+// period doubling of the primary branch.
+struct CycleDoublingEnd {
+  double p_extrapolated = 0;       // where half_shift extrapolates to 0
+  double period_extrapolated = 0;  // the primary orbit's period there (half the doubled one)
+  double half_shift = 0;           // of the last point computed
+  // Of the last point: the distance from 1 of the nontrivial multiplier
+  // nearest to it (the primary's -1, squared; 0 at the end).
+  double multiplier_distance = 0;
+};
+
 struct CycleBranch {
   std::string parameter;
   std::vector<CyclePoint> points;
   std::vector<CycleSpecialPoint> special;
   std::optional<CycleHopfEnd> hopf_end;
+  std::optional<CycleDoublingEnd> doubling_end;
   CollocationProfile last;         // the last orbit computed (to restart from)
   bool completed = false, failed = false;
   std::string status;
