@@ -1,6 +1,7 @@
 #include "cycle_engine.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <fmt/format.h>
 #include <numbers>
@@ -66,6 +67,18 @@ std::complex<double> nontrivial_at(const FloquetResult& fl, int r) {
     if (c++ == r) return fl.multipliers[k];
   }
   return {NAN, NAN};
+}
+
+// The value at u = 0 of the quadratic through (u[i], y[i]), i = 0, 1, 2.
+double extrapolate_to_zero(const double (&u)[3], const std::array<double, 3>& y) {
+  double sum = 0;
+  for (int i = 0; i < 3; ++i) {
+    double w = 1;
+    for (int j = 0; j < 3; ++j)
+      if (j != i) w *= (0.0 - u[j]) / (u[i] - u[j]);
+    sum += w * y[i];
+  }
+  return sum;
 }
 
 // The nontrivial multiplier closest to +1.
@@ -762,15 +775,7 @@ bool CycleEngine::hopf_end(const std::vector<CyclePoint>& pts, CycleBranch& br) 
   const double u[3] = {a.deviation * a.deviation, b.deviation * b.deviation,
                        c.deviation * c.deviation};
   auto extrapolate = [&](double ya, double yb, double yc) {
-    const double y[3] = {ya, yb, yc};
-    double sum = 0;
-    for (int i = 0; i < 3; ++i) {
-      double w = 1;
-      for (int j = 0; j < 3; ++j)
-        if (j != i) w *= (0.0 - u[j]) / (u[i] - u[j]);
-      sum += w * y[i];
-    }
-    return sum;
+    return extrapolate_to_zero(u, {ya, yb, yc});
   };
   CycleHopfEnd end;
   end.p_extrapolated = extrapolate(a.p, b.p, c.p);
@@ -843,15 +848,7 @@ bool CycleEngine::doubling_end(const std::vector<CyclePoint>& pts, CycleBranch& 
   const double u[3] = {a.half_shift * a.half_shift, b.half_shift * b.half_shift,
                        c.half_shift * c.half_shift};
   auto extrapolate = [&](double ya, double yb, double yc) {
-    const double y[3] = {ya, yb, yc};
-    double sum = 0;
-    for (int i = 0; i < 3; ++i) {
-      double w = 1;
-      for (int j = 0; j < 3; ++j)
-        if (j != i) w *= (0.0 - u[j]) / (u[i] - u[j]);
-      sum += w * y[i];
-    }
-    return sum;
+    return extrapolate_to_zero(u, {ya, yb, yc});
   };
   CycleDoublingEnd end;
   end.p_extrapolated = extrapolate(a.p, b.p, c.p);
