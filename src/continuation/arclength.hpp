@@ -2,6 +2,7 @@
 // Pseudo-arclength building blocks shared by the equilibrium and the
 // periodic-orbit continuation: N equations F(Y) = 0 in N + 1 unknowns Y whose
 // last component is the (scaled) parameter.
+#include <algorithm>
 #include <functional>
 #include <optional>
 #include <utility>
@@ -27,6 +28,27 @@ struct Corrected {
 // max-norm of F is at most tol after at least one step.
 std::optional<Corrected> arclength_correct(const ArcEval& eval, const Vec& base, const Vec& t,
                                            double s, double tol, int max_it);
+
+// The progress a branch reports: the largest share so far of the way from
+// p0 to target that it has covered, passed on whenever it grows by a
+// percent or more (a branch that folds back does not move it back).
+class ProgressShare {
+ public:
+  ProgressShare(double p0, double target, std::function<void(double)> report)
+      : p0_(p0), target_(target), report_(std::move(report)) {}
+  void at(double p) {
+    if (!report_ || target_ == p0_) return;
+    const double share = std::clamp((p - p0_) / (target_ - p0_), 0.0, 1.0);
+    if (share >= best_ + 0.01 || (share == 1.0 && best_ < 1.0)) {
+      best_ = share;
+      report_(share);
+    }
+  }
+
+ private:
+  double p0_, target_, best_ = -1.0;
+  std::function<void(double)> report_;
+};
 
 // Bisection for where `same(s)` turns false in (lo, hi], given same(lo) and
 // !same(hi); returns the final bracket.

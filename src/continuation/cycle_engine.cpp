@@ -9,6 +9,7 @@
 #include <numeric>
 #include <cstdint>
 
+#include "arclength.hpp"
 #include "roots.hpp"
 #include "stsp/core/error.hpp"
 #include "stsp/core/random.hpp"
@@ -942,7 +943,9 @@ void CycleEngine::run(Discrete U, Discrete t, CollocationJacobian J, CycleBranch
     br.last = profile(U);
   };
 
+  ProgressShare share(p0_, target, o_.base.progress);
   while (static_cast<int>(br.points.size()) < o_.base.max_points) {
+    share.at(pa.p);
     if (ds < ds_min) {
       br.status = fmt::format("step size fell below {:.3g} at {} = {:.10g}", ds_min,
                               o_.base.parameter, pa.p);

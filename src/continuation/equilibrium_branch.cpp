@@ -426,7 +426,9 @@ void run(Extended& ext, const ContinuationOptions& opts, double p0, Vec y, Vec t
   NewtonOptions no;
   no.ftol = opts.newton_tol;
   const double cos_turn = std::cos(opts.max_turn);
+  detail::ProgressShare share(p0, opts.target, opts.progress);
   while (static_cast<int>(br.points.size()) < opts.max_points) {
+    share.at(ext.param(y));
     if (ds < ds_min) {
       br.status = fmt::format("step size fell below {:.3g} at {} = {:.10g}", ds_min, opts.parameter,
                               ext.param(y));

@@ -285,3 +285,25 @@ TEST(CycleContinuation, DoubledBranchEndsAtThePrimarysOtherPeriodDoubling) {
   }
 }
 
+
+// The progress callback sees the share of the way to the target grow, up to
+// the branch's farthest point: C1's z0 branch from 600 towards 150 folds at
+// z0 = 188.21 and ends at the Hopf point 214.265.
+TEST(CycleContinuation, ProgressReportsTheShareOfTheWayCovered) {
+  IsolatedNetwork m(preset("C1"));
+  const AttractorResult a = c1_attractor(m);
+  CycleContinuationOptions o = c1_options("z0", 150.0);
+  std::vector<double> seen;
+  o.base.progress = [&](double f) { seen.push_back(f); };
+  const auto br = continue_cycle(m, a.orbit.x0(), a.orbit.period, o);
+  ASSERT_TRUE(br.hopf_end.has_value()) << br.status;
+  ASSERT_GE(seen.size(), 10u);
+  for (std::size_t k = 1; k < seen.size(); ++k) EXPECT_GT(seen[k], seen[k - 1]);
+  EXPECT_GE(seen.front(), 0.0);
+  double lowest = INFINITY;
+  for (const auto& pt : br.points) lowest = std::min(lowest, pt.p);
+  EXPECT_LT(lowest, 189.0);
+  const double far_share = (600.0 - lowest) / (600.0 - 150.0);
+  EXPECT_LE(seen.back(), far_share + 1e-9);
+  EXPECT_GT(seen.back(), far_share - 0.02);
+}

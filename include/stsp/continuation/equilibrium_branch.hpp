@@ -3,6 +3,7 @@
 // Model, with adaptive steps and detection of Hopf points, folds (limit
 // points) and branch points, each located by bisection on its test function.
 #include <cmath>
+#include <functional>
 #include <optional>
 #include <string>
 #include <vector>
@@ -30,6 +31,10 @@ struct ContinuationOptions {
   double max_turn = 0.3;      // largest angle between successive tangents [rad]
   double locate_tol = 1e-11;  // relative arclength accuracy of special points
   std::vector<double> at;     // parameter values at which a point is written exactly ("UZ")
+  // Called after every accepted point with how far the branch has come: the
+  // largest share so far of the way from the start to target, in [0, 1]
+  // (a branch may end before it, at a Hopf end or a period limit).
+  std::function<void(double)> progress;
   void validate() const;      // throws InputError naming the bad option
   // The run from the model's value of `parameter` to `target`: a different,
   // valid value of the parameter whose window (see p_min) is finite. Throws
