@@ -43,6 +43,8 @@ add_library(stsp SHARED
   continuation/collocation.cpp
   continuation/cycle_engine.cpp
   continuation/cycle_branch.cpp
+  continuation/curve.cpp
+  continuation/curve_normal_form.cpp
   scan/engine.cpp
   scan/phase_scan.cpp
   robot/environment.cpp
@@ -64,6 +66,7 @@ add_library(stsp SHARED
   report/scan.cpp
   report/analyse.cpp
   report/continuation.cpp
+  report/curve.cpp
   report/robot.cpp
   pipeline/analyse.cpp
 )

@@ -1,6 +1,6 @@
 # Thin front ends: option parsing and output only; the science is in libstsp.
 add_library(stsp_cli STATIC cli_common.cpp cmd_simulate.cpp cmd_analyse.cpp
-  cmd_equilibria.cpp cmd_continue.cpp cmd_robot.cpp cmd_scan.cpp
+  cmd_equilibria.cpp cmd_continue.cpp cmd_curve.cpp cmd_robot.cpp cmd_scan.cpp
   cmd_lyapunov.cpp
   cmd_orbit.cpp cmd_columns.cpp cli_scan.cpp cmd_robot_scan.cpp)
 target_include_directories(stsp_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})

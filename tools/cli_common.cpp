@@ -7,6 +7,7 @@
 #include <iostream>
 
 #include "stsp/core/error.hpp"
+#include "stsp/equilibria/search.hpp"
 #include "stsp/io/parse.hpp"
 #include "stsp/model/factory.hpp"
 
@@ -230,6 +231,22 @@ report::Metadata metadata(const Invocation& inv, const std::vector<ModelCase>& c
     meta.parameters.push_back(std::move(s));
   }
   return meta;
+}
+
+// Start of an equilibrium branch: the given state, else the least unstable
+// equilibrium the seeded search finds (ties: the first class).
+Vec equilibrium_start(const Model& m, const std::string& x0) {
+  if (!x0.empty()) return parse_state(x0, m, "--x0");
+  const auto res = find_equilibria(m, equilibrium_seeds(m, 200, 1));
+  if (res.equilibria.empty())
+    throw NumericalError("no equilibrium found from 200 seeds; give a start with --x0");
+  const FoundEquilibrium* best = &res.equilibria.front();
+  for (const auto& e : res.equilibria)
+    if (e.spectrum.unstable < best->spectrum.unstable) best = &e;
+  std::cerr << fmt::format("starting from equilibrium class {} ({}, {} unstable eigenvalues)\n",
+                           best->symmetry_class, stability_name(best->spectrum.stability),
+                           best->spectrum.unstable);
+  return best->x;
 }
 
 }  // namespace stsp::cli

@@ -112,6 +112,11 @@ std::vector<std::pair<std::string, double>> parse_sets(const std::vector<std::st
 // Parses "x1,x2,..." into a state of the model, naming the bad entry.
 Vec parse_state(const std::string& text, const Model& m, const std::string& what);
 
+// Start of an equilibrium branch: the state parsed from x0 (option --x0), or
+// when it is empty the least unstable equilibrium the seeded search finds
+// (ties: the first class), announced on stderr.
+Vec equilibrium_start(const Model& m, const std::string& x0);
+
 // The metadata block of JSON output: the command line and each set's parameters.
 report::Metadata metadata(const Invocation& inv, const std::vector<ModelCase>& cases);
 
@@ -121,6 +126,7 @@ void register_analyse(CLI::App& root, const Invocation& inv);
 void register_orbit(CLI::App& root, const Invocation& inv);
 void register_equilibria(CLI::App& root, const Invocation& inv);
 void register_continue(CLI::App& root, const Invocation& inv);
+void register_curve(CLI::App& root, const Invocation& inv);
 void register_scan(CLI::App& root, const Invocation& inv);
 void register_robot_scan(CLI::App& root, const Invocation& inv);
 void register_robot(CLI::App& root, const Invocation& inv);

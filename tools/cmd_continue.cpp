@@ -11,7 +11,6 @@
 #include "stsp/continuation/equilibrium_branch.hpp"
 #include "stsp/continuation/cycle_branch.hpp"
 #include "stsp/orbit/attractor.hpp"
-#include "stsp/equilibria/search.hpp"
 #include "stsp/core/error.hpp"
 #include "stsp/report/continuation.hpp"
 
@@ -51,22 +50,6 @@ const Point& nth_special(const std::vector<Point>& special, int k,
   throw NumericalError(fmt::format("{} {} is not on the branch (it has {})", what, k, seen));
 }
 
-// Start of an equilibrium branch: the given state, else the least unstable
-// equilibrium the seeded search finds (ties: the first class).
-Vec equilibrium_start(const Model& m, const std::string& x0) {
-  if (!x0.empty()) return parse_state(x0, m, "--x0");
-  const auto res = find_equilibria(m, equilibrium_seeds(m, 200, 1));
-  if (res.equilibria.empty())
-    throw NumericalError("no equilibrium found from 200 seeds; give a start with --x0");
-  const FoundEquilibrium* best = &res.equilibria.front();
-  for (const auto& e : res.equilibria)
-    if (e.spectrum.unstable < best->spectrum.unstable) best = &e;
-  std::cerr << fmt::format("starting from equilibrium class {} ({}, {} unstable eigenvalues)\n",
-                           best->symmetry_class, stability_name(best->spectrum.stability),
-                           best->spectrum.unstable);
-  return best->x;
-}
-
 CycleContinuationOptions cycle_options(const ContinueCliOptions& o, const ContinuationOptions& co) {
   CycleContinuationOptions cc;
   cc.base = co;
@@ -89,10 +72,6 @@ void finish_cycle_branch(const ContinueCliOptions& o, const Model& m, const Cycl
   std::cerr << report::cycle_branch_summary(br);
   if (br.failed) throw NumericalError("branch incomplete: " + br.status);
 }
-
-// Start of an equilibrium branch: the given state, else the least unstable
-// equilibrium the seeded search finds.
-Vec equilibrium_start(const Model& m, const std::string& x0);
 
 void run_cycle_continue(const ContinueCliOptions& o, const Model& m, const ContinuationOptions& co,
                         const report::Metadata& meta) {

@@ -32,6 +32,7 @@ int main(int argc, char** argv) {
   stsp::cli::register_orbit(app, inv);
   stsp::cli::register_equilibria(app, inv);
   stsp::cli::register_continue(app, inv);
+  stsp::cli::register_curve(app, inv);
   stsp::cli::register_robot(app, inv);
   stsp::cli::register_scan(app, inv);
   stsp::cli::register_robot_scan(app, inv);

@@ -509,3 +509,28 @@ TEST(CliContinue, FromHopfAndBranchSwitching) {
   ASSERT_GE(x1.size(), 3u);
   EXPECT_GT(std::abs(std::stod(x1.back()) - std::stod(x2.back())), 1e-3);
 }
+
+// `stsp curve` follows the Hopf point of C1's stable one-winner focus in
+// w0: the first row is the one-parameter branch's Hopf point, the last the
+// target, and a curve of the symmetric state's double Hopf point is refused.
+TEST(CliCurve, HopfCurveOfTheFocusInW0) {
+  const auto r = run("curve --preset C1 --type H --start z0 --vary w0 --to 230 --at 210 "
+                     "--special-only --format csv");
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.err.find("starting from the H at z0 = 585.216"), std::string::npos) << r.err;
+  const auto t = text_columns(r.out);
+  ASSERT_GE(t.at("type").size(), 3u);
+  EXPECT_EQ(t.at("type").front(), "EP");
+  EXPECT_NEAR(std::stod(t.at("z0").front()), 585.216, 1e-3);
+  EXPECT_EQ(t.at("w0").front(), "190");
+  EXPECT_EQ(t.at("type").back(), "EP");
+  EXPECT_EQ(t.at("w0").back(), "230");
+  EXPECT_NE(std::find(t.at("type").begin(), t.at("type").end(), "UZ"), t.at("type").end());
+  for (const auto& v : t.at("critical_re")) EXPECT_LT(std::abs(std::stod(v)), 1e-8);
+  const std::string sym = "-5.066563922,-5.066563922,-5.066563922,1,1,1,0.883564371,0.883564371,"
+                          "0.883564371";
+  const auto d = run("curve --preset C1 --type H --start z0 --vary w0 --to 250 --x0 " + sym);
+  EXPECT_EQ(d.status, 2) << d.err;
+  EXPECT_NE(d.err.find("pairs on the imaginary axis at once"), std::string::npos) << d.err;
+  EXPECT_EQ(lines(d.err), 2) << d.err;  // the start announcement and the refusal
+}

@@ -1,0 +1,636 @@
+#include "stsp/continuation/curve.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <fmt/format.h>
+#include <functional>
+#include <memory>
+
+#include "arclength.hpp"
+#include "curve_derivatives.hpp"
+#include "roots.hpp"
+#include "stsp/core/error.hpp"
+
+namespace stsp {
+
+void CurveOptions::validate() const {
+  auto bad = [](const char* what, double v) {
+    throw InputError(fmt::format("curve option {} = {} is invalid", what, v));
+  };
+  if (type != "H" && type != "LP")
+    throw InputError(fmt::format("curve type '{}' is not one of: H, LP", type));
+  if (parameter.empty() || vary.empty()) throw InputError("a curve needs two parameter names");
+  if (parameter == vary)
+    throw InputError(fmt::format("a curve needs two different parameters, not {} twice", vary));
+  if (!std::isfinite(target)) bad("target", target);
+  if (!(ds >= 0) || !std::isfinite(ds)) bad("ds", ds);
+  if (!(ds_min >= 0) || !std::isfinite(ds_min)) bad("ds_min", ds_min);
+  if (!(ds_max >= 0) || !std::isfinite(ds_max)) bad("ds_max", ds_max);
+  if (max_points < 2) bad("max_points", max_points);
+  if (!(newton_tol > 0)) bad("newton_tol", newton_tol);
+  if (newton_max_iterations < 1) bad("newton_max_iterations", newton_max_iterations);
+  if (!(max_turn > 0 && max_turn < 3.2)) bad("max_turn", max_turn);
+  if (!(locate_tol > 0 && locate_tol < 1)) bad("locate_tol", locate_tol);
+  for (double v : at)
+    if (!std::isfinite(v)) bad("at", v);
+}
+
+namespace {
+
+constexpr double kRangeArclength = 10.0;
+constexpr double kMaxCorrection = 0.3;
+
+double radius_of(const Spectrum& s) {
+  return std::max(1.0, s.eigenvalues.cwiseAbs().maxCoeff());
+}
+
+// The extended system of an LP or H curve on a private copy of the model.
+// Unknowns: (x, v, q1, q2) or (x, a, b, ω, q1, q2), q = p / scale.
+class CurveSystem {
+ public:
+  CurveSystem(const Model& m, const CurveOptions& o, double scale)
+      : m_(m.clone()), p1_(o.parameter), p2_(o.vary), n_(m.dim()), hopf_(o.type == "H"),
+        scale_(scale) {}
+  int n() const { return n_; }
+  bool hopf() const { return hopf_; }
+  int size() const { return hopf_ ? 3 * n_ + 3 : 2 * n_ + 2; }
+  int i1() const { return size() - 2; }
+  int i2() const { return size() - 1; }
+  double scale() const { return scale_; }
+  double p1(const Vec& y) const { return y[i1()] * scale_; }
+  double p2(const Vec& y) const { return y[i2()] * scale_; }
+  const Vec& c() const { return c_; }
+  void set_c(Vec c) { c_ = std::move(c); }
+  const Model& model() const { return *m_; }
+
+  bool set(double a, double b) {
+    try {
+      m_->set_parameter(p1_, a);
+      m_->set_parameter(p2_, b);
+      return true;
+    } catch (const InputError&) {
+      return false;
+    }
+  }
+  bool set(const Vec& y) { return set(p1(y), p2(y)); }
+
+  // dJ/dp for one parameter, by central differences (one-sided at the edge
+  // of the valid range); the model is left at (a, b).
+  Mat jacobian_p(const std::string& name, ConstVecRef x, double a, double b) {
+    const double p0 = name == p1_ ? a : b;
+    const double h = 1e-6 * std::max(1.0, std::abs(p0));
+    Mat Jp(n_, n_), Jm(n_, n_);
+    double width = 0;
+    auto at = [&](double p, Mat& J) {
+      try {
+        m_->set_parameter(name, p);
+      } catch (const InputError&) {
+        return false;
+      }
+      m_->jacobian(0.0, x, J);
+      return true;
+    };
+    const bool up = at(p0 + h, Jp);
+    const bool down = at(p0 - h, Jm);
+    if (!up) at(p0, Jp);
+    if (!down) at(p0, Jm);
+    width = (up ? h : 0) + (down ? h : 0);
+    m_->set_parameter(name, p0);
+    if (width == 0) return Mat::Zero(n_, n_);
+    return (Jp - Jm) / width;
+  }
+
+  bool eval(const Vec& y, Vec& F, Mat* A) {
+    if (!set(y)) return false;
+    const int n = n_;
+    const double a1 = p1(y), a2 = p2(y);
+    const Vec x = y.head(n);
+    Vec f(n);
+    m_->rhs(0.0, x, f);
+    const detail::Multilinear ml(*m_, x);
+    const Mat& J = ml.jacobian();
+    F.resize(size() - 1);
+    F.head(n) = f;
+    if (!hopf_) {
+      const Vec v = y.segment(n, n);
+      F.segment(n, n) = J * v;
+      F[2 * n] = c_.dot(v) - 1.0;
+    } else {
+      const Vec a = y.segment(n, n), b = y.segment(2 * n, n);
+      const double w = y[3 * n];
+      F.segment(n, n) = J * a + w * b;
+      F.segment(2 * n, n) = J * b - w * a;
+      F[3 * n] = c_.dot(a) - 1.0;
+      F[3 * n + 1] = c_.dot(b);
+    }
+    if (A) {
+      A->setZero(size() - 1, size());
+      Vec fp1(n), fp2(n);
+      m_->parameter_derivative(p1_, 0.0, x, fp1);
+      m_->parameter_derivative(p2_, 0.0, x, fp2);
+      const Mat J1 = jacobian_p(p1_, x, a1, a2), J2 = jacobian_p(p2_, x, a1, a2);
+      A->block(0, 0, n, n) = J;
+      A->block(0, i1(), n, 1) = scale_ * fp1;
+      A->block(0, i2(), n, 1) = scale_ * fp2;
+      if (!hopf_) {
+        const Vec v = y.segment(n, n);
+        A->block(n, 0, n, n) = ml.dJ(v);
+        A->block(n, n, n, n) = J;
+        A->block(n, i1(), n, 1) = scale_ * J1 * v;
+        A->block(n, i2(), n, 1) = scale_ * J2 * v;
+        A->block(2 * n, n, 1, n) = c_.transpose();
+      } else {
+        const Vec a = y.segment(n, n), b = y.segment(2 * n, n);
+        const double w = y[3 * n];
+        const Mat I = Mat::Identity(n, n);
+        A->block(n, 0, n, n) = ml.dJ(a);
+        A->block(n, n, n, n) = J;
+        A->block(n, 2 * n, n, n) = w * I;
+        A->block(n, 3 * n, n, 1) = b;
+        A->block(n, i1(), n, 1) = scale_ * J1 * a;
+        A->block(n, i2(), n, 1) = scale_ * J2 * a;
+        A->block(2 * n, 0, n, n) = ml.dJ(b);
+        A->block(2 * n, n, n, n) = -w * I;
+        A->block(2 * n, 2 * n, n, n) = J;
+        A->block(2 * n, 3 * n, n, 1) = -a;
+        A->block(2 * n, i1(), n, 1) = scale_ * J1 * b;
+        A->block(2 * n, i2(), n, 1) = scale_ * J2 * b;
+        A->block(3 * n, n, 1, n) = c_.transpose();
+        A->block(3 * n + 1, 2 * n, 1, n) = c_.transpose();
+      }
+    }
+    return F.allFinite() && (!A || A->allFinite());
+  }
+
+  detail::ArcEval evaluator() {
+    return [this](const Vec& y, Vec& F, Mat* A) { return eval(y, F, A); };
+  }
+
+  // A new normalisation at the accepted point y (which is changed for H: the
+  // eigenvector's phase is turned so that a ⟂ b), so that the conditions on
+  // c stay well away from degenerate however far the eigenvector turns.
+  // The same turn applied to the tangent t.
+  void renormalise(Vec& y, Vec& t) {
+    const int n = n_;
+    if (!hopf_) {
+      const Vec v = y.segment(n, n);
+      c_ = v / v.squaredNorm();
+      return;
+    }
+    auto turn = [n](Vec& z, double th) {
+      const Vec a = z.segment(n, n), b = z.segment(2 * n, n);
+      z.segment(n, n) = std::cos(th) * a - std::sin(th) * b;
+      z.segment(2 * n, n) = std::sin(th) * a + std::cos(th) * b;
+    };
+    const Vec a = y.segment(n, n), b = y.segment(2 * n, n);
+    const double th = 0.5 * std::atan2(-2 * a.dot(b), a.squaredNorm() - b.squaredNorm());
+    turn(y, th);
+    turn(t, th);
+    const Vec a2 = y.segment(n, n);
+    const double s = 1.0 / a2.norm();
+    // Unit |a| keeps the eigenvector's part of the arclength of order one.
+    y.segment(n, 2 * n) *= s;
+    t.segment(n, 2 * n) *= s;
+    t.normalize();
+    c_ = y.segment(n, n) / y.segment(n, n).squaredNorm();
+  }
+
+ private:
+  std::unique_ptr<Model> m_;
+  std::string p1_, p2_;
+  int n_;
+  bool hopf_;
+  double scale_;
+  Vec c_;
+};
+
+// What the test functions need at one point.
+struct Probe {
+  CurvePoint pt;
+  Vec y, tangent;
+  // The spectrum without the critical eigenvalue(s), in decreasing real part.
+  std::vector<std::complex<double>> rest;
+  double scalar = NAN;  // cusp or GH test function (sign-continuous along the curve)
+  Vec w;                // LP: the left null vector, oriented by continuity
+};
+
+int right_count(const std::vector<std::complex<double>>& ev, double radius) {
+  int c = 0;
+  for (const auto& l : ev)
+    if (l.real() > 1e-12 * radius) ++c;
+  return c;
+}
+int det_sign(const std::vector<std::complex<double>>& ev, double radius) {
+  int neg = 0;
+  for (const auto& l : ev)
+    if (std::abs(l.imag()) <= 1e-12 * radius && l.real() < 0) ++neg;
+  return neg % 2 ? -1 : 1;
+}
+
+class Evaluator {
+ public:
+  Evaluator(CurveSystem& sys) : sys_(sys) {}
+
+  // The point record and test functions at a corrected y; w_ref orients the
+  // LP's left null vector.
+  std::optional<Probe> probe(const Vec& y, double residual, const Vec& tangent, const Vec& w_ref) {
+    const int n = sys_.n();
+    Probe pr;
+    pr.y = y;
+    pr.tangent = tangent;
+    auto& pt = pr.pt;
+    pt.p = sys_.p1(y);
+    pt.q = sys_.p2(y);
+    pt.x = y.head(n);
+    pt.residual = residual;
+    if (!sys_.set(y)) return std::nullopt;
+    const Model& m = sys_.model();
+    const detail::Multilinear ml(m, pt.x);
+    try {
+      pt.spectrum = analyse_spectrum(ml.jacobian());
+    } catch (const NumericalError&) {
+      return std::nullopt;
+    }
+    const auto& ev = pt.spectrum.eigenvalues;
+    const double radius = radius_of(pt.spectrum);
+    std::vector<bool> critical(static_cast<std::size_t>(ev.size()), false);
+    if (sys_.hopf()) {
+      pt.omega = y[3 * n];
+      Eigen::Index best = -1;
+      for (Eigen::Index k = 0; k < ev.size(); ++k)
+        if (ev[k].imag() > 0 &&
+            (best < 0 || std::abs(ev[k] - std::complex<double>(0, std::abs(pt.omega))) <
+                             std::abs(ev[best] - std::complex<double>(0, std::abs(pt.omega)))))
+          best = k;
+      if (best < 0) return std::nullopt;
+      pt.critical_re = ev[best].real();
+      critical[static_cast<std::size_t>(best)] = true;
+      // Its conjugate.
+      Eigen::Index conj = -1;
+      for (Eigen::Index k = 0; k < ev.size(); ++k)
+        if (k != best && (conj < 0 || std::abs(ev[k] - std::conj(ev[best])) <
+                                          std::abs(ev[conj] - std::conj(ev[best]))))
+          conj = k;
+      critical[static_cast<std::size_t>(conj)] = true;
+      if (auto l1 = first_lyapunov_coefficient(m, pt.x, std::abs(pt.omega))) {
+        pt.coefficient = *l1;
+        pr.scalar = *l1;
+      }
+    } else {
+      Eigen::Index best = -1;
+      for (Eigen::Index k = 0; k < ev.size(); ++k)
+        if (std::abs(ev[k].imag()) <= 1e-9 * radius &&
+            (best < 0 || std::abs(ev[k].real()) < std::abs(ev[best].real())))
+          best = k;
+      if (best < 0) return std::nullopt;
+      pt.critical_re = ev[best].real();
+      critical[static_cast<std::size_t>(best)] = true;
+      // The cusp test: <w, B(v, v)> with unit v along the curve's null
+      // vector and w the unit left null vector, turned to agree with the
+      // previous point's so the sign is continuous across a Jordan block.
+      Vec v = y.segment(n, n);
+      v.normalize();
+      Eigen::JacobiSVD<Mat> svd(ml.jacobian(), Eigen::ComputeFullU);
+      Vec w = svd.matrixU().col(n - 1);
+      if (w_ref.size() == n ? w.dot(w_ref) < 0 : w.dot(v) < 0) w = -w;
+      pr.w = w;
+      const double wBvv = w.dot(ml.B(v, v));
+      pr.scalar = wBvv;
+      const double wv = w.dot(v);
+      if (std::abs(wv) > 1e-12) pt.coefficient = wBvv / (2 * wv);
+    }
+    for (Eigen::Index k = 0; k < ev.size(); ++k)
+      if (!critical[static_cast<std::size_t>(k)]) pr.rest.push_back(ev[k]);
+    return pr;
+  }
+
+ private:
+  CurveSystem& sys_;
+};
+
+struct Segment {
+  CurveSystem& sys;
+  Evaluator& ev;
+  Vec base, t, w_ref;
+  double tol;
+  int max_it;
+  std::optional<Probe> at(double s) {
+    auto c = detail::arclength_correct(sys.evaluator(), base, t, s, tol, max_it);
+    if (!c) return std::nullopt;
+    auto tau = detail::arclength_tangent(sys.evaluator(), c->y, t);
+    if (!tau) return std::nullopt;
+    return ev.probe(c->y, c->residual, *tau, w_ref);
+  }
+  // The point with the second parameter fixed at q (scaled), from the predictor at s.
+  std::optional<Probe> fixed(double q, double s_guess) {
+    Vec guess = base + s_guess * t;
+    guess[sys.i2()] = q;
+    Vec e = Vec::Zero(sys.size());
+    e[sys.i2()] = 1.0;
+    auto c = detail::arclength_correct(sys.evaluator(), guess, e, 0.0, tol, max_it);
+    if (!c) return std::nullopt;
+    auto tau = detail::arclength_tangent(sys.evaluator(), c->y, t);
+    if (!tau) return std::nullopt;
+    return ev.probe(c->y, c->residual, *tau, w_ref);
+  }
+};
+
+// Codimension-two points between the accepted probes a and b.
+void detect(CurveSystem& sys, Evaluator& ev, const CurveOptions& o, const Probe& a, const Probe& b,
+            double s_b, int index, std::vector<std::pair<double, Codim2Point>>& found,
+            std::vector<std::string>& notes) {
+  Segment seg{sys, ev, a.y, a.tangent, a.w, o.newton_tol, o.newton_max_iterations + 5};
+  const double xtol = o.locate_tol * std::max(1.0, s_b);
+  const bool hopf = sys.hopf();
+  auto emit = [&](const std::string& type, double s, const Probe& pr, const std::string& what,
+                  double check, double tol) {
+    Codim2Point cp;
+    cp.type = type;
+    cp.point = pr.pt;
+    cp.point.type = type;
+    cp.after_index = index;
+    cp.check_name = what;
+    cp.check = check;
+    cp.tolerance = tol;
+    if (type != "UZ" && !(std::abs(check) <= tol)) {
+      notes.push_back(fmt::format("{} candidate near ({}, {}) = ({:.10g}, {:.10g}) not reported: "
+                                  "|{}| = {:.2e} exceeds {:.1e}",
+                                  type, o.parameter, o.vary, pr.pt.p, pr.pt.q, what,
+                                  std::abs(check), tol));
+      return;
+    }
+    found.emplace_back(s, std::move(cp));
+  };
+
+  // Eigenvalues other than the critical ones through the imaginary axis.
+  const double ra_radius = radius_of(a.pt.spectrum), rb_radius = radius_of(b.pt.spectrum);
+  const int ra = right_count(a.rest, ra_radius), rb = right_count(b.rest, rb_radius);
+  const bool flip = det_sign(a.rest, ra_radius) != det_sign(b.rest, rb_radius);
+  if (ra != rb || flip) {
+    const int delta = std::abs(ra - rb);
+    const bool real = delta == 1 && flip;
+    const bool pair = delta == 2 && !flip;
+    if (!real && !pair) {
+      notes.push_back(fmt::format("eigenvalue crossings near ({}, {}) = ({:.10g}, {:.10g}) could "
+                                  "not be separated",
+                                  o.parameter, o.vary, b.pt.p, b.pt.q));
+    } else {
+      const auto r = static_cast<std::size_t>(std::min(ra, rb));
+      auto g = [&](double s) -> std::optional<double> {
+        auto pr = seg.at(s);
+        if (!pr || pr->rest.size() <= r) return std::nullopt;
+        return pr->rest[r].real();
+      };
+      auto root = detail::illinois(g, 0.0, a.rest[r].real(), s_b, b.rest[r].real(), xtol, 0.0);
+      std::optional<Probe> pr;
+      if (root) pr = seg.at(*root);
+      if (!pr || pr->rest.size() <= r) {
+        notes.push_back(fmt::format("an eigenvalue crossing near ({}, {}) = ({:.10g}, {:.10g}) "
+                                    "could not be located",
+                                    o.parameter, o.vary, b.pt.p, b.pt.q));
+      } else {
+        const double radius = radius_of(pr->pt.spectrum);
+        const double re = pr->rest[r].real();
+        if (real && !hopf) {
+          // Bogdanov-Takens: the eigenvalues of a Jordan block split like
+          // the square root of rounding, hence the wider tolerance.
+          emit("BT", *root, *pr, "lambda_2", std::max(std::abs(re), std::abs(pr->pt.critical_re)),
+               1e-6 * radius);
+        } else if (real) {
+          emit("ZH", *root, *pr, "Re lambda_0", re, 1e-8 * radius);
+        } else {
+          emit(hopf ? "HH" : "ZH", *root, *pr, hopf ? "Re of the second pair" : "Re of the pair",
+               re, 1e-8 * radius);
+        }
+      }
+    }
+  }
+
+  // Sign changes of the normal-form test function.
+  if (std::isfinite(a.scalar) && std::isfinite(b.scalar) && (a.scalar > 0) != (b.scalar > 0)) {
+    auto g = [&](double s) -> std::optional<double> {
+      auto pr = seg.at(s);
+      if (!pr || !std::isfinite(pr->scalar)) return std::nullopt;
+      return pr->scalar;
+    };
+    auto root = detail::illinois(g, 0.0, a.scalar, s_b, b.scalar, xtol, 0.0);
+    std::optional<Probe> pr;
+    if (root) pr = seg.at(*root);
+    const char* type = hopf ? "GH" : "CP";
+    if (!pr || !std::isfinite(pr->scalar)) {
+      notes.push_back(fmt::format("a {} near ({}, {}) = ({:.10g}, {:.10g}) could not be located",
+                                  type, o.parameter, o.vary, b.pt.p, b.pt.q));
+    } else {
+      // The differences behind the test function carry a relative error
+      // near 1e-8 of its terms, which cancel where it vanishes.
+      emit(type, *root, *pr, hopf ? "l1" : "<w, B(v,v)>", pr->scalar,
+           1e-5 * std::max(std::abs(a.scalar), std::abs(b.scalar)));
+    }
+  }
+
+  for (double v : o.at) {
+    if (!((a.pt.q - v) * (b.pt.q - v) < 0 || b.pt.q == v)) continue;
+    const double s_lin = s_b * (v - a.pt.q) / (b.pt.q - a.pt.q);
+    auto pr = seg.fixed(v / sys.scale(), s_lin);
+    if (!pr) {
+      notes.push_back(fmt::format("no point at {} = {:.10g}", o.vary, v));
+      continue;
+    }
+    pr->pt.q = v;
+    emit("UZ", s_lin, *pr, "", 0, 0);
+  }
+}
+
+}  // namespace
+
+BifurcationCurve continue_curve(const Model& m, const SpecialPoint& start, const CurveOptions& o) {
+  o.validate();
+  (void)m.parameter(o.parameter);
+  const double q0 = m.parameter(o.vary);  // unknown names throw, naming them
+  if (start.type != o.type)
+    throw InputError(fmt::format("a curve of {} points needs an {} point to start from, not {}",
+                                 o.type, o.type, start.type));
+  if (o.type == "H" && start.multiplicity > 1)
+    throw InputError(fmt::format(
+        "the Hopf point at {} = {:.10g} has {} pairs on the imaginary axis at once (an "
+        "equivariant Hopf point of a symmetric state): its critical eigenspace is {}-dimensional "
+        "and no curve of simple Hopf points passes through it",
+        o.parameter, start.point.p, start.multiplicity, 2 * start.multiplicity));
+  const double span = std::abs(o.target - q0);
+  if (span == 0)
+    throw InputError(fmt::format("curve target {} equals the start value of {}", o.target, o.vary));
+  {
+    auto probe = m.clone();
+    probe->set_parameter(o.vary, o.target);  // an invalid target throws, naming it
+  }
+  BifurcationCurve cv;
+  cv.type = o.type;
+  cv.parameter = o.parameter;
+  cv.vary = o.vary;
+  CurveSystem sys(m, o, span / kRangeArclength);
+  Evaluator evl(sys);
+  const int n = m.dim();
+  const int N = sys.size();
+  if (!sys.set(start.point.p, q0)) {
+    cv.failed = true;
+    cv.status = "the start point's parameters are not valid";
+    return cv;
+  }
+  // The start: the special point with its null vector(s).
+  Vec y = Vec::Zero(N);
+  y.head(n) = start.point.x;
+  y[sys.i1()] = start.point.p / sys.scale();
+  y[sys.i2()] = q0 / sys.scale();
+  Mat J(n, n);
+  sys.model().jacobian(0.0, start.point.x, J);
+  if (o.type == "LP") {
+    Eigen::JacobiSVD<Mat> svd(J, Eigen::ComputeFullV);
+    const Vec v = svd.matrixV().col(n - 1);
+    y.segment(n, n) = v;
+    sys.set_c(v);
+  } else {
+    using CMat = Eigen::MatrixXcd;
+    const CMat M = J.cast<std::complex<double>>() -
+                   std::complex<double>(0, start.omega) * CMat::Identity(n, n);
+    Eigen::JacobiSVD<CMat> svd(M, Eigen::ComputeFullV);
+    const Eigen::VectorXcd q = svd.matrixV().col(n - 1);
+    y.segment(n, n) = q.real();
+    y.segment(2 * n, n) = q.imag();
+    y[3 * n] = start.omega;
+    Vec dummy = Vec::Ones(N);
+    sys.set_c(Vec::Zero(n));
+    sys.renormalise(y, dummy);
+  }
+  // Newton at the fixed second parameter tightens the start.
+  Vec e2 = Vec::Zero(N);
+  e2[sys.i2()] = 1.0;
+  auto c0 = detail::arclength_correct(sys.evaluator(), y, e2, 0.0, o.newton_tol,
+                                      o.newton_max_iterations + 5);
+  if (!c0) {
+    cv.failed = true;
+    cv.status = "the extended system does not converge at the start point";
+    return cv;
+  }
+  y = c0->y;
+  const double dir = o.target > q0 ? 1.0 : -1.0;
+  auto t0 = detail::arclength_tangent(sys.evaluator(), y, dir * e2);
+  if (!t0) {
+    cv.failed = true;
+    cv.status = "no tangent at the start point (the extended system is singular there)";
+    return cv;
+  }
+  Vec t = *t0;
+  if (t[sys.i2()] * dir < 0) t = -t;
+  auto first = evl.probe(y, c0->residual, t, Vec());
+  if (!first) {
+    cv.failed = true;
+    cv.status = "no spectrum at the start point";
+    return cv;
+  }
+  Probe prev = *first;
+  prev.pt.type = "EP";
+  cv.points.push_back(prev.pt);
+  const Vec y_start = y;
+
+  const double ds_max = o.ds_max > 0 ? o.ds_max : kRangeArclength / 20.0;
+  const double ds_min = o.ds_min > 0 ? o.ds_min : ds_max * 1e-8;
+  double ds = std::min(o.ds > 0 ? o.ds : kRangeArclength / 200.0, ds_max);
+  const double q_target = o.target / sys.scale();
+  const double q_lo = std::min(q0, o.target) - span, q_hi = std::max(q0, o.target) + span;
+  const double cos_turn = std::cos(o.max_turn);
+  double travelled = 0;
+  auto state_distance = [&](const Vec& a, const Vec& b) {
+    Vec d(n + 2);
+    d.head(n) = a.head(n) - b.head(n);
+    d[n] = a[sys.i1()] - b[sys.i1()];
+    d[n + 1] = a[sys.i2()] - b[sys.i2()];
+    return d.norm();
+  };
+  auto accept = [&](Probe next, double s, bool last) {
+    std::vector<std::pair<double, Codim2Point>> found;
+    detect(sys, evl, o, prev, next, s, static_cast<int>(cv.points.size()) - 1, found, cv.notes);
+    std::sort(found.begin(), found.end(),
+              [](const auto& a, const auto& b) { return a.first < b.first; });
+    for (auto& [s_found, cp] : found) {
+      cv.points.push_back(cp.point);
+      cv.special.push_back(std::move(cp));
+    }
+    if (last) next.pt.type = "EP";
+    cv.points.push_back(next.pt);
+    sys.renormalise(next.y, next.tangent);
+    // The tangent of the renormalised system.
+    if (auto tn = detail::arclength_tangent(sys.evaluator(), next.y, next.tangent))
+      next.tangent = *tn;
+    prev = std::move(next);
+  };
+  while (static_cast<int>(cv.points.size()) < o.max_points) {
+    if (ds < ds_min) {
+      cv.failed = true;
+      cv.status = fmt::format("step size fell below {:.3g} at ({}, {}) = ({:.10g}, {:.10g})",
+                              ds_min, o.parameter, o.vary, prev.pt.p, prev.pt.q);
+      if (sys.hopf() && std::abs(prev.pt.omega) < 1e-3 * radius_of(prev.pt.spectrum))
+        cv.status += fmt::format(" with omega = {:.3g}: near a Bogdanov-Takens point, where the "
+                                 "Hopf curve ends",
+                                 prev.pt.omega);
+      return cv;
+    }
+    const double qy = prev.y[sys.i2()] * sys.scale();
+    if (qy < q_lo || qy > q_hi) {
+      cv.status = fmt::format("the curve left the window [{:.10g}, {:.10g}] of {} at {} = {:.10g}",
+                              q_lo, q_hi, o.vary, o.parameter, prev.pt.p);
+      return cv;
+    }
+    const Vec& yp = prev.y;
+    const Vec& tp = prev.tangent;
+    // The last step lands exactly on the target.
+    if (tp[sys.i2()] * dir > 0 && (yp[sys.i2()] + ds * tp[sys.i2()] - q_target) * dir >= 0) {
+      const double s_end = (q_target - yp[sys.i2()]) / tp[sys.i2()];
+      Vec guess = yp + s_end * tp;
+      guess[sys.i2()] = q_target;
+      auto c = detail::arclength_correct(sys.evaluator(), guess, e2, 0.0, o.newton_tol,
+                                         o.newton_max_iterations);
+      std::optional<Vec> te;
+      if (c && (c->y - (yp + s_end * tp)).norm() <= kMaxCorrection * s_end)
+        te = detail::arclength_tangent(sys.evaluator(), c->y, tp);
+      std::optional<Probe> pr;
+      if (te && te->dot(tp) >= cos_turn) pr = evl.probe(c->y, c->residual, *te, prev.w);
+      if (!pr) {
+        ds = 0.5 * std::min(ds, s_end);
+        continue;
+      }
+      pr->pt.q = o.target;
+      accept(std::move(*pr), tp.dot(c->y - yp), true);
+      cv.completed = true;
+      cv.status = "reached target";
+      return cv;
+    }
+    auto c = detail::arclength_correct(sys.evaluator(), yp, tp, ds, o.newton_tol,
+                                       o.newton_max_iterations);
+    std::optional<Vec> tn;
+    if (c && (c->y - (yp + ds * tp)).norm() <= kMaxCorrection * ds)
+      tn = detail::arclength_tangent(sys.evaluator(), c->y, tp);
+    std::optional<Probe> pr;
+    if (tn && tn->dot(tp) >= cos_turn) pr = evl.probe(c->y, c->residual, *tn, prev.w);
+    if (!pr) {
+      ds *= 0.5;
+      continue;
+    }
+    const int its = c->iterations;
+    accept(std::move(*pr), ds, false);
+    travelled += ds;
+    // Back at the start after a loop: a closed curve.
+    if (travelled > 4 * ds_max && state_distance(prev.y, y_start) < ds) {
+      cv.closed = true;
+      cv.points.back().type = "EP";
+      cv.status = fmt::format("the curve closed after {} points", cv.points.size());
+      return cv;
+    }
+    if (its <= 3) ds = std::min(ds * 1.5, ds_max);
+    else if (its >= 6) ds *= 0.7;
+  }
+  cv.status = fmt::format("stopped after {} points at ({}, {}) = ({:.10g}, {:.10g})", o.max_points,
+                          o.parameter, o.vary, prev.pt.p, prev.pt.q);
+  return cv;
+}
+
+}  // namespace stsp

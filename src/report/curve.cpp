@@ -1,0 +1,59 @@
+#include "stsp/report/curve.hpp"
+
+#include <fmt/format.h>
+
+#include <cmath>
+
+namespace stsp::report {
+
+std::vector<Record> curve_records(const Model& m, const BifurcationCurve& cv, bool special_only) {
+  const auto names = m.state_names();
+  const bool hopf = cv.type == "H";
+  std::vector<Record> rows;
+  // Codimension-two points sit in `points` in the order of `special`.
+  std::size_t sp = 0;
+  for (std::size_t k = 0; k < cv.points.size(); ++k) {
+    const auto& pt = cv.points[k];
+    const Codim2Point* s = nullptr;
+    if (!pt.type.empty() && pt.type != "EP" && sp < cv.special.size()) s = &cv.special[sp++];
+    if (special_only && pt.type.empty()) continue;
+    Record r;
+    r.set("index", static_cast<std::int64_t>(k))
+        .set("type", pt.type)
+        .set_var("{parameter}", cv.parameter, pt.p)
+        .set_var("{parameter}", cv.vary, pt.q)
+        .set("stability", stability_name(pt.spectrum.stability))
+        .set("unstable", std::int64_t{pt.spectrum.unstable})
+        .set("residual", pt.residual)
+        .set("critical_re", pt.critical_re);
+    if (hopf) r.set("hopf_omega", pt.omega).num("l1", pt.coefficient);
+    else r.num("fold_a", pt.coefficient);
+    r.set("check", s && s->type != "UZ" ? Cell(s->check_name) : Cell())
+        .set("distance", s && s->type != "UZ" ? Cell(std::abs(s->check)) : Cell())
+        .set("tolerance", s && s->type != "UZ" ? Cell(s->tolerance) : Cell());
+    for (Eigen::Index i = 0; i < pt.x.size(); ++i)
+      r.set_var("{state}", names[static_cast<std::size_t>(i)], pt.x[i]);
+    rows.push_back(std::move(r));
+  }
+  return rows;
+}
+
+std::string curve_summary(const BifurcationCurve& cv) {
+  std::string s = fmt::format("{} curve in ({}, {}): {} points, {} special; {}\n", cv.type,
+                              cv.parameter, cv.vary, cv.points.size(), cv.special.size(), cv.status);
+  for (const auto& p : cv.special) {
+    if (p.type == "UZ") {
+      s += fmt::format("  UZ at ({}, {}) = ({:.12g}, {:.12g})\n", cv.parameter, cv.vary, p.point.p,
+                       p.point.q);
+      continue;
+    }
+    s += fmt::format("  {} at ({}, {}) = ({:.12g}, {:.12g}) (|{}| = {:.2e} <= {:.1e}{})\n", p.type,
+                     cv.parameter, cv.vary, p.point.p, p.point.q, p.check_name, std::abs(p.check),
+                     p.tolerance,
+                     cv.type == "H" ? fmt::format(", omega = {:.10g}", p.point.omega) : "");
+  }
+  for (const auto& n : cv.notes) s += "  note: " + n + "\n";
+  return s;
+}
+
+}  // namespace stsp::report
