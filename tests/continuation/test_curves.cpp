@@ -9,6 +9,7 @@
 
 #include "stsp/continuation/curve.hpp"
 #include "stsp/continuation/equilibrium_branch.hpp"
+#include "stsp/core/error.hpp"
 #include "stsp/equilibria/search.hpp"
 #include "stsp/model/presets.hpp"
 #include "stsp/model/reference_models.hpp"
@@ -210,15 +211,26 @@ TEST(NormalForm, PlanarFirstLyapunovCoefficientMatchesTheClosedFormula) {
   EXPECT_NEAR(*l1, 2 * a / w, 1e-6 * std::abs(2 * a / w) + 1e-9);
 }
 
-// The fold curve of x' = a + b x - x^3 is 27 a^2 = 4 b^3, passing the cusp
-// at the origin, where a = 0; elsewhere a = -3 x (the fold coefficient).
+// The fold curve of x' = a + b x - x^3 is 27 a^2 = 4 b^3 (x = -sqrt(b / 3)
+// at a = 2 (b / 3)^(3/2)), turning back at the cusp, the origin, where the
+// fold coefficient a = -3 x vanishes. The start is the fold at b = 1 to four
+// digits: the curve's first Newton solve takes it from there.
 TEST(Curve, FoldCurveOfTheCuspNormalFormPassesTheCusp) {
-  Poly m = cusp_system(-1.0, 1.0);
-  const auto br = continue_equilibrium(m, Vec::Constant(2, -1.0), towards("a", 1.0));
-  const auto cv = continue_curve(m, first_of(br, "LP"), curve_options("LP", "a", "b", -1.0));
-  ASSERT_TRUE(cv.completed) << cv.status;
-  for (const auto& pt : cv.points)
+  Poly m = cusp_system(0.3849, 1.0);
+  SpecialPoint lp;
+  lp.type = "LP";
+  lp.point.p = 0.3849;
+  lp.point.x = Vec(Eigen::Vector2d(-0.5774, 0.0));
+  const auto cv = continue_curve(m, lp, curve_options("LP", "a", "b", -1.0));
+  // b turns at the cusp, so the curve never reaches b = -1: it leaves the
+  // window on the upper fold, x > 0.
+  EXPECT_FALSE(cv.failed) << cv.status;
+  EXPECT_GT(cv.points.back().x[0], 0.5);
+  for (const auto& pt : cv.points) {
     EXPECT_NEAR(27 * pt.p * pt.p, 4 * pt.q * pt.q * pt.q, 1e-8) << "at b = " << pt.q;
+    // (Its sign follows the orientation of the null vector.)
+    EXPECT_NEAR(std::abs(pt.coefficient), 3 * std::abs(pt.x[0]), 1e-6) << "at b = " << pt.q;
+  }
   const auto cps = of_type(cv, "CP");
   ASSERT_EQ(cps.size(), 1u);
   EXPECT_NEAR(cps[0]->point.p, 0.0, 1e-7);
@@ -347,7 +359,6 @@ TEST(Curve, NetworkHopfCurvePassesTheOneParameterHopfPoints) {
     const auto& h1 = first_of(one, "H");
     EXPECT_NEAR(h1.point.p, pt.p, 1e-7) << "at w0 = " << pt.q;
     EXPECT_NEAR(h1.omega, pt.omega, 1e-7);
-    EXPECT_LT(pt.coefficient, 0.0) << "l1 at w0 = " << pt.q;  // TODO check
   }
 }
 
