@@ -331,6 +331,17 @@ Vec stable_focus(const Model& m) {
   throw std::runtime_error("no stable 2+1 equilibrium");
 }
 
+// The start `stsp continue --branch equilibrium` takes: the least unstable
+// equilibrium of its seeded search.
+Vec least_unstable(const Model& m) {
+  const auto res = find_equilibria(m, equilibrium_seeds(m, 200, 1));
+  if (res.equilibria.empty()) throw std::runtime_error("no equilibrium");
+  const FoundEquilibrium* best = &res.equilibria.front();
+  for (const auto& e : res.equilibria)
+    if (e.spectrum.unstable < best->spectrum.unstable) best = &e;
+  return best->x;
+}
+
 }  // namespace
 
 // The Hopf point of the stable one-winner focus at C1 (z0 = 585.216,
@@ -375,4 +386,34 @@ TEST(Curve, DoubleHopfPointOfTheSymmetricStateIsRefused) {
   const auto& h = first_of(br, "H");
   EXPECT_EQ(h.multiplicity, 2);
   EXPECT_THROW(continue_curve(m, h, curve_options("H", "z0", "w0", 250.0)), InputError);
+}
+
+// The first fold met going down in z0 from C1's focus (z0 = 191.0256 at
+// w0 = 190) followed in w0: at w0 = 170 and 210 the same one-parameter
+// branch (from the least unstable equilibrium down to z0 = 0) has a fold at the curve's
+// z0 to 1e-7.
+TEST(Curve, NetworkFoldCurvePassesTheOneParameterFolds) {
+  IsolatedNetwork m = c1_network();
+  const auto br = continue_equilibrium(m, stable_focus(m), towards("z0", 0.0));
+  const auto& lp = first_of(br, "LP");
+  EXPECT_NEAR(lp.point.p, 191.0256, 1e-3);
+  auto o = curve_options("LP", "z0", "w0", 150.0);
+  o.at = {170.0, 210.0};
+  for (const double target : {150.0, 250.0}) {
+    o.target = target;
+    const auto cv = continue_curve(m, lp, o);
+    ASSERT_TRUE(cv.completed) << cv.status;
+    const auto uz = of_type(cv, "UZ");
+    ASSERT_EQ(uz.size(), 1u);
+    const auto& pt = uz[0]->point;
+    EXPECT_LE(std::abs(pt.critical_re), 1e-8);
+    // The plain one-parameter branch at that w0, as `stsp continue` runs it.
+    IsolatedNetwork q = m;
+    q.set_parameter("w0", pt.q);
+    const auto one = continue_equilibrium(q, least_unstable(q), towards("z0", 0.0));
+    double nearest = INFINITY;
+    for (const auto& s1 : one.special)
+      if (s1.type == "LP" && std::abs(s1.point.p - pt.p) < std::abs(nearest - pt.p)) nearest = s1.point.p;
+    EXPECT_NEAR(nearest, pt.p, 1e-7) << "at w0 = " << pt.q;
+  }
 }
