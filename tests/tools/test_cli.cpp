@@ -517,7 +517,7 @@ TEST(CliCurve, HopfCurveOfTheFocusInW0) {
   const auto r = run("curve --preset C1 --type H --start z0 --vary w0 --to 230 --at 210 "
                      "--special-only --format csv");
   ASSERT_EQ(r.status, 0) << r.err;
-  EXPECT_NE(r.err.find("starting from the H at z0 = 585.216"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("starting from the H at z0 = 585.2159"), std::string::npos) << r.err;
   const auto t = text_columns(r.out);
   ASSERT_GE(t.at("type").size(), 3u);
   EXPECT_EQ(t.at("type").front(), "EP");
