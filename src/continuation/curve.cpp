@@ -335,6 +335,53 @@ struct Segment {
   }
 };
 
+// The root of a test function along the segment where the extended system
+// is singular near the root itself (a real eigenvalue that breaks the
+// state's symmetry makes a branch point of the curve, where correctors do
+// not converge): bisection on its sign over the probes that do converge,
+// then the point interpolated linearly between the two closest, where the
+// curve is a straight line to rounding. The point's checks are its own.
+template <class Value>
+std::optional<std::pair<double, Probe>> bisect_singular(Segment& seg, CurveSystem& sys,
+                                                        Evaluator& evl, Value value,
+                                                        const Probe& a, const Probe& b,
+                                                        double s_b, double xtol) {
+  double lo = 0, hi = s_b;
+  Probe plo = a, phi = b;
+  double glo = value(a), ghi = value(b);
+  if (!std::isfinite(glo) || !std::isfinite(ghi) || (glo > 0) == (ghi > 0)) return std::nullopt;
+  for (int it = 0; it < 200 && hi - lo > xtol; ++it) {
+    std::optional<Probe> pm;
+    double sm = 0;
+    for (double f : {0.5, 0.25, 0.75}) {
+      sm = lo + f * (hi - lo);
+      pm = seg.at(sm);
+      if (pm && std::isfinite(value(*pm))) break;
+      pm.reset();
+    }
+    if (!pm) break;
+    const double gm = value(*pm);
+    if ((gm > 0) == (glo > 0)) {
+      lo = sm;
+      glo = gm;
+      plo = std::move(*pm);
+    } else {
+      hi = sm;
+      ghi = gm;
+      phi = std::move(*pm);
+    }
+  }
+  const double w = glo / (glo - ghi);
+  const Vec y = plo.y + w * (phi.y - plo.y);
+  Vec tau = plo.tangent + w * (phi.tangent - plo.tangent);
+  tau.normalize();
+  Vec F;
+  if (!sys.eval(y, F, nullptr)) return std::nullopt;
+  auto pr = evl.probe(y, F.lpNorm<Eigen::Infinity>(), tau, plo.w);
+  if (!pr) return std::nullopt;
+  return std::make_pair(lo + w * (hi - lo), std::move(*pr));
+}
+
 // Codimension-two points between the accepted probes a and b.
 void detect(CurveSystem& sys, Evaluator& ev, const CurveOptions& o, const Probe& a, const Probe& b,
             double s_b, int index, std::vector<std::pair<double, Codim2Point>>& found,
@@ -385,6 +432,13 @@ void detect(CurveSystem& sys, Evaluator& ev, const CurveOptions& o, const Probe&
       std::optional<Probe> pr;
       if (root) pr = seg.at(*root);
       if (!pr || pr->rest.size() <= r) {
+        auto value = [r](const Probe& q) { return q.rest.size() > r ? q.rest[r].real() : NAN; };
+        if (auto sing = bisect_singular(seg, sys, ev, value, a, b, s_b, xtol)) {
+          root = sing->first;
+          pr = std::move(sing->second);
+        }
+      }
+      if (!pr || pr->rest.size() <= r) {
         notes.push_back(fmt::format("an eigenvalue crossing near ({}, {}) = ({:.10g}, {:.10g}) "
                                     "could not be located",
                                     o.parameter, o.vary, b.pt.p, b.pt.q));
@@ -416,6 +470,13 @@ void detect(CurveSystem& sys, Evaluator& ev, const CurveOptions& o, const Probe&
     auto root = detail::illinois(g, 0.0, a.scalar, s_b, b.scalar, xtol, 0.0);
     std::optional<Probe> pr;
     if (root) pr = seg.at(*root);
+    if (!pr || !std::isfinite(pr->scalar)) {
+      auto value = [](const Probe& q) { return q.scalar; };
+      if (auto sing = bisect_singular(seg, sys, ev, value, a, b, s_b, xtol)) {
+        root = sing->first;
+        pr = std::move(sing->second);
+      }
+    }
     const char* type = hopf ? "GH" : "CP";
     if (!pr || !std::isfinite(pr->scalar)) {
       notes.push_back(fmt::format("a {} near ({}, {}) = ({:.10g}, {:.10g}) could not be located",

@@ -417,3 +417,48 @@ TEST(Curve, NetworkFoldCurvePassesTheOneParameterFolds) {
     EXPECT_NEAR(nearest, pt.p, 1e-7) << "at w0 = " << pt.q;
   }
 }
+
+// On the Hopf curve of C1's focus a real eigenvalue crosses zero near
+// (z0, w0) = (573.28, 192.03): a zero-Hopf point, where the curve's state
+// has both a zero eigenvalue and the pair on the axis, and a second method
+// agrees: the one-parameter z0 branch at that w0 has its Hopf point at the
+// curve's z0, and the model's own f and J at the point are an equilibrium
+// with the zero eigenvalue (Newton does not apply: J is singular there).
+TEST(Curve, NetworkZeroHopfPointHasAZeroEigenvalueAndThePair) {
+  IsolatedNetwork m = c1_network();
+  const auto br = continue_equilibrium(m, stable_focus(m), towards("z0", 500.0));
+  const auto cv = continue_curve(m, first_of(br, "H"), curve_options("H", "z0", "w0", 250.0));
+  ASSERT_TRUE(cv.completed) << cv.status;
+  const auto zh = of_type(cv, "ZH");
+  ASSERT_EQ(zh.size(), 1u);
+  const auto& pt = zh[0]->point;
+  EXPECT_NEAR(pt.p, 573.2797, 1e-3);
+  const double radius = pt.spectrum.eigenvalues.cwiseAbs().maxCoeff();
+  double zero = INFINITY, pair = INFINITY;
+  for (Eigen::Index k = 0; k < pt.spectrum.eigenvalues.size(); ++k) {
+    const auto l = pt.spectrum.eigenvalues[k];
+    if (std::abs(l.imag()) < 1e-9 * radius) zero = std::min(zero, std::abs(l.real()));
+    else pair = std::min(pair, std::abs(l.real()));
+  }
+  EXPECT_LE(zero, 1e-8 * radius);
+  EXPECT_LE(pair, 1e-8 * radius);
+  IsolatedNetwork q = m;
+  q.set_parameter("w0", pt.q);
+  q.set_parameter("z0", pt.p + 2.0);
+  const auto e = newton_equilibrium(q, pt.x, {});
+  ASSERT_TRUE(e.converged);
+  const auto one = continue_equilibrium(q, e.x, towards("z0", pt.p - 2.0));
+  EXPECT_NEAR(first_of(one, "H").point.p, pt.p, 1e-6);
+  q.set_parameter("z0", pt.p);
+  Vec f(q.dim());
+  q.rhs(0.0, pt.x, f);
+  EXPECT_LE(f.lpNorm<Eigen::Infinity>(), 1e-9);
+  Mat J(q.dim(), q.dim());
+  q.jacobian(0.0, pt.x, J);
+  const auto sp = analyse_spectrum(J);
+  double zero_newton = INFINITY;
+  for (Eigen::Index k = 0; k < sp.eigenvalues.size(); ++k)
+    if (std::abs(sp.eigenvalues[k].imag()) < 1e-9 * radius)
+      zero_newton = std::min(zero_newton, std::abs(sp.eigenvalues[k].real()));
+  EXPECT_LE(zero_newton, 1e-7);
+}
