@@ -229,7 +229,7 @@ int det_sign(const std::vector<std::complex<double>>& ev, double radius) {
 
 class Evaluator {
  public:
-  Evaluator(CurveSystem& sys) : sys_(sys) {}
+  explicit Evaluator(CurveSystem& sys) : sys_(sys) {}
 
   // The point record and test functions at a corrected y; w_ref orients the
   // LP's left null vector.
