@@ -26,6 +26,7 @@
 #include <thread>
 #include <vector>
 
+#include "stsp/continuation/curve.hpp"
 #include "stsp/continuation/cycle_branch.hpp"
 #include "stsp/continuation/equilibrium_branch.hpp"
 #include "stsp/core/data.hpp"
@@ -39,6 +40,7 @@
 #include "stsp/pipeline/analyse.hpp"
 #include "stsp/report/analyse.hpp"
 #include "stsp/report/continuation.hpp"
+#include "stsp/report/curve.hpp"
 #include "stsp/report/orbit.hpp"
 #include "stsp/report/robot.hpp"
 #include "stsp/report/scan.hpp"
@@ -589,6 +591,47 @@ py::dict continuation(STSP_MODEL_PARAMS, std::string param, double to, std::stri
   return d;
 }
 
+py::dict curve(STSP_MODEL_PARAMS, std::string type, std::string start_param, std::string vary,
+               double to, double start_to, int index, std::vector<double> at,
+               std::optional<std::vector<double>> x0, double ds, double ds_max, int max_points) {
+  const ModelCase c = STSP_MODEL_CASE;
+  const stsp::Model& m = *c.model;
+  stsp::CurveOptions co;
+  co.type = type;
+  co.parameter = start_param;
+  co.vary = vary;
+  co.target = to;
+  co.ds = ds;
+  co.ds_max = ds_max;
+  co.max_points = max_points;
+  co.at = at;
+  co.validate();
+  if (index < 1) throw InputError(fmt::format("index {} must be >= 1", index));
+  stsp::ContinuationOptions bo;
+  bo.parameter = start_param;
+  bo.target = start_to;
+  bo.validate();
+  bo.check_range(m);
+  const auto cv = without_gil([&](Interrupt&) {
+    const stsp::Vec x = x0 ? state(*x0, m, "x0") : least_unstable_equilibrium(m);
+    const auto br = stsp::continue_equilibrium(m, x, bo);
+    int seen = 0;
+    for (const auto& s : br.special)
+      if (s.type == type && ++seen == index) return stsp::continue_curve(m, s, co);
+    throw NumericalError(fmt::format("{} point {} is not on the {} branch to {} = {} (it has {})",
+                                     type, index, start_param, start_param, start_to, seen));
+  });
+  if (cv.points.empty()) throw NumericalError(cv.status);
+  if (cv.failed) throw NumericalError("curve incomplete: " + cv.status);
+  py::dict d;
+  d["points"] = table(stsp::report::curve_records(m, cv, false));
+  d["special"] = record_list(stsp::report::curve_records(m, cv, true));
+  d["status"] = cv.status;
+  d["completed"] = cv.completed;
+  d["summary"] = stsp::report::curve_summary(cv);
+  return d;
+}
+
 // A scan's row file in the temporary folder, removed however the scan ends.
 class TemporaryRowFile {
  public:
@@ -967,6 +1010,19 @@ that did not deliver, status 3), with the CLI's one-line message.
         py::arg("branch") = "cycle", py::arg("intervals") = 60, py::arg("max_period") = 0.0,
         py::arg("at") = std::vector<double>{}, py::arg("x0") = py::none(),
         py::arg("ds") = 0.0, py::arg("ds_max") = 0.0, py::arg("max_points") = 5000);
+  m.def("curve", &curve,
+        doc("A Hopf point (type='H') or fold (type='LP') of the equilibrium branch in "
+            "`start_param` (to `start_to`; default start: the least unstable equilibrium found), "
+            "the `index`-th of its type, followed in (`start_param`, `vary`) until `vary` "
+            "reaches `to`, as `stsp curve`; `at`: values of `vary` at which to write a point. "
+            "Returns {'points': {column: array} (the curve, codimension-two points in 'type'), "
+            "'special': [end and codimension-two points as dicts], 'status', 'completed', "
+            "'summary'}. A curve that stops on a numerical failure raises NumericalError.")
+            .c_str(),
+        py::kw_only(), STSP_MODEL_ARGS, py::arg("type"), py::arg("start"), py::arg("vary"),
+        py::arg("to"), py::arg("start_to") = 0.0, py::arg("index") = 1,
+        py::arg("at") = std::vector<double>{}, py::arg("x0") = py::none(), py::arg("ds") = 0.0,
+        py::arg("ds_max") = 0.0, py::arg("max_points") = 2000);
   m.def("scan", &scan,
         R"(The phase diagram of the isolated network on a (w0, z0) grid, as `stsp scan`:
 {column: array} with one entry per grid point in grid order (index, w0, z0, kind,

@@ -196,6 +196,19 @@ def test_continuation_branch_equals_the_cli_branch():
         assert_row_equals(row, s)
 
 
+
+def test_curve_equals_the_cli_curve():
+    d = stsp.curve(preset="C1", type="H", start="z0", vary="w0", to=250)
+    args = ("curve", "--preset", "C1", "--type", "H", "--start", "z0", "--vary", "w0", "--to", "250")
+    rows = cli_rows(*args)
+    assert cli(*args)[2].endswith(d["summary"])
+    points = d["points"]
+    assert list(points) == list(rows[0]) and len(points["index"]) == len(rows)
+    for k in ("z0", "w0", "x1"):
+        assert points[k] == pytest.approx([float(r[k]) for r in rows], rel=1e-12, abs=1e-300)
+    assert list(points["type"]) == [r["type"] for r in rows]
+    assert "GH" in list(points["type"])
+
 def test_scan_rows_equal_the_cli_row_file(tmp_path):
     grid = dict(w0="180:200:2", z0="560:600:3", lyapunov_duration=0, threads=2)
     d = stsp.scan(**grid)
