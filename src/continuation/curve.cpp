@@ -335,6 +335,15 @@ struct Segment {
   }
 };
 
+// The smallest |λ| of the real eigenvalues other than the critical one.
+double second_zero(const Probe& pr) {
+  const double radius = radius_of(pr.pt.spectrum);
+  double best = INFINITY;
+  for (const auto& l : pr.rest)
+    if (std::abs(l.imag()) <= 1e-9 * radius) best = std::min(best, std::abs(l.real()));
+  return best;
+}
+
 // The root of a test function along the segment where the extended system
 // is singular near the root itself (a real eigenvalue that breaks the
 // state's symmetry makes a branch point of the curve, where correctors do
@@ -345,7 +354,8 @@ template <class Value>
 std::optional<std::pair<double, Probe>> bisect_singular(Segment& seg, CurveSystem& sys,
                                                         Evaluator& evl, Value value,
                                                         const Probe& a, const Probe& b,
-                                                        double s_b, double xtol) {
+                                                        double s_b, double xtol,
+                                                        double max_residual) {
   double lo = 0, hi = s_b;
   Probe plo = a, phi = b;
   double glo = value(a), ghi = value(b);
@@ -377,6 +387,9 @@ std::optional<std::pair<double, Probe>> bisect_singular(Segment& seg, CurveSyste
   tau.normalize();
   Vec F;
   if (!sys.eval(y, F, nullptr)) return std::nullopt;
+  // Only where the bracket shrank onto the curve: the interpolated point
+  // solves the extended system nearly as well as a corrected one.
+  if (!(F.lpNorm<Eigen::Infinity>() <= max_residual)) return std::nullopt;
   auto pr = evl.probe(y, F.lpNorm<Eigen::Infinity>(), tau, plo.w);
   if (!pr) return std::nullopt;
   return std::make_pair(lo + w * (hi - lo), std::move(*pr));
@@ -433,7 +446,7 @@ void detect(CurveSystem& sys, Evaluator& ev, const CurveOptions& o, const Probe&
       if (root) pr = seg.at(*root);
       if (!pr || pr->rest.size() <= r) {
         auto value = [r](const Probe& q) { return q.rest.size() > r ? q.rest[r].real() : NAN; };
-        if (auto sing = bisect_singular(seg, sys, ev, value, a, b, s_b, xtol)) {
+        if (auto sing = bisect_singular(seg, sys, ev, value, a, b, s_b, xtol, 1e3 * o.newton_tol)) {
           root = sing->first;
           pr = std::move(sing->second);
         }
@@ -472,7 +485,7 @@ void detect(CurveSystem& sys, Evaluator& ev, const CurveOptions& o, const Probe&
     if (root) pr = seg.at(*root);
     if (!pr || !std::isfinite(pr->scalar)) {
       auto value = [](const Probe& q) { return q.scalar; };
-      if (auto sing = bisect_singular(seg, sys, ev, value, a, b, s_b, xtol)) {
+      if (auto sing = bisect_singular(seg, sys, ev, value, a, b, s_b, xtol, 1e3 * o.newton_tol)) {
         root = sing->first;
         pr = std::move(sing->second);
       }
@@ -481,6 +494,14 @@ void detect(CurveSystem& sys, Evaluator& ev, const CurveOptions& o, const Probe&
     if (!pr || !std::isfinite(pr->scalar)) {
       notes.push_back(fmt::format("a {} near ({}, {}) = ({:.10g}, {:.10g}) could not be located",
                                   type, o.parameter, o.vary, b.pt.p, b.pt.q));
+    } else if (double second = second_zero(*pr); !hopf && second <= 1e-5 * radius_of(pr->pt.spectrum)) {
+      // Where the fold meets a branch point (a symmetric state's double
+      // eigenvalue) the kernel is two-dimensional and the test function's
+      // null vectors are any mix of the two: its sign change there is not a
+      // cusp.
+      notes.push_back(fmt::format("CP candidate near ({}, {}) = ({:.10g}, {:.10g}) not reported: a "
+                                  "second real eigenvalue is at zero too ({:.2e})",
+                                  o.parameter, o.vary, pr->pt.p, pr->pt.q, second));
     } else {
       // The differences behind the test function carry a relative error
       // near 1e-8 of its terms, which cancel where it vanishes.
