@@ -30,7 +30,8 @@ class Poly final : public Model {
   int dim() const override { return n_; }
   std::vector<std::string> state_names() const override {
     std::vector<std::string> s;
-    for (int i = 1; i <= n_; ++i) s.push_back("x" + std::to_string(i));
+    // (Appending avoids GCC 12's false -Wrestrict on "x" + std::to_string.)
+    for (int i = 1; i <= n_; ++i) s.push_back(std::string("x").append(std::to_string(i)));
     return s;
   }
   Vec default_initial_state() const override { return Vec::Zero(n_); }
