@@ -98,10 +98,12 @@ void StspNetworkCore::targets(ConstVecRef state, VecRef xt) const {
 namespace {
 
 // Right-hand side of the whole network given each neuron's excitatory drive.
-// Inhibition is computed as (total - own) so the cost stays O(N).
-template <class Drive>
-void network_rhs(const StspParameters& p, ConstVecRef s, VecRef f, Drive drive) {
-  const int n = p.n;
+// Inhibition is computed as (total - own) so the cost stays O(N). NN > 0
+// fixes the network size at compile time (the paper's N = 3), so the loops
+// unroll: the transient to a cycle spends most of its time here.
+template <int NN, class Drive>
+void network_rhs_n(const StspParameters& p, ConstVecRef s, VecRef f, Drive drive) {
+  const int n = NN > 0 ? NN : p.n;
   double total = 0.0;
   for (int j = 0; j < n; ++j) {
     const double y = firing_rate(p.a, s[j]);
@@ -118,6 +120,12 @@ void network_rhs(const StspParameters& p, ConstVecRef s, VecRef f, Drive drive) 
     f[n + j] = (1.0 + (p.umax - 1.0) * y - u) / p.tu;
     f[2 * n + j] = (1.0 - u * y / p.umax - phi) / p.tphi;
   }
+}
+
+template <class Drive>
+void network_rhs(const StspParameters& p, ConstVecRef s, VecRef f, Drive drive) {
+  if (p.n == 3) network_rhs_n<3>(p, s, f, drive);
+  else network_rhs_n<0>(p, s, f, drive);
 }
 
 // d f / d state; `self_slope(j, dy)` is the derivative of neuron j's own
@@ -249,9 +257,10 @@ struct LinearisationSums {
 
 // Firing rates y_j, inhibitory outputs out_j = eff_j y_j and the Jacobian's
 // coefficients at x: the one place the network is linearised.
-LinearisationSums linearise_network(const StspParameters& p, ConstVecRef x, double* y,
-                                    double* out, const TangentCoefficients& k) {
-  const int n = p.n;
+template <int NN>
+LinearisationSums linearise_network_n(const StspParameters& p, ConstVecRef x, double* y,
+                                      double* out, const TangentCoefficients& k) {
+  const int n = NN > 0 ? NN : p.n;
   const double gamma = p.gamma, w0 = p.w0, umax = p.umax, tu = p.tu, tphi = p.tphi;
   const bool stat = p.static_synapses;
   double total = 0.0, trace = -n * (1.0 / tu + 1.0 / tphi);
@@ -274,11 +283,21 @@ LinearisationSums linearise_network(const StspParameters& p, ConstVecRef x, doub
   return {total, trace};
 }
 
+LinearisationSums linearise_network(const StspParameters& p, ConstVecRef x, double* y,
+                                    double* out, const TangentCoefficients& k) {
+  return p.n == 3 ? linearise_network_n<3>(p, x, y, out, k)
+                  : linearise_network_n<0>(p, x, y, out, k);
+}
+
 }  // namespace
 
-double IsolatedNetwork::rhs_tangent(double, ConstVecRef x, const Eigen::Ref<const Mat>& S,
-                                    VecRef f, MatRef dS) const {
-  const int n = p_.n;
+namespace {
+
+// The network's variational right-hand side, with NN as in network_rhs_n.
+template <int NN>
+double network_rhs_tangent(const StspParameters& p, ConstVecRef x, const Eigen::Ref<const Mat>& S,
+                           VecRef f, MatRef dS) {
+  const int n = NN > 0 ? NN : p.n;
   // Coefficients in a stack buffer for networks of up to 32 neurons, so the
   // inner loop of every variational integration allocates nothing.
   constexpr int kStack = 32, kArrays = 10;
@@ -294,9 +313,9 @@ double IsolatedNetwork::rhs_tangent(double, ConstVecRef x, const Eigen::Ref<cons
   const TangentCoefficients k{buf + 2 * n, buf + 3 * n, buf + 4 * n, buf + 5 * n,
                               buf + 6 * n, buf + 7 * n, buf + 8 * n};
   double* own = buf + 9 * n;
-  const auto [total, trace] = linearise_network(p_, x, y, out, k);
-  const double gamma = p_.gamma, w0 = p_.w0, z0 = p_.z0, umax = p_.umax, tu = p_.tu,
-               tphi = p_.tphi;
+  const auto [total, trace] = linearise_network_n<NN>(p, x, y, out, k);
+  const double gamma = p.gamma, w0 = p.w0, z0 = p.z0, umax = p.umax, tu = p.tu,
+               tphi = p.tphi;
   for (int j = 0; j < n; ++j) {
     const double u = x[n + j], phi = x[2 * n + j];
     // The same expressions as network_rhs, so f is bit-identical to rhs().
@@ -304,11 +323,16 @@ double IsolatedNetwork::rhs_tangent(double, ConstVecRef x, const Eigen::Ref<cons
     f[n + j] = (1.0 + (umax - 1.0) * y[j] - u) / tu;
     f[2 * n + j] = (1.0 - u * y[j] / umax - phi) / tphi;
   }
-  if (n == 3)
-    tangent_columns<3>(n, k, own, z0, 1.0 / tu, 1.0 / tphi, S, dS);
-  else
-    tangent_columns<0>(n, k, own, z0, 1.0 / tu, 1.0 / tphi, S, dS);
+  tangent_columns<NN>(n, k, own, z0, 1.0 / tu, 1.0 / tphi, S, dS);
   return trace;
+}
+
+}  // namespace
+
+double IsolatedNetwork::rhs_tangent(double, ConstVecRef x, const Eigen::Ref<const Mat>& S,
+                                    VecRef f, MatRef dS) const {
+  return p_.n == 3 ? network_rhs_tangent<3>(p_, x, S, f, dS)
+                   : network_rhs_tangent<0>(p_, x, S, f, dS);
 }
 
 namespace {
