@@ -5,6 +5,9 @@
 // step size carries over.
 #include <boost/numeric/odeint.hpp>
 #include <algorithm>
+#include <array>
+#include <type_traits>
+#include <variant>
 #include <cmath>
 #include <fmt/format.h>
 #include <optional>
@@ -17,7 +20,6 @@ namespace stsp::detail {
 namespace {
 
 namespace odeint = boost::numeric::odeint;
-using State = std::vector<double>;
 
 // odeint's default error norm, max_i |err_i| / (atol + rtol (|z_i| + |h| |z_i'|)),
 // over the state (the first n components of z) and, unless `derivatives`
@@ -36,28 +38,60 @@ class StateErrorChecker {
         inv_factor_(1.0 / derivative_factor) {}
   template <class Algebra, class StateT, class Deriv, class Err, class Time>
   double error(Algebra&, const StateT& x_old, const Deriv& dxdt_old, Err& x_err, Time dt) const {
-    auto term = [&](std::size_t i) {
-      return std::abs(x_err[i]) /
-             (abs_ + rel_ * (std::abs(x_old[i]) + std::abs(dt) * std::abs(dxdt_old[i])));
-    };
+    const double adt = std::abs(dt);
     double e = 0;
-    for (std::size_t i = 0; i < n_; ++i) e = std::max(e, term(i));
-    for (std::size_t i = n_; i < end_; ++i) e = std::max(e, term(i) * inv_factor_);
+    // The terms go through a buffer first: the divisions then vectorise,
+    // which a loop with the max reduction in it does not (it would need
+    // -ffast-math). With 91 components they are most of a step's cost.
+    double buf[kChunk];
+    auto scan = [&](std::size_t from, std::size_t to, double factor) {
+      for (std::size_t i0 = from; i0 < to; i0 += kChunk) {
+        const std::size_t m = std::min(kChunk, to - i0);
+        for (std::size_t j = 0; j < m; ++j) {
+          const std::size_t i = i0 + j;
+          buf[j] = std::abs(x_err[i]) /
+                   (abs_ + rel_ * (std::abs(x_old[i]) + adt * std::abs(dxdt_old[i])));
+        }
+        if (factor != 1.0)
+          for (std::size_t j = 0; j < m; ++j) buf[j] *= factor;
+        for (std::size_t j = 0; j < m; ++j) e = std::max(e, buf[j]);
+      }
+    };
+    scan(0, n_, 1.0);
+    scan(n_, end_, inv_factor_);
     return e;
   }
 
  private:
+  static constexpr std::size_t kChunk = 32;
   double abs_, rel_;
   std::size_t n_, end_;
   double inv_factor_;
 };
 
-class Dopri5Carrier final : public VariationalFlow::Carrier {
- public:
+// The augmented state z and its stepper. The three-neuron network with its
+// full tangent space (shooting; Lyapunov spectra add the divergence) has a
+// fixed-size z, so odeint's loops run over compile-time lengths.
+template <class State>
+struct Engine {
   using Controlled =
       odeint::controlled_runge_kutta<odeint::runge_kutta_dopri5<State>, StateErrorChecker,
                                      odeint::default_step_adjuster<double, double>>;
+  Engine(std::size_t size, const Controlled& controlled) : stepper(controlled) {
+    if constexpr (std::is_same_v<State, std::vector<double>>) z.assign(size, 0.0);
+    else z.fill(0.0);
+  }
+  State z;
+  Controlled stepper;
+};
 
+constexpr std::size_t kThreeNeuronTangents = 9 + 9 * 9;
+using Engines = std::variant<Engine<std::vector<double>>,
+                             Engine<std::array<double, kThreeNeuronTangents>>,
+                             Engine<std::array<double, kThreeNeuronTangents + 1>>>;
+
+class Dopri5Carrier final : public VariationalFlow::Carrier {
+ public:
   Dopri5Carrier(const Model& m, const VariationalFlowOptions& o)
       : m_(m), o_(o), n_(m.dim()), dfdp_(n_) {}
 
@@ -66,31 +100,54 @@ class Dopri5Carrier final : public VariationalFlow::Carrier {
     with_parameter = with_p;
     cols_ = k_ + (with_p ? 1 : 0);
     const std::size_t size = static_cast<std::size_t>(n_ + n_ * cols_ + (o_.divergence ? 1 : 0));
-    z_.assign(size, 0.0);
-    Eigen::Map<Vec>(z_.data(), n_) = x0;
-    if (k_ > 0) Eigen::Map<Mat>(z_.data() + n_, n_, k_) = V0;
     // odeint sizes its work vectors once, on the first step: a new layout
     // needs a new stepper.
-    if (!stepper_ || size != size_) {
+    if (!engine_ || size != size_) {
       const std::size_t n = static_cast<std::size_t>(n_);
       const std::size_t derivatives = o_.error_control == ErrorControl::State ? 0 : size - n;
-      stepper_.emplace(StateErrorChecker(o_.integrator.atol, o_.integrator.rtol, n, derivatives,
-                                         o_.tangent_tolerance),
-                       odeint::default_step_adjuster<double, double>(o_.integrator.max_step));
+      const StateErrorChecker checker(o_.integrator.atol, o_.integrator.rtol, n, derivatives,
+                                      o_.tangent_tolerance);
+      const odeint::default_step_adjuster<double, double> adjuster(o_.integrator.max_step);
+      auto make = [&](auto tag) {
+        using E = Engine<typename decltype(tag)::type>;
+        engine_.emplace(std::in_place_type<E>, size, typename E::Controlled(checker, adjuster));
+      };
+      if (size == kThreeNeuronTangents)
+        make(std::type_identity<std::array<double, kThreeNeuronTangents>>{});
+      else if (size == kThreeNeuronTangents + 1)
+        make(std::type_identity<std::array<double, kThreeNeuronTangents + 1>>{});
+      else
+        make(std::type_identity<std::vector<double>>{});
       size_ = size;
     }
-    // The state changed under the FSAL stepper: its stored derivative is stale.
-    stepper_->reset();
+    std::visit(
+        [&](auto& e) {
+          std::fill(e.z.begin(), e.z.end(), 0.0);
+          Eigen::Map<Vec>(e.z.data(), n_) = x0;
+          if (k_ > 0) Eigen::Map<Mat>(e.z.data() + n_, n_, k_) = V0;
+          // The state changed under the FSAL stepper: its stored derivative is stale.
+          e.stepper.reset();
+        },
+        *engine_);
     t = t0;
     if (!o_.keep_step_size) dt_ = 0;  // chosen by the next advance
     read();
   }
 
   void advance(double t1, std::vector<Mat>* factors) override {
-    auto sys = [this](const State& z, State& dz, double tt) { rhs(z, dz, tt); };
+    std::visit([&](auto& e) { advance_engine(e, t1, factors); }, *engine_);
+  }
+
+ private:
+  static constexpr int kStepsPerFactor = 16;
+
+  template <class E>
+  void advance_engine(E& e, double t1, std::vector<Mat>* factors) {
+    using State = decltype(e.z);
+    auto sys = [this](const State& z, State& dz, double tt) { rhs(z.data(), dz.data(), tt); };
     if (dt_ <= 0) dt_ = o_.first_step > 0 ? o_.first_step : (t1 - t) / 100.0;
     if (factors) factors->clear();
-    Eigen::Map<Mat> Vz(z_.data() + n_, n_, k_);
+    Eigen::Map<Mat> Vz(e.z.data() + n_, n_, k_);
     // A factor every few steps: short enough that no tangent direction is
     // contracted past round-off relative to another within one factor.
     const int block = std::max(kStepsPerFactor, n_);
@@ -103,9 +160,9 @@ class Dopri5Carrier final : public VariationalFlow::Carrier {
       double h = last ? t1 - t : dt_;
       odeint::controlled_step_result r;
       try {
-        r = stepper_->try_step(sys, z_, t, h);
-      } catch (const odeint::step_adjustment_error& e) {
-        throw NumericalError(fmt::format("Dopri5: {}", e.what()));
+        r = e.stepper.try_step(sys, e.z, t, h);
+      } catch (const odeint::step_adjustment_error& err) {
+        throw NumericalError(fmt::format("Dopri5: {}", err.what()));
       }
       if (r == odeint::success) {
         ++totals.steps;
@@ -114,7 +171,7 @@ class Dopri5Carrier final : public VariationalFlow::Carrier {
         if (factors && ++in_block == block && t < t1) {
           factors->push_back(Vz);
           Vz.setIdentity();
-          stepper_->reset();  // the stored derivative belongs to the old tangents
+          e.stepper.reset();  // the stored derivative belongs to the old tangents
           in_block = 0;
         }
       } else {
@@ -135,20 +192,17 @@ class Dopri5Carrier final : public VariationalFlow::Carrier {
     }
   }
 
- private:
-  static constexpr int kStepsPerFactor = 16;
-
-  void rhs(const State& z, State& dz, double tt) {
+  void rhs(const double* z, double* dz, double tt) {
     ++totals.rhs_evals;
-    Eigen::Map<const Vec> xz(z.data(), n_);
-    Eigen::Map<Vec> f(dz.data(), n_);
+    Eigen::Map<const Vec> xz(z, n_);
+    Eigen::Map<Vec> f(dz, n_);
     double div = 0;
     if (cols_ > 0) {
       ++totals.jac_evals;
       // The model's tangent product: for the network O(N) per column, where
       // the Jacobian itself is more than half zeros.
-      Eigen::Map<Mat> dS(dz.data() + n_, n_, cols_);
-      div = m_.rhs_tangent(tt, xz, Eigen::Map<const Mat>(z.data() + n_, n_, cols_), f, dS);
+      Eigen::Map<Mat> dS(dz + n_, n_, cols_);
+      div = m_.rhs_tangent(tt, xz, Eigen::Map<const Mat>(z + n_, n_, cols_), f, dS);
       if (with_parameter) {
         m_.parameter_derivative(o_.parameter, tt, xz, dfdp_);
         dS.col(cols_ - 1) += dfdp_;
@@ -157,25 +211,29 @@ class Dopri5Carrier final : public VariationalFlow::Carrier {
       m_.rhs(tt, xz, f);
       if (o_.divergence) div = m_.divergence(tt, xz);
     }
-    if (o_.divergence) dz.back() = div;
+    if (o_.divergence) dz[size_ - 1] = div;
     if (!f.allFinite())
       throw NumericalError(fmt::format("Dopri5: non-finite derivative at t = {:.10g}", tt));
   }
 
   void read() {
-    x = Eigen::Map<const Vec>(z_.data(), n_);
-    V = Eigen::Map<const Mat>(z_.data() + n_, n_, k_);
-    if (with_parameter) s = Eigen::Map<const Vec>(z_.data() + n_ + n_ * k_, n_);
-    else s.resize(0);
-    q = o_.divergence ? z_.back() : 0.0;
+    std::visit(
+        [&](const auto& e) {
+          const double* z = e.z.data();
+          x = Eigen::Map<const Vec>(z, n_);
+          V = Eigen::Map<const Mat>(z + n_, n_, k_);
+          if (with_parameter) s = Eigen::Map<const Vec>(z + n_ + n_ * k_, n_);
+          else s.resize(0);
+          q = o_.divergence ? z[size_ - 1] : 0.0;
+        },
+        *engine_);
   }
 
   const Model& m_;
   VariationalFlowOptions o_;
   int n_, k_ = 0, cols_ = 0;
   Vec dfdp_;
-  State z_;
-  std::optional<Controlled> stepper_;
+  std::optional<Engines> engine_;
   std::size_t size_ = 0;  // of z
   double dt_ = 0;
 };
