@@ -1,6 +1,9 @@
 #include "stsp/integrate/odeint_integrator.hpp"
 
 #include <boost/numeric/odeint.hpp>
+#include <algorithm>
+#include <array>
+#include <type_traits>
 #include <cmath>
 #include <fmt/format.h>
 #include <vector>
@@ -35,18 +38,22 @@ void check_finite(const Eigen::Ref<const Vec>& f, double t) {
     throw NumericalError(fmt::format("odeint: non-finite derivative at t = {:.10g}", t));
 }
 
+// State is std::vector<double>, or a std::array for the three-neuron
+// network, so that odeint's loops run over a compile-time length.
+template <class State>
 class Dopri5 final : public detail::OdeintStepper {
  public:
-  using State = std::vector<double>;
   Dopri5(const Model& m, const IntegratorOptions& o)
       : model_(m), n_(m.dim()),
         stepper_(odeint::make_dense_output(o.atol, o.rtol,
                                            o.max_step > 0 ? o.max_step : 0.0,
                                            odeint::runge_kutta_dopri5<State>())),
-        tmp_(n_) {}
+        tmp_(make_state(n_)) {}
 
   void initialize(double t0, ConstVecRef x0, double dt0) override {
-    State s(x0.data(), x0.data() + n_);
+    State s{};
+    if constexpr (std::is_same_v<State, std::vector<double>>) s.resize(static_cast<std::size_t>(n_));
+    std::copy(x0.data(), x0.data() + n_, s.begin());
     stepper_.initialize(s, t0, dt0);
   }
   std::pair<double, double> do_step() override {
@@ -75,6 +82,12 @@ class Dopri5 final : public detail::OdeintStepper {
       stepper_;
   State tmp_;
   Counter count_;
+
+  static State make_state(int n) {
+    State s{};
+    if constexpr (std::is_same_v<State, std::vector<double>>) s.resize(static_cast<std::size_t>(n));
+    return s;
+  }
 };
 
 class Rosenbrock4 final : public detail::OdeintStepper {
@@ -136,7 +149,8 @@ class Rosenbrock4 final : public detail::OdeintStepper {
 OdeintIntegrator::OdeintIntegrator(const Model& m, const IntegratorOptions& opts)
     : Integrator(m, opts) {
   if (opts_.method == Method::Dopri5) {
-    stepper_ = std::make_unique<Dopri5>(m, opts_);
+    if (m.dim() == 9) stepper_ = std::make_unique<Dopri5<std::array<double, 9>>>(m, opts_);
+    else stepper_ = std::make_unique<Dopri5<std::vector<double>>>(m, opts_);
   } else if (opts_.method == Method::Rosenbrock4) {
     if (m.dim() > kMaxDenseDim)
       throw InputError(fmt::format(
