@@ -391,19 +391,24 @@ struct World::Impl {
   void control_and_apply(RobotBody& r) {
     const auto& p = r.net.params();
     const auto& b = cfg.body;
+    // ODE computes a slider's position from both bodies' poses at every
+    // call: read once per step.
+    std::array<double, 3> xa_true{};
     for (int i = 0; i < 3; ++i) {
       dJointID j = r.sliders[static_cast<std::size_t>(i)].get();
       const double xa = dJointGetSliderPosition(j);
+      xa_true[static_cast<std::size_t>(i)] = xa;
       r.xa_in[i] = r.noise_sigma > 0 ? xa * (1.0 + r.noise_sigma * r.rng.normal()) : xa;
     }
     if (r.controller == Controller::Network) r.net.rhs(r.s, r.xa_in, r.k1);
     for (int i = 0; i < 3; ++i) {
       dJointID j = r.sliders[static_cast<std::size_t>(i)].get();
-      const double xa = dJointGetSliderPosition(j), va = dJointGetSliderPositionRate(j);
-      const double xt = r.target(i);
-      double vt = 0.0;
+      const double xa = xa_true[static_cast<std::size_t>(i)], va = dJointGetSliderPositionRate(j);
+      double xt = r.fixed_targets[static_cast<std::size_t>(i)], vt = 0.0;
       if (r.controller == Controller::Network) {
+        // target(i)'s expression, with the firing rate computed once.
         const double y = firing_rate(p.a, r.s[i]);
+        xt = p.p * p.r * (2.0 * y - 1.0);
         vt = 2.0 * p.p * p.r * p.a * y * (1.0 - y) * r.k1[i];
       }
       double f;
