@@ -98,12 +98,11 @@ void StspNetworkCore::targets(ConstVecRef state, VecRef xt) const {
 namespace {
 
 // Right-hand side of the whole network given each neuron's excitatory drive.
-// Inhibition is computed as (total - own) so the cost stays O(N). NN > 0
-// fixes the network size at compile time (the paper's N = 3), so the loops
-// unroll: the transient to a cycle spends most of its time here.
-template <int NN, class Drive>
-void network_rhs_n(const StspParameters& p, ConstVecRef s, VecRef f, Drive drive) {
-  const int n = NN > 0 ? NN : p.n;
+// Inhibition is computed as (total - own) so the cost stays O(N). Left
+// general in N: unrolled for N = 3, as the linearisation is, it ran slower.
+template <class Drive>
+void network_rhs(const StspParameters& p, ConstVecRef s, VecRef f, Drive drive) {
+  const int n = p.n;
   double total = 0.0;
   for (int j = 0; j < n; ++j) {
     const double y = firing_rate(p.a, s[j]);
@@ -120,12 +119,6 @@ void network_rhs_n(const StspParameters& p, ConstVecRef s, VecRef f, Drive drive
     f[n + j] = (1.0 + (p.umax - 1.0) * y - u) / p.tu;
     f[2 * n + j] = (1.0 - u * y / p.umax - phi) / p.tphi;
   }
-}
-
-template <class Drive>
-void network_rhs(const StspParameters& p, ConstVecRef s, VecRef f, Drive drive) {
-  if (p.n == 3) network_rhs_n<3>(p, s, f, drive);
-  else network_rhs_n<0>(p, s, f, drive);
 }
 
 // d f / d state; `self_slope(j, dy)` is the derivative of neuron j's own
