@@ -40,6 +40,15 @@ class StateErrorChecker {
   double error(Algebra&, const StateT& x_old, const Deriv& dxdt_old, Err& x_err, Time dt) const {
     const double adt = std::abs(dt);
     double e = 0;
+    if (end_ < kChunk) {  // small systems: the plain loop is quicker
+      auto term = [&](std::size_t i) {
+        return std::abs(x_err[i]) /
+               (abs_ + rel_ * (std::abs(x_old[i]) + adt * std::abs(dxdt_old[i])));
+      };
+      for (std::size_t i = 0; i < n_; ++i) e = std::max(e, term(i));
+      for (std::size_t i = n_; i < end_; ++i) e = std::max(e, term(i) * inv_factor_);
+      return e;
+    }
     // The terms go through a buffer first: the divisions then vectorise,
     // which a loop with the max reduction in it does not (it would need
     // -ffast-math). With 91 components they are most of a step's cost.
