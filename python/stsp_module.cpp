@@ -44,6 +44,7 @@
 #include "stsp/report/scan.hpp"
 #include "stsp/report/tables.hpp"
 #include "stsp/report/vocabulary.hpp"
+#include "stsp/robot/measure.hpp"
 #include "stsp/robot/summary.hpp"
 #include "stsp/scan/engine.hpp"
 #include "stsp/scan/phase_scan.hpp"
@@ -757,21 +758,28 @@ py::dict robot(STSP_MODEL_PARAMS, double t_end, double dt, double sample,
   std::vector<stsp::signal::MsdFit> fits;
   without_gil([&](Interrupt& interrupt) {
     stsp::robot::World world(config);
-    const auto rec = stsp::robot::run(world, t_end, sample, sample, [&](const stsp::robot::World& w) {
+    stsp::robot::MeasureOptions mo;
+    mo.transient = skip;
+    mo.t_end = t_end;
+    mo.sample = sample;
+    mo.tau_min = tau_min;
+    mo.tau_max = tau_max;
+    mo.every_robot = true;
+    mo.series_interval = sample;
+    mo.on_sample = [&](const stsp::robot::World& w) {
       interrupt.check();
       if (series)
         for (int i = 0; i < w.robot_count(); ++i) {
           // The GIL is not needed: TableBuilder::add touches no Python object.
           samples.add(stsp::report::robot_sample_record(w, i));
         }
-    });
-    for (std::size_t r = 0; r < rec.tracks.size(); ++r) {
-      const auto s = stsp::robot::summarise(rec.tracks[r], skip, tau_min, tau_max);
-      const auto mode = stsp::robot::classify_mode(
-          rec.tracks[r], skip, stsp::robot::mode_context(config, static_cast<int>(r)));
-      summaries.push_back(stsp::report::robot_summary_record(id, static_cast<int>(r + 1), s, rec,
-                                                             world.solver_messages(), mode));
-      fits.push_back(s.msd);
+    };
+    const auto m = stsp::robot::measure_run(world, config, mo);
+    for (std::size_t r = 0; r < m.summaries.size(); ++r) {
+      summaries.push_back(stsp::report::robot_summary_record(id, static_cast<int>(r + 1),
+                                                             m.summaries[r], m.record,
+                                                             world.solver_messages(), m.modes[r]));
+      fits.push_back(m.summaries[r].msd);
     }
     return 0;
   });

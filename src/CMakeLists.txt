@@ -19,6 +19,7 @@ add_library(stsp SHARED
   io/csv.cpp
   io/table.cpp
   io/output_file.cpp
+  io/progress.cpp
   integrate/sundials.cpp
   integrate/integrator.cpp
   integrate/cvode_integrator.cpp
@@ -51,8 +52,10 @@ add_library(stsp SHARED
   robot/summary.cpp
   robot/mode.cpp
   robot/lyapunov.cpp
+  robot/measure.cpp
   robot/starts.cpp
   robot/continuation.cpp
+  robot/noise_ramp.cpp
   signal/msd.cpp
   signal/period.cpp
   signal/waveform.cpp
@@ -66,6 +69,8 @@ add_library(stsp SHARED
   report/continuation.cpp
   report/robot.cpp
   pipeline/analyse.cpp
+  pipeline/compare.cpp
+  pipeline/floquet_check.cpp
 )
 add_library(stsp::stsp ALIAS stsp)
 # Boost 1.74's uBLAS (the state type of odeint's Rosenbrock stepper) calls

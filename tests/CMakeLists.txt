@@ -40,7 +40,7 @@ add_dependencies(test_signals stsp_tool)
 add_dependencies(test_golden stsp_tool)
 add_dependencies(test_bad_inputs stsp_tool)
 stsp_test(test_robot robot/test_robot.cpp robot/test_mode.cpp robot/test_lyapunov_robot.cpp
-          robot/test_starts.cpp robot/test_continuation.cpp)
+          robot/test_starts.cpp robot/test_continuation.cpp robot/test_measure.cpp)
 stsp_test(test_robot_long robot/test_robot_long.cpp LABEL long)
 stsp_test(test_signal signal/test_signal.cpp)
 stsp_test(test_report report/test_report.cpp)

@@ -1,8 +1,10 @@
 # Thin front ends: option parsing and output only; the science is in libstsp.
-add_library(stsp_cli STATIC cli_common.cpp cmd_simulate.cpp cmd_analyse.cpp
-  cmd_equilibria.cpp cmd_continue.cpp cmd_robot.cpp cmd_scan.cpp
-  cmd_lyapunov.cpp
-  cmd_orbit.cpp cmd_columns.cpp cli_scan.cpp cmd_robot_scan.cpp)
+add_library(stsp_cli STATIC cli_common.cpp cli_model.cpp cmd_simulate.cpp cmd_analyse.cpp
+  cmd_equilibria.cpp cmd_continue.cpp continue_options.cpp continue_cycle.cpp
+  cmd_robot.cpp cmd_robot_starts.cpp cmd_robot_noise.cpp
+  cmd_robot_compare.cpp robot_options.cpp robot_config.cpp robot_checks.cpp cmd_scan.cpp
+  cmd_lyapunov.cpp lyapunov_options.cpp
+  cmd_orbit.cpp orbit_options.cpp cmd_columns.cpp cli_scan.cpp cmd_robot_scan.cpp robot_scan_options.cpp)
 target_include_directories(stsp_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(stsp_cli PUBLIC stsp CLI11::CLI11 fmt::fmt PRIVATE stsp_warnings)
 

@@ -5,47 +5,17 @@
 // everywhere. Commands declare their own options, call the library and hand
 // the result to the report layer (include/stsp/report/).
 #include <CLI/CLI.hpp>
-#include <functional>
-#include <memory>
-#include <optional>
 #include <string>
 #include <vector>
 
+#include "cli_model.hpp"
 #include "stsp/integrate/integrator.hpp"
 #include "stsp/io/table.hpp"
-#include "stsp/model/model.hpp"
-#include "stsp/model/presets.hpp"
 #include "stsp/io/output_file.hpp"
+#include "stsp/io/progress.hpp"
 #include "stsp/report/record.hpp"
 
 namespace stsp::cli {
-
-// The command line as typed, for the metadata of JSON output.
-struct Invocation {
-  std::string command_line;
-};
-
-// One system to analyse: a preset of the STSP network or an explicit model.
-struct ModelCase {
-  std::string label;              // preset name, or the model name
-  std::unique_ptr<Model> model;
-  std::optional<Preset> preset;
-  StspParameters params;          // meaningful when model->name() == "stsp"
-};
-
-struct ModelOptions {
-  std::string preset;  // empty: explicit parameters
-  std::string model = "stsp";
-  std::string presets_file;
-  int neurons = 3;
-  bool static_synapses = false;
-  std::optional<double> w0, z0, umax;  // shorthands of --set w0=..., z0=..., umax=...
-  std::vector<std::string> set;        // name=value for any model parameter (--set)
-
-  // allow_many: whether --preset all / a list is accepted.
-  void add_to(CLI::App& app, bool allow_many);
-  std::vector<ModelCase> resolve(bool allow_many) const;
-};
 
 struct IntegratorCliOptions {
   std::string method = "bdf";
@@ -81,23 +51,6 @@ struct ProgressOptions {
   bool enabled() const;  // validates the mode
 };
 
-// A one-line progress display on stderr, erased by done().
-class ProgressLine {
- public:
-  ProgressLine(bool enabled, std::string label) : enabled_(enabled), label_(std::move(label)) {}
-  ~ProgressLine() { done(); }
-  void update(double fraction);
-  std::function<void(double)> callback() {
-    return [this](double f) { update(f); };
-  }
-  void done();
-
- private:
-  bool enabled_, shown_ = false;
-  std::string label_;
-  int last_percent_ = -1;
-};
-
 // Validators for options whose text has a form: not empty (a state, a
 // preset, a path); a seed, a whole number in [0, 2^64 - 1].
 CLI::Validator non_empty();
@@ -106,14 +59,8 @@ CLI::Validator seed_text();
 // --seed: one name for every seeded draw.
 void add_seed_option(CLI::App& app, std::uint64_t& seed, const std::string& what);
 
-// The name=value pairs of --set, in the order given; names are not checked.
-std::vector<std::pair<std::string, double>> parse_sets(const std::vector<std::string>& set);
-
 // Parses "x1,x2,..." into a state of the model, naming the bad entry.
 Vec parse_state(const std::string& text, const Model& m, const std::string& what);
-
-// The metadata block of JSON output: the command line and each set's parameters.
-report::Metadata metadata(const Invocation& inv, const std::vector<ModelCase>& cases);
 
 // Registration functions, one per subcommand file.
 void register_simulate(CLI::App& root, const Invocation& inv);

@@ -1,54 +1,17 @@
 // `stsp lyapunov`: Lyapunov spectra with their checks, one row per system.
 #include <fmt/format.h>
-#include <unistd.h>
 
-#include <algorithm>
-#include <cmath>
 #include <iostream>
 
-#include "cli_common.hpp"
+#include "lyapunov_options.hpp"
 #include "stsp/core/error.hpp"
 #include "stsp/lyapunov/spectrum.hpp"
-#include "stsp/orbit/attractor.hpp"
+#include "stsp/pipeline/floquet_check.hpp"
 #include "stsp/report/tables.hpp"
 
 namespace stsp::cli {
 
 namespace {
-
-struct LyapunovCliOptions {
-  ModelOptions model;
-  IntegratorCliOptions integrator;
-  OutputOptions output;
-  LyapunovOptions lyap;
-  ProgressOptions progress;
-  std::string x0, running, error_control = error_control_name(LyapunovOptions{}.error_control);
-  bool floquet = false;
-  std::optional<double> running_every;  // default: duration / 100
-};
-
-// The cross-check: the cycle `stsp orbit` finds from the same start
-// (transient + shooting) and its Floquet exponents ln|mu|/T, from the
-// periodic QR of its monodromy factors, as `stsp orbit --multipliers` gives them.
-struct FloquetCheck {
-  std::string status;  // "cycle", or why there is no cycle to compare with
-  double period = NAN;
-  std::vector<double> exponents;
-};
-
-FloquetCheck floquet_check(const Model& m, ConstVecRef start) {
-  FloquetCheck c;
-  const AttractorResult a = find_attractor(m, start, OrbitOptions{});
-  if (a.kind != AttractorKind::Cycle) {
-    c.status = fmt::format("{}: {}", attractor_kind_name(a.kind), a.message);
-    return c;
-  }
-  c.period = a.orbit.period;
-  c.exponents.assign(a.floquet.exponents.data(),
-                     a.floquet.exponents.data() + a.floquet.exponents.size());
-  c.status = "cycle";
-  return c;
-}
 
 void run_lyapunov(LyapunovCliOptions& o, const Invocation& inv) {
   auto cases = o.model.resolve(true);
@@ -122,53 +85,7 @@ void register_lyapunov(CLI::App& root, const Invocation& inv) {
   auto* sub = root.add_subcommand(
       "lyapunov", "Lyapunov spectrum (QR method) with error bars, divergence check, "
                   "Kaplan-Yorke dimension and verdict: --preset all");
-  o->model.add_to(*sub, true);
-  // Dopri5 by default: CVODE must restart its multistep method at every
-  // re-orthonormalisation, which makes it several times slower here.
-  o->integrator.method = "dopri5";
-  o->integrator.add_to(*sub);
-  o->output.add_to(*sub);
-  auto& l = o->lyap;
-  sub->add_option("--exponents", l.exponents, "number of leading exponents (0: all)")
-      ->capture_default_str();
-  sub->add_option("--transient", l.transient, "state transient discarded [s]")
-      ->capture_default_str();
-  sub->add_option("--align", l.align, "tangent-vector alignment time discarded [s]")
-      ->capture_default_str();
-  sub->add_option("--duration", l.duration, "averaging time [s]")->capture_default_str();
-  sub->add_option("--interval", l.interval,
-                  "re-orthonormalisation interval [s] (0: adaptive, see --max-contraction)")
-      ->capture_default_str();
-  sub->add_option("--max-interval", l.max_interval, "largest adaptive interval [s]")
-      ->capture_default_str();
-  sub->add_option("--max-contraction", l.max_contraction,
-                  "adaptive interval: largest shrinking of a tangent vector relative to its "
-                  "column between two QRs")
-      ->capture_default_str();
-  sub->add_option("--blocks", l.blocks, "blocks for the standard errors (>= 2)")
-      ->capture_default_str();
-  add_seed_option(*sub, l.seed, "the random initial tangent vectors");
-  sub->add_option("--zero-tolerance", l.zero_tolerance,
-                  "exponents with |lambda| <= max(this, 3 s.e.) count as zero [1/s]")
-      ->capture_default_str();
-  sub->add_option("--error-control", o->error_control,
-                  "what the step-size control watches: state (the tangent vectors ride on its "
-                  "steps) or state+tangents")
-      ->capture_default_str();
-  sub->add_option("--tangent-tolerance", l.tangent_tolerance,
-                  "with state+tangents: the tangent vectors' tolerances as a multiple of "
-                  "--rtol and --atol (>= 1; 0: 20 for dopri5, 1 for bdf and adams)")
-      ->capture_default_str();
-  sub->add_option("--x0", o->x0, "initial state, comma-separated (default: the model's)")
-      ->check(non_empty());
-  sub->add_option("--running", o->running,
-                  "also write the running estimate (CSV: set, t, lambda...) to this file");
-  sub->add_option("--running-every", o->running_every,
-                  "spacing of the running estimate [s] (default: duration / 100)");
-  sub->add_flag("--floquet", o->floquet,
-                "cross-check: find the cycle by shooting from the same start and add its "
-                "Floquet exponents ln|mu|/T and their differences from the spectrum");
-  o->progress.add_to(*sub);
+  add_lyapunov_options(*sub, *o);
   sub->callback([o, &inv] { run_lyapunov(*o, inv); });
 }
 

@@ -4,40 +4,13 @@
 
 #include <iostream>
 
-#include "cli_common.hpp"
+#include "orbit_options.hpp"
 #include "stsp/core/error.hpp"
 #include "stsp/report/orbit.hpp"
 
 namespace stsp::cli {
 
 namespace {
-
-struct OrbitCliOptions {
-  ModelOptions model;
-  IntegratorCliOptions integrator;  // the shooting integrator
-  OutputOptions output;
-  ProgressOptions progress;
-  std::string x0, orbit_file;
-  int segments = 1, max_iterations = 40, samples = 1200, starts = 0;
-  double tolerance = 1e-9, transient_rtol = 1e-9, t_max = 2000.0, max_period_change = 0.5;
-  std::uint64_t seed = 1;
-  bool multipliers = false;
-};
-
-OrbitOptions orbit_options(const OrbitCliOptions& o) {
-  OrbitOptions oo;
-  oo.shooting.integrator = o.integrator.resolve();
-  oo.shooting.segments = o.segments;
-  oo.shooting.tolerance = o.tolerance;
-  oo.shooting.max_iterations = o.max_iterations;
-  oo.shooting.max_period_change = o.max_period_change;
-  oo.transient.integrator.rtol = o.transient_rtol;
-  oo.transient.integrator.atol = o.transient_rtol * 1e-2;
-  oo.transient.t_max = o.t_max;
-  oo.samples = o.samples;
-  oo.validate();
-  return oo;
-}
 
 void run_orbit(const OrbitCliOptions& o, const Invocation& inv) {
   auto cases = o.model.resolve(true);
@@ -103,39 +76,7 @@ void register_orbit(CLI::App& root, const Invocation& inv) {
   auto* sub = root.add_subcommand(
       "orbit", "periodic orbits (shooting, Floquet multipliers, symmetry) or equilibria reached "
                "from a start, or the distinct attractors from --starts K random states");
-  opts->model.add_to(*sub, true);
-  opts->integrator.add_to(*sub, 1e-10, 1e-12);
-  opts->integrator.method = "dopri5";
-  opts->output.add_to(*sub);
-  opts->progress.add_to(*sub);
-  sub->add_option("--x0", opts->x0, "start state (default: the model's default start)")
-      ->check(non_empty());
-  sub->add_option("--starts", opts->starts,
-                  "K > 0: K seeded random starts; one row per distinct attractor (up to symmetry)")
-      ->capture_default_str();
-  add_seed_option(*sub, opts->seed, "the random starts");
-  sub->add_option("--segments", opts->segments, "shooting segments (1: single shooting)")
-      ->capture_default_str();
-  sub->add_option("--tolerance", opts->tolerance,
-                  "converged when |residual|_2 <= tolerance * (1 + |x0|_inf)")
-      ->capture_default_str();
-  sub->add_option("--max-iterations", opts->max_iterations, "Ceres iterations allowed")
-      ->capture_default_str();
-  sub->add_option("--max-period-change", opts->max_period_change,
-                  "fail when the period leaves [T/(1+f), T(1+f)] of the transient's guess T")
-      ->capture_default_str();
-  sub->add_option("--transient-rtol", opts->transient_rtol,
-                  "rtol of the Dopri5 transient run that finds the first guess")
-      ->capture_default_str();
-  sub->add_option("--t-max", opts->t_max, "give up the transient after this model time [s]")
-      ->capture_default_str();
-  sub->add_option("--samples", opts->samples, "samples per period (a multiple of 12)")
-      ->capture_default_str();
-  sub->add_flag("--multipliers", opts->multipliers,
-                "add |mu|, arg mu and ln|mu|/T of every Floquet multiplier");
-  sub->add_option("--orbit-file", opts->orbit_file,
-                  "write each converged orbit, sampled over one period, as CSV to this file")
-      ->check(non_empty());
+  add_orbit_options(*sub, *opts);
   sub->callback([opts, &inv] { run_orbit(*opts, inv); });
 }
 

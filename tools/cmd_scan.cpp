@@ -6,6 +6,7 @@
 
 #include "cli_scan.hpp"
 #include "stsp/core/error.hpp"
+#include "stsp/io/parse.hpp"
 #include "stsp/scan/phase_scan.hpp"
 #include "stsp/scan/engine.hpp"
 #include "stsp/report/scan.hpp"
@@ -37,7 +38,7 @@ void run_scan_command(const ScanCliOptions& o, const Invocation& inv) {
   base.n = o.neurons;
   base.static_synapses = o.static_synapses;
   if (o.umax) base.set("umax", *o.umax);
-  for (const auto& [name, v] : parse_sets(o.set)) {
+  for (const auto& [name, v] : parse_assignments(o.set, "--set")) {
     if (name == "w0" || name == "z0")
       throw InputError(fmt::format("--set {}: {} is a scan axis, use --{}", name, name, name));
     base.set(name, v);

@@ -160,4 +160,12 @@ EquilibriaResult find_equilibria(const Model& m, const std::vector<Vec>& seeds,
   return res;
 }
 
+const FoundEquilibrium* least_unstable(const EquilibriaResult& result) {
+  if (result.equilibria.empty()) return nullptr;
+  const FoundEquilibrium* best = &result.equilibria.front();
+  for (const auto& e : result.equilibria)
+    if (e.spectrum.unstable < best->spectrum.unstable) best = &e;
+  return best;
+}
+
 }  // namespace stsp

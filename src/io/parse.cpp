@@ -44,4 +44,17 @@ std::vector<double> parse_double_list(const std::string& text, const std::string
   return out;
 }
 
+std::vector<std::pair<std::string, double>> parse_assignments(const std::vector<std::string>& items,
+                                                              const std::string& what) {
+  std::vector<std::pair<std::string, double>> out;
+  for (const auto& kv : items) {
+    const auto eq = kv.find('=');
+    if (eq == std::string::npos || eq == 0)
+      throw InputError(fmt::format("{} '{}' must have the form name=value", what, kv));
+    const std::string name = kv.substr(0, eq);
+    out.emplace_back(name, parse_double(kv.substr(eq + 1), what + " " + name));
+  }
+  return out;
+}
+
 }  // namespace stsp

@@ -9,6 +9,7 @@
 #include "stsp/core/limits.hpp"
 #include "stsp/model/factory.hpp"
 #include "stsp/orbit/character.hpp"
+#include "stsp/pipeline/compare.hpp"
 #include "stsp/signal/period.hpp"
 #include "stsp/signal/waveform.hpp"
 
@@ -154,13 +155,7 @@ EmbodiedAnalysis analyse_embodied(const StspParameters& p, const EmbodiedOptions
   try {
     World w(air);
     const auto rec = run(w, o.t_end, so.sample);
-    const auto& tr = rec.tracks.front();
-    std::size_t k0 = 0;
-    while (k0 < tr.t.size() && tr.t[k0] < o.transient - 1e-12) ++k0;
-    const std::vector<double> t(tr.t.begin() + static_cast<long>(k0), tr.t.end());
-    const std::vector<std::array<double, 3>> xt(tr.xt.begin() + static_cast<long>(k0),
-                                                tr.xt.end());
-    const auto suspended = signal::oscillation(t, xt);
+    const auto suspended = track_oscillation(rec.tracks.front(), o.transient);
     const auto iso_series = isolated_targets(p, o.transient, o.t_end, so.sample);
     const auto iso = signal::oscillation(iso_series.t, iso_series.xt);
     if (!suspended.cycle[0].empty() && !iso.cycle[0].empty()) {

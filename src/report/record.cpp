@@ -8,6 +8,7 @@
 #include <stdexcept>
 
 #include "stsp/core/version.hpp"
+#include "stsp/model/model.hpp"
 #include "stsp/report/vocabulary.hpp"
 
 namespace stsp::report {
@@ -143,5 +144,19 @@ std::vector<Cell> cells_in_order(const Record& r, const std::vector<std::string>
 void ReportWriter::write(const Record& r) { table_.row(cells_in_order(r, table_.columns())); }
 
 void ReportWriter::finish() { table_.finish(); }
+
+SetParameters set_parameters(const std::string& set, const Model& m) {
+  SetParameters s;
+  s.set = set;
+  for (const auto& name : m.parameter_names()) s.values.emplace_back(name, m.parameter(name));
+  return s;
+}
+
+void write_records(std::ostream& out, Format format, int precision,
+                   const std::vector<Record>& rows, const Metadata& meta) {
+  ReportWriter w(out, format, columns_of(rows), precision, meta);
+  for (const auto& r : rows) w.write(r);
+  w.finish();
+}
 
 }  // namespace stsp::report

@@ -245,6 +245,72 @@ std::vector<std::string> noise_level_columns() {
   return noise_level_record("", 0, 0, 0, robot::StageResult{}, nullptr).names();
 }
 
+std::vector<Record> noise_ramp_records(const std::string& set, std::uint64_t seed,
+                                       const robot::NoiseRampResult& r) {
+  std::vector<Record> rows;
+  const robot::ModeResult& start = r.levels.front().result.mode;
+  for (std::size_t k = 0; k < r.levels.size(); ++k)
+    rows.push_back(noise_level_record(set, static_cast<int>(k), r.levels[k].sigma, seed,
+                                      r.levels[k].result, &start));
+  return rows;
+}
+
+std::string mode_text(const robot::ModeResult& m) {
+  std::string t = fmt::format("{} {}", robot::mode_name(m.mode), robot::symmetry_name(m.symmetry));
+  if (std::isfinite(m.period)) t += fmt::format(" T {:.4f} s", m.period);
+  return t;
+}
+
+std::string noise_ramp_summary(const std::string& set, std::uint64_t seed,
+                               const robot::NoiseRampResult& r) {
+  const auto& first = r.levels.front().result;
+  if (!first.failure.empty())
+    return fmt::format("{} seed {}: the starting run failed: {}", set, seed, first.failure);
+  std::string s = fmt::format("{} seed {}: starting mode {}; ", set, seed, mode_text(first.mode));
+  if (!r.lost) return s + fmt::format("kept up to sigma {}", r.kept_up_to);
+  const auto& lost = r.levels[*r.lost];
+  if (!lost.result.failure.empty())
+    return s + fmt::format("the run failed at sigma {}: {}", lost.sigma, lost.result.failure);
+  return s + fmt::format("lost at sigma {} (kept up to {}), becomes {}", lost.sigma, r.kept_up_to,
+                         mode_text(lost.result.mode));
+}
+
+std::vector<std::string> comparison_columns() {
+  return {"set", "system", "status", "period_s", "period_jitter", "cycles",
+          "period_ratio", "xt1_amplitude_m", "waveform_correlation", "best_shift_cycles",
+          "waveform_rms_m", "shooting_period_s", "trivial_multiplier_distance"};
+}
+
+std::vector<std::vector<Cell>> comparison_rows(const std::string& set,
+                                               const EmbodimentComparison& c) {
+  const auto num = [](double v) { return std::isfinite(v) ? Cell(v) : Cell(); };
+  const std::size_t width = comparison_columns().size();
+  std::vector<std::vector<Cell>> rows;
+  for (const auto& s : c.systems) {
+    if (!s.failure.empty()) {
+      std::vector<Cell> row{set, s.system, fmt::format("failed: {}", s.failure)};
+      row.resize(width);
+      rows.push_back(std::move(row));
+      continue;
+    }
+    const auto& p = s.oscillation.period;
+    std::vector<Cell> row{set, s.system, std::isfinite(p.period) ? "ok" : "no oscillation",
+                          num(p.period), num(p.jitter), std::int64_t{p.cycles}};
+    row.push_back(num(s.period_ratio));
+    row.emplace_back(s.oscillation.amplitude);
+    if (s.match)
+      for (double v : {s.match->correlation, s.match->shift, s.match->rms}) row.emplace_back(v);
+    row.resize(width - 2);
+    if (s.system == "isolated" && c.cycle.kind == AttractorKind::Cycle) {
+      row.emplace_back(c.cycle.orbit.period);
+      row.emplace_back(c.cycle.floquet.trivial_distance);
+    }
+    row.resize(width);
+    rows.push_back(std::move(row));
+  }
+  return rows;
+}
+
 Record robot_sample_record(const robot::World& world, int i) {
   const auto s = world.robot(i);
   Record r;

@@ -3,9 +3,9 @@
 #include <fmt/format.h>
 
 #include <cmath>
-#include <memory>
 
 #include "stsp/core/error.hpp"
+#include "stsp/robot/measure.hpp"
 #include "stsp/robot/starts.hpp"
 
 namespace stsp::robot {
@@ -49,39 +49,25 @@ StageResult run_stage(const WorldConfig& config, const WorldSnapshot* from,
   World w(config);
   if (from) w.restore(*from);
   StageResult r;
-  const double t0 = w.time();
-  r.start_time = t0;
+  r.start_time = w.time();
+  MeasureOptions mo;
+  mo.transient = o.settle;
+  mo.t_end = o.settle + o.measure;
+  mo.sample = o.sample;
+  mo.tau_min = lag_min(o);
+  mo.tau_max = lag_max(o);
+  mo.ramp = o.ramp;
+  mo.lyapunov = o.lyapunov;
   try {
-    RunOptions ro;
-    ro.track_interval = o.sample;
-    if (o.ramp) {
-      ro.ramp = *o.ramp;
-      ro.ramp->start += t0;
-    }
-    std::unique_ptr<ClosedLoopLyapunov> lyap;
-    if (o.lyapunov) {
-      auto lo = *o.lyapunov;
-      lo.start = t0 + o.settle;
-      lyap = std::make_unique<ClosedLoopLyapunov>(w, lo);
-      ro.after_step = [&](const World& x) { lyap->after_step(x); };
-    }
-    const auto rec = run(w, t0 + o.settle + o.measure, ro);
-    const auto& tr = rec.tracks.front();
-    r.summary = summarise(tr, t0 + o.settle, lag_min(o), lag_max(o));
-    ModeContext ctx = mode_context(config, 0);
-    if (lyap) {
-      r.lyapunov = lyap->result();
-      if (std::isfinite(r.lyapunov->standard_error)) {
-        ctx.lyapunov = r.lyapunov->exponent;
-        ctx.lyapunov_se = r.lyapunov->standard_error;
-      }
-    }
-    r.mode = classify_mode(tr, t0 + o.settle, ctx);
+    auto m = measure_run(w, config, mo);
+    r.summary = m.summaries.front();
+    r.mode = std::move(m.modes.front());
+    r.lyapunov = m.lyapunov;
     r.end = w.snapshot();
   } catch (const NumericalError& e) {
     StageResult failed;
     failed.failure = e.what();
-    failed.start_time = t0;
+    failed.start_time = r.start_time;
     return failed;
   }
   return r;

@@ -10,6 +10,7 @@
 
 #include "stsp/core/error.hpp"
 #include "stsp/orbit/attractor.hpp"
+#include "stsp/robot/measure.hpp"
 
 namespace stsp::robot {
 
@@ -43,34 +44,20 @@ SurveyRun run_one(const WorldConfig& base, const RobotStart& start, const Survey
   WorldConfig c = base;
   c.robots.front().initial_network = start.network;
   c.robots.front().heading = start.heading;
+  MeasureOptions mo;
+  mo.transient = o.transient;
+  mo.t_end = o.t_end;
+  mo.sample = o.sample;
+  mo.tau_min = o.tau_min;
+  mo.tau_max = o.tau_max;
+  mo.ramp = o.ramp;
+  if (o.lyapunov) mo.lyapunov = o.lyapunov_options;
   try {
     World w(c);
-    const double t0 = w.time();
-    RunOptions ro;
-    ro.track_interval = o.sample;
-    if (o.ramp) {
-      ro.ramp = *o.ramp;
-      ro.ramp->start += t0;
-    }
-    std::unique_ptr<ClosedLoopLyapunov> lyap;
-    if (o.lyapunov) {
-      auto lo = o.lyapunov_options;
-      lo.start = t0 + o.transient;
-      lyap = std::make_unique<ClosedLoopLyapunov>(w, lo);
-      ro.after_step = [&](const World& x) { lyap->after_step(x); };
-    }
-    const auto rec = run(w, t0 + o.t_end, ro);
-    const auto& tr = rec.tracks.front();
-    r.summary = summarise(tr, t0 + o.transient, o.tau_min, o.tau_max);
-    ModeContext ctx = mode_context(c, 0);
-    if (lyap) {
-      r.lyapunov = lyap->result();
-      if (std::isfinite(r.lyapunov->standard_error)) {
-        ctx.lyapunov = r.lyapunov->exponent;
-        ctx.lyapunov_se = r.lyapunov->standard_error;
-      }
-    }
-    r.mode = classify_mode(tr, t0 + o.transient, ctx);
+    auto m = measure_run(w, c, mo);
+    r.summary = m.summaries.front();
+    r.mode = std::move(m.modes.front());
+    r.lyapunov = m.lyapunov;
   } catch (const NumericalError& e) {
     r.failure = e.what();
   }

@@ -44,4 +44,8 @@ std::vector<Vec> equilibrium_seeds(const Model& m, int count, std::uint64_t seed
 EquilibriaResult find_equilibria(const Model& m, const std::vector<Vec>& seeds,
                                  const EquilibriaOptions& opts = {});
 
+// The equilibrium of `result` with the fewest unstable eigenvalues (ties:
+// the first in the result's order); nullptr when the search found none.
+const FoundEquilibrium* least_unstable(const EquilibriaResult& result);
+
 }  // namespace stsp

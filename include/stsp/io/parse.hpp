@@ -1,5 +1,6 @@
 #pragma once
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace stsp {
@@ -9,5 +10,9 @@ std::vector<std::string> split(const std::string& s, char sep);
 double parse_double(const std::string& text, const std::string& what);
 // Comma-separated list of finite doubles.
 std::vector<double> parse_double_list(const std::string& text, const std::string& what);
+// "name=value" items into (name, value) pairs in the order given (names are
+// not checked); throws InputError naming the item and `what` (e.g. "--set").
+std::vector<std::pair<std::string, double>> parse_assignments(const std::vector<std::string>& items,
+                                                              const std::string& what);
 
 }  // namespace stsp

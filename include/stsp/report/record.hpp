@@ -20,6 +20,10 @@
 
 #include "stsp/io/table.hpp"
 
+namespace stsp {
+class Model;
+}
+
 namespace stsp::report {
 
 // One row of named cells, in the order they were set. Names are checked
@@ -77,6 +81,9 @@ struct Metadata {
   std::string json() const;
 };
 
+// The present value of every parameter of `m`, in its order, under `set`.
+SetParameters set_parameters(const std::string& set, const Model& m);
+
 // Writes records to a fixed list of columns: a column missing from a record
 // is an empty cell; a record cell outside the columns is a programming error.
 class ReportWriter {
@@ -90,5 +97,9 @@ class ReportWriter {
  private:
   TableWriter table_;
 };
+
+// Writes `rows` under the columns of columns_of(rows) and finishes the table.
+void write_records(std::ostream& out, Format format, int precision,
+                   const std::vector<Record>& rows, const Metadata& meta);
 
 }  // namespace stsp::report

@@ -6,10 +6,12 @@
 #include <vector>
 
 #include "stsp/model/stsp_network.hpp"
+#include "stsp/pipeline/compare.hpp"
 #include "stsp/report/record.hpp"
 #include "stsp/robot/continuation.hpp"
 #include "stsp/robot/lyapunov.hpp"
 #include "stsp/robot/mode.hpp"
+#include "stsp/robot/noise_ramp.hpp"
 #include "stsp/robot/starts.hpp"
 #include "stsp/robot/summary.hpp"
 
@@ -74,6 +76,23 @@ std::vector<std::string> robot_scan_text_columns(robot::SweepDirection d);
 Record noise_level_record(const std::string& set, int level, double sigma, std::uint64_t seed,
                           const robot::StageResult& r, const robot::ModeResult* start);
 std::vector<std::string> noise_level_columns();
+// Every level of a ramp, level 0 first (sigma of level k >= 1: the ramp's).
+std::vector<Record> noise_ramp_records(const std::string& set, std::uint64_t seed,
+                                       const robot::NoiseRampResult& r);
+// "circle Z3 T 4.3970 s": a mode's name, weight symmetry and period (if any).
+std::string mode_text(const robot::ModeResult& m);
+// The ramp in one line: the starting mode and the sigma up to which it was
+// kept, or where it was lost (and to what) or the run failed.
+std::string noise_ramp_summary(const std::string& set, std::uint64_t seed,
+                               const robot::NoiseRampResult& r);
+
+// `stsp robot --compare`: a row per system of `c` (set, system, status, the
+// period with its jitter and cycles, the ratio to the isolated period, the
+// amplitude of x^t_1, the waveform match and, for the isolated network, the
+// shooting period and |mu_trivial - 1|), in the order of comparison_columns().
+std::vector<std::vector<Cell>> comparison_rows(const std::string& set,
+                                               const EmbodimentComparison& c);
+std::vector<std::string> comparison_columns();
 
 // Robot i (from 0) of the world now: time, pose, velocities, the weights'
 // positions and targets, the network's state.

@@ -1,0 +1,62 @@
+#pragma once
+// The options of `stsp continue` and the continuation options they give.
+#include <cmath>
+#include <fmt/format.h>
+#include <initializer_list>
+#include <string>
+#include <vector>
+
+#include "cli_common.hpp"
+#include "stsp/continuation/cycle_branch.hpp"
+#include "stsp/continuation/equilibrium_branch.hpp"
+#include "stsp/core/error.hpp"
+#include "stsp/report/record.hpp"
+
+namespace stsp::cli {
+
+struct ContinueCliOptions {
+  ModelOptions model;
+  OutputOptions output;
+  std::string parameter;
+  double to = 0;
+  std::string branch = "cycle";
+  int intervals = 60, degree = 4;
+  double max_period = 0;
+  double mesh_tolerance = 1e-9;
+  std::vector<double> at;
+  std::string x0;
+  double ds = 0, ds_max = 0;
+  int max_points = 5000;
+  bool special_only = false;
+  bool full_period = false;
+  int from_hopf = 0;        // start the cycle branch at this Hopf point (from 1)
+  double hopf_to = NAN;     // ... of the equilibrium branch continued to this value
+  int switch_at = 0;        // follow the branch crossing at this special point (from 1)
+  int direction = 1;        // side of the switched branch
+};
+
+void add_continue_options(CLI::App& sub, ContinueCliOptions& o);
+// Every option checked, the range against the model (`m`: the model continued).
+ContinuationOptions continuation_options(const ContinueCliOptions& o, const Model& m);
+CycleContinuationOptions cycle_options(const ContinueCliOptions& o, const ContinuationOptions& co);
+
+// The special point number k (from 1) among those of the given types
+// (--from-hopf, --switch); throws NumericalError when there are fewer.
+template <class Point>
+const Point& nth_special(const std::vector<Point>& special, int k,
+                         std::initializer_list<const char*> types, const std::string& what) {
+  int seen = 0;
+  for (const auto& s : special)
+    for (const char* t : types)
+      if (s.type == t && ++seen == k) return s;
+  throw NumericalError(fmt::format("{} {} is not on the branch (it has {})", what, k, seen));
+}
+
+// Start of an equilibrium branch: the given state, else the least unstable
+// equilibrium the seeded search finds (ties: the first class), named on stderr.
+Vec equilibrium_start(const Model& m, const std::string& x0);
+// The cycle branch of --branch cycle: written, summarised on stderr.
+void run_cycle_continue(const ContinueCliOptions& o, const Model& m, const ContinuationOptions& co,
+                        const report::Metadata& meta);
+
+}  // namespace stsp::cli
