@@ -3,6 +3,8 @@
 // same numbers, and a noise ramp continues its levels' states.
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include "stsp/model/presets.hpp"
 #include "stsp/report/robot.hpp"
 #include "stsp/robot/measure.hpp"
@@ -47,7 +49,11 @@ TEST(MeasuredRun, StageAndSurveyAgreeOnTheDefaultStart) {
   const SurveyRun sv = survey_starts(c, {home}, so).front();
   ASSERT_TRUE(sv.failure.empty()) << sv.failure;
   EXPECT_EQ(st.mode.mode, sv.mode.mode);
-  EXPECT_EQ(st.mode.period, sv.mode.period);
+  EXPECT_EQ(st.mode.reason, sv.mode.reason);  // the classifier's evidence, every number
+  EXPECT_EQ(std::isnan(st.mode.period), std::isnan(sv.mode.period));
+  if (!std::isnan(sv.mode.period)) {
+    EXPECT_EQ(st.mode.period, sv.mode.period);
+  }
   EXPECT_EQ(st.summary.distance, sv.summary.distance);
   EXPECT_EQ(st.summary.msd.exponent, sv.summary.msd.exponent);
 }
