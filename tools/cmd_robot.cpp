@@ -20,18 +20,15 @@ namespace {
 using namespace stsp::robot;
 
 void run_summary(const RobotOptions& o, std::vector<ModelCase>& cases) {
-  MeasureOptions mo;
-  mo.transient = transient_of(o);
-  const EnvironmentKind env = parse_environment(o.environment);
-  const Format f = o.output.resolve_format();
+  const auto [transient, env, f] = basics_of(o);
   check_summary_options(o, cases.size());
+  MeasureOptions mo;
+  mo.transient = transient;
   mo.lyapunov = lyapunov_of(o);
   // Every configuration is checked before anything runs or is written.
   std::vector<WorldConfig> configs;
   for (const auto& c : cases) configs.push_back(world_config(o, c.params, env));
-  (void)steps_in(o.sample, o.dt, "--sample");
-  check_run_length(o.t_end, o.dt, o.sample, o.robots);
-  msd_lags(o, mo.transient, mo.tau_min, mo.tau_max);
+  check_run(o, mo.transient, mo.tau_min, mo.tau_max);
   mo.t_end = o.t_end;
   mo.sample = o.sample;
   mo.ramp = ramp_of(o);

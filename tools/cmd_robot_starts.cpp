@@ -14,10 +14,7 @@ namespace stsp::cli {
 using namespace stsp::robot;
 
 void run_robot_starts(const RobotOptions& o, std::vector<ModelCase>& cases) {
-  SurveyOptions so;
-  so.transient = transient_of(o);
-  const EnvironmentKind env = parse_environment(o.environment);
-  const Format f = o.output.resolve_format();
+  const auto [transient, env, f] = basics_of(o);
   if (!o.series.empty() || !o.save_state.empty() || !o.load_state.empty())
     throw InputError("--starts runs many worlds: --series, --save-state and --load-state take one");
   if (o.robots != 1) throw InputError("--starts varies the start of one robot: use --robots 1");
@@ -25,11 +22,11 @@ void run_robot_starts(const RobotOptions& o, std::vector<ModelCase>& cases) {
     throw InputError("--starts draws the network start and heading: no --x0 or --heading");
   if (o.lyapunov && o.quick > 0)
     throw InputError("--lyapunov needs the direct solver (--quick-step 0)");
+  SurveyOptions so;
+  so.transient = transient;
   so.t_end = o.t_end;
   so.sample = o.sample;
-  (void)steps_in(o.sample, o.dt, "--sample");
-  check_run_length(o.t_end, o.dt, o.sample, o.robots);
-  msd_lags(o, so.transient, so.tau_min, so.tau_max);
+  check_run(o, so.transient, so.tau_min, so.tau_max);
   so.ramp = ramp_of(o);
   if (const auto lo = lyapunov_of(o)) {
     so.lyapunov = true;

@@ -64,6 +64,20 @@ void msd_lags(const RobotOptions& o, double transient, double& tau_min, double& 
         tau_min, tau_max, 0.5 * window));
 }
 
+RobotRunBasics basics_of(const RobotOptions& o) {
+  RobotRunBasics b;
+  b.transient = transient_of(o);
+  b.environment = parse_environment(o.environment);
+  b.format = o.output.resolve_format();
+  return b;
+}
+
+void check_run(const RobotOptions& o, double transient, double& tau_min, double& tau_max) {
+  (void)steps_in(o.sample, o.dt, "--sample");
+  check_run_length(o.t_end, o.dt, o.sample, o.robots);
+  msd_lags(o, transient, tau_min, tau_max);
+}
+
 std::optional<ClosedLoopLyapunovOptions> lyapunov_of(const RobotOptions& o) {
   if (!o.lyapunov) return std::nullopt;
   ClosedLoopLyapunovOptions lo;

@@ -42,6 +42,14 @@ struct RobotOptions {
 
 void add_robot_options(CLI::App& sub, RobotOptions& o);
 
+// What the summary and the start survey check first, in this order.
+struct RobotRunBasics {
+  double transient = 0;  // transient_of
+  robot::EnvironmentKind environment = robot::EnvironmentKind::Open;
+  Format format = Format::Table;
+};
+RobotRunBasics basics_of(const RobotOptions& o);
+
 // The ramp of --ramp-from and --ramp-time, starting with the run.
 std::optional<robot::ParameterRamp> ramp_of(const RobotOptions& o);
 // The world of one set in environment `env`, with the starts of --x0,
@@ -53,6 +61,8 @@ robot::WorldConfig world_config(const RobotOptions& o, const StspParameters& p,
 double transient_of(const RobotOptions& o);
 // The MSD lags, defaults from the analysed window.
 void msd_lags(const RobotOptions& o, double transient, double& tau_min, double& tau_max);
+// --sample against --dt, the run's length against the limits, then msd_lags.
+void check_run(const RobotOptions& o, double transient, double& tau_min, double& tau_max);
 // The options of --lyapunov, checked; none without it.
 std::optional<robot::ClosedLoopLyapunovOptions> lyapunov_of(const RobotOptions& o);
 // --series, --save-state, --load-state and --lyapunov against each other and
