@@ -22,16 +22,10 @@ using namespace stsp::robot;
 void run_summary(const RobotOptions& o, std::vector<ModelCase>& cases) {
   const auto [transient, env, f] = basics_of(o);
   check_summary_options(o, cases.size());
-  MeasureOptions mo;
-  mo.transient = transient;
-  mo.lyapunov = lyapunov_of(o);
   // Every configuration is checked before anything runs or is written.
   std::vector<WorldConfig> configs;
   for (const auto& c : cases) configs.push_back(world_config(o, c.params, env));
-  check_run(o, mo.transient, mo.tau_min, mo.tau_max);
-  mo.t_end = o.t_end;
-  mo.sample = o.sample;
-  mo.ramp = ramp_of(o);
+  MeasureOptions mo = measure_options(o, transient);
   mo.every_robot = true;
   // A loaded state is read before any output exists.
   std::optional<World> loaded;

@@ -23,15 +23,7 @@ void run_robot_starts(const RobotOptions& o, std::vector<ModelCase>& cases) {
   if (o.lyapunov && o.quick > 0)
     throw InputError("--lyapunov needs the direct solver (--quick-step 0)");
   SurveyOptions so;
-  so.transient = transient;
-  so.t_end = o.t_end;
-  so.sample = o.sample;
-  check_run(o, so.transient, so.tau_min, so.tau_max);
-  so.ramp = ramp_of(o);
-  if (const auto lo = lyapunov_of(o)) {
-    so.lyapunov = true;
-    so.lyapunov_options = *lo;
-  }
+  static_cast<MeasureOptions&>(so) = measure_options(o, transient);
   so.threads = o.threads;
   std::vector<WorldConfig> configs;
   std::vector<std::vector<RobotStart>> starts;

@@ -72,10 +72,17 @@ RobotRunBasics basics_of(const RobotOptions& o) {
   return b;
 }
 
-void check_run(const RobotOptions& o, double transient, double& tau_min, double& tau_max) {
+MeasureOptions measure_options(const RobotOptions& o, double transient) {
+  MeasureOptions mo;
+  mo.transient = transient;
+  mo.t_end = o.t_end;
+  mo.sample = o.sample;
   (void)steps_in(o.sample, o.dt, "--sample");
   check_run_length(o.t_end, o.dt, o.sample, o.robots);
-  msd_lags(o, transient, tau_min, tau_max);
+  msd_lags(o, transient, mo.tau_min, mo.tau_max);
+  mo.ramp = ramp_of(o);
+  mo.lyapunov = lyapunov_of(o);
+  return mo;
 }
 
 std::optional<ClosedLoopLyapunovOptions> lyapunov_of(const RobotOptions& o) {

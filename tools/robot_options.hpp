@@ -8,6 +8,7 @@
 #include "cli_common.hpp"
 #include "stsp/robot/environment.hpp"
 #include "stsp/robot/lyapunov.hpp"
+#include "stsp/robot/measure.hpp"
 #include "stsp/robot/summary.hpp"
 
 namespace stsp::cli {
@@ -61,8 +62,9 @@ robot::WorldConfig world_config(const RobotOptions& o, const StspParameters& p,
 double transient_of(const RobotOptions& o);
 // The MSD lags, defaults from the analysed window.
 void msd_lags(const RobotOptions& o, double transient, double& tau_min, double& tau_max);
-// --sample against --dt, the run's length against the limits, then msd_lags.
-void check_run(const RobotOptions& o, double transient, double& tau_min, double& tau_max);
+// The run of --t-end after `transient`: --sample against --dt, the run's
+// length against the limits, the MSD lags, the ramp and --lyapunov.
+robot::MeasureOptions measure_options(const RobotOptions& o, double transient);
 // The options of --lyapunov, checked; none without it.
 std::optional<robot::ClosedLoopLyapunovOptions> lyapunov_of(const RobotOptions& o);
 // --series, --save-state, --load-state and --lyapunov against each other and

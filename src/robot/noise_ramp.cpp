@@ -19,9 +19,8 @@ NoiseRampResult noise_ramp(const WorldConfig& config, const WorldSnapshot* from,
   const double base = config.robots.front().noise_sigma;
   out.kept_up_to = base;
   out.levels.push_back({base, run_stage(config, from, o.start)});
-  const StageResult& first = out.levels.front().result;
-  if (!first.failure.empty()) return out;
-  WorldSnapshot state = first.end;
+  if (!out.levels.front().result.failure.empty()) return out;
+  WorldSnapshot state = out.levels.front().result.end;
   state.robots.front().noise_state = World(config).snapshot().robots.front().noise_state;
   for (double sigma : o.sigmas) {
     WorldConfig ck = config;

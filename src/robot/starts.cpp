@@ -10,7 +10,6 @@
 
 #include "stsp/core/error.hpp"
 #include "stsp/orbit/attractor.hpp"
-#include "stsp/robot/measure.hpp"
 
 namespace stsp::robot {
 
@@ -44,14 +43,9 @@ SurveyRun run_one(const WorldConfig& base, const RobotStart& start, const Survey
   WorldConfig c = base;
   c.robots.front().initial_network = start.network;
   c.robots.front().heading = start.heading;
-  MeasureOptions mo;
-  mo.transient = o.transient;
-  mo.t_end = o.t_end;
-  mo.sample = o.sample;
-  mo.tau_min = o.tau_min;
-  mo.tau_max = o.tau_max;
-  mo.ramp = o.ramp;
-  if (o.lyapunov) mo.lyapunov = o.lyapunov_options;
+  MeasureOptions mo = o;
+  mo.series_interval = 0;
+  mo.every_robot = false;
   try {
     World w(c);
     auto m = measure_run(w, c, mo);

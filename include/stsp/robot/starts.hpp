@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "stsp/robot/lyapunov.hpp"
+#include "stsp/robot/measure.hpp"
 #include "stsp/robot/mode.hpp"
 #include "stsp/robot/summary.hpp"
 
@@ -28,13 +29,9 @@ std::vector<RobotStart> random_robot_starts(const StspParameters& p, int count,
 // "x1,...,phi3" with every digit needed to read back the same doubles.
 std::string start_text(const Vec& network);
 
-struct SurveyOptions {
-  double t_end = 600, transient = 60;  // [s], from the start of each run
-  double sample = 0.01;                // track interval [s]
-  double tau_min = 10, tau_max = 135;  // MSD lags [s]
-  std::optional<ParameterRamp> ramp;   // applied to every run
-  bool lyapunov = false;               // also the closed-loop exponent of each run
-  ClosedLoopLyapunovOptions lyapunov_options;  // its start is set per run
+// Every run's window, MSD lags, ramp and Lyapunov option (measure.hpp); its
+// series and every_robot are not used: a survey measures robot 1 of each run.
+struct SurveyOptions : MeasureOptions {
   int threads = 1;
 };
 
