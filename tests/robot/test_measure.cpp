@@ -25,12 +25,12 @@ WorldConfig at(const std::string& name, int robots = 1) {
   return c;
 }
 
+// The MSD lags are the stage's defaults: a 40th of the window (at most 10 s)
+// and a quarter of it.
 StageOptions stage(double settle, double measure) {
   StageOptions s;
   s.settle = settle;
   s.measure = measure;
-  s.tau_min = 1;
-  s.tau_max = 0.25 * measure;
   return s;
 }
 
