@@ -2,8 +2,11 @@
 
 #include <fmt/format.h>
 
+#include <iostream>
+
 #include "cli_common.hpp"
 #include "stsp/core/error.hpp"
+#include "stsp/equilibria/search.hpp"
 #include "stsp/io/parse.hpp"
 #include "stsp/model/factory.hpp"
 
@@ -88,6 +91,17 @@ report::Metadata metadata(const Invocation& inv, const std::vector<ModelCase>& c
   meta.command = inv.command_line;
   for (const auto& c : cases) meta.parameters.push_back(report::set_parameters(c.label, *c.model));
   return meta;
+}
+
+Vec equilibrium_start(const Model& m, const std::string& x0) {
+  if (!x0.empty()) return parse_state(x0, m, "--x0");
+  const auto res = find_equilibria(m, equilibrium_seeds(m, 200, 1));
+  const FoundEquilibrium* best = least_unstable(res);
+  if (!best) throw NumericalError("no equilibrium found from 200 seeds; give a start with --x0");
+  std::cerr << fmt::format("starting from equilibrium class {} ({}, {} unstable eigenvalues)\n",
+                           best->symmetry_class, stability_name(best->spectrum.stability),
+                           best->spectrum.unstable);
+  return best->x;
 }
 
 }  // namespace stsp::cli

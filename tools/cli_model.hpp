@@ -43,4 +43,9 @@ struct ModelOptions {
 // The metadata block of JSON output: the command line and each set's parameters.
 report::Metadata metadata(const Invocation& inv, const std::vector<ModelCase>& cases);
 
+// Start of an equilibrium branch: the state parsed from x0 (option --x0), or
+// when it is empty the least unstable equilibrium the seeded search finds
+// (ties: the first class), announced on stderr.
+Vec equilibrium_start(const Model& m, const std::string& x0);
+
 }  // namespace stsp::cli

@@ -1,28 +1,16 @@
 // `stsp continue --branch cycle`: the cycle branch from the attractor of a
 // start, from a Hopf point of the equilibrium branch, or switched at a PD or
-// BPC point; and the start of an equilibrium branch.
+// BPC point.
 #include <fmt/format.h>
 
 #include <iostream>
 
 #include "continue_options.hpp"
 #include "stsp/core/error.hpp"
-#include "stsp/equilibria/search.hpp"
 #include "stsp/orbit/attractor.hpp"
 #include "stsp/report/continuation.hpp"
 
 namespace stsp::cli {
-
-Vec equilibrium_start(const Model& m, const std::string& x0) {
-  if (!x0.empty()) return parse_state(x0, m, "--x0");
-  const auto res = find_equilibria(m, equilibrium_seeds(m, 200, 1));
-  const FoundEquilibrium* best = least_unstable(res);
-  if (!best) throw NumericalError("no equilibrium found from 200 seeds; give a start with --x0");
-  std::cerr << fmt::format("starting from equilibrium class {} ({}, {} unstable eigenvalues)\n",
-                           best->symmetry_class, stability_name(best->spectrum.stability),
-                           best->spectrum.unstable);
-  return best->x;
-}
 
 namespace {
 

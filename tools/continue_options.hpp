@@ -52,9 +52,6 @@ const Point& nth_special(const std::vector<Point>& special, int k,
   throw NumericalError(fmt::format("{} {} is not on the branch (it has {})", what, k, seen));
 }
 
-// Start of an equilibrium branch: the given state, else the least unstable
-// equilibrium the seeded search finds (ties: the first class), named on stderr.
-Vec equilibrium_start(const Model& m, const std::string& x0);
 // The cycle branch of --branch cycle: written, summarised on stderr.
 void run_cycle_continue(const ContinueCliOptions& o, const Model& m, const ContinuationOptions& co,
                         const report::Metadata& meta);

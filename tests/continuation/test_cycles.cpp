@@ -257,3 +257,53 @@ TEST(CycleContinuation, PeriodDoublingSwitchesOntoTheDoubledBranch) {
   EXPECT_NEAR(sh.period, far.period, 1e-8);
 }
 
+// C1's z0 branch has two period doublings (z0 = 196.946 and 188.723): the
+// doubled orbits form a bubble between them. From either one the doubled
+// branch ends at the other, where its two halves become one orbit again,
+// and the extrapolated end agrees with the PD the primary branch located.
+TEST(CycleContinuation, DoubledBranchEndsAtThePrimarysOtherPeriodDoubling) {
+  IsolatedNetwork m(preset("C1"));
+  const auto down = c1_branch(m, "z0", 150.0);
+  const auto pd = of_type(down, "PD");
+  ASSERT_EQ(pd.size(), 2u);
+  for (int from = 0; from < 2; ++from) {
+    const auto& other = *pd[1 - from];
+    const auto br = continue_cycle_from_special(m, *pd[from], c1_options("z0", 150.0));
+    ASSERT_TRUE(br.completed) << br.status;
+    ASSERT_TRUE(br.doubling_end.has_value()) << br.status;
+    const auto& e = *br.doubling_end;
+    EXPECT_NEAR(e.p_extrapolated, other.point.p, 1e-7);
+    EXPECT_NEAR(e.period_extrapolated, other.point.period, 1e-7);
+    EXPECT_LT(e.half_shift, 0.02);
+    // The primary's multiplier -1 is the doubled orbit's +1.
+    EXPECT_LT(e.multiplier_distance, 1e-2);
+    // On the way the bubble has its own fold and torus bifurcation, each
+    // found once (the branch is not traversed twice).
+    EXPECT_EQ(of_type(br, "LPC").size(), 1u);
+    EXPECT_EQ(of_type(br, "NS").size(), 1u);
+    for (const auto& pt : br.points) EXPECT_GE(pt.half_shift, 0.0);
+  }
+}
+
+
+// The progress callback sees the share of the way to the target grow, up to
+// the branch's farthest point: C1's z0 branch from 600 towards 150 folds at
+// z0 = 188.21 and ends at the Hopf point 214.265.
+TEST(CycleContinuation, ProgressReportsTheShareOfTheWayCovered) {
+  IsolatedNetwork m(preset("C1"));
+  const AttractorResult a = c1_attractor(m);
+  CycleContinuationOptions o = c1_options("z0", 150.0);
+  std::vector<double> seen;
+  o.base.progress = [&](double f) { seen.push_back(f); };
+  const auto br = continue_cycle(m, a.orbit.x0(), a.orbit.period, o);
+  ASSERT_TRUE(br.hopf_end.has_value()) << br.status;
+  ASSERT_GE(seen.size(), 10u);
+  for (std::size_t k = 1; k < seen.size(); ++k) EXPECT_GT(seen[k], seen[k - 1]);
+  EXPECT_GE(seen.front(), 0.0);
+  double lowest = INFINITY;
+  for (const auto& pt : br.points) lowest = std::min(lowest, pt.p);
+  EXPECT_LT(lowest, 189.0);
+  const double far_share = (600.0 - lowest) / (600.0 - 150.0);
+  EXPECT_LE(seen.back(), far_share + 1e-9);
+  EXPECT_GT(seen.back(), far_share - 0.02);
+}
