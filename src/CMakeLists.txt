@@ -44,6 +44,7 @@ add_library(stsp SHARED
   continuation/cycle_engine.cpp
   continuation/cycle_branch.cpp
   continuation/curve.cpp
+  continuation/cycle_curve.cpp
   continuation/curve_normal_form.cpp
   scan/engine.cpp
   scan/phase_scan.cpp

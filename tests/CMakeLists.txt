@@ -25,10 +25,12 @@ stsp_test(test_core core/test_core.cpp)
 stsp_test(test_io io/test_io.cpp io/test_output.cpp)
 add_dependencies(test_io stsp_tool)
 stsp_test(test_continuation continuation/test_continuation.cpp continuation/test_cycles.cpp
-          continuation/test_curves.cpp)
+          continuation/test_curves.cpp
+          continuation/test_cycle_curves.cpp)
 # The collocation tests reach into the private solver.
 target_include_directories(test_continuation PRIVATE ${PROJECT_SOURCE_DIR}/src/continuation)
-stsp_test(test_continuation_long continuation/test_cycles_long.cpp LABEL long)
+stsp_test(test_continuation_long continuation/test_cycles_long.cpp
+          continuation/test_cycle_curves_long.cpp LABEL long)
 stsp_test(test_scan scan/test_scan.cpp)
 add_dependencies(test_scan stsp_tool)
 stsp_test(test_lyapunov lyapunov/test_lyapunov.cpp)

@@ -1,0 +1,66 @@
+#pragma once
+// Two-parameter continuation of folds (LPC) and period doublings (PD) of
+// periodic orbits, by single shooting: the network is small (9 states), so
+// the monodromy and dense bordered solves are cheap.
+//
+// Unknowns u = (x0, T, p, q). Equations:
+//   φ(x0, T; p, q) - x0 = 0                   (n)
+//   f(x_ref) · (x0 - x_ref) = 0               (phase; x_ref the last accepted x0)
+//   g = 0                                     (the bifurcation condition)
+// g comes from the bordered system [[A, b], [cᵀ, 0]] [v; g] = [0; 1]:
+//   LPC: A = [[M - I, f(φ)], [f(x_ref)ᵀ, 0]]  ((n+1) x (n+1), singular at a
+//        double multiplier 1);
+//   PD:  A = M + I                            (n x n, singular at a multiplier -1),
+// M the monodromy from the variational flow; b, c the singular vectors of A
+// for its smallest singular value, renewed at every accepted point. The
+// derivatives of g and of φ in (p, q) are central differences.
+#include <string>
+#include <vector>
+
+#include "stsp/continuation/curve.hpp"
+#include "stsp/continuation/cycle_branch.hpp"
+
+namespace stsp {
+
+struct CycleCurvePoint {
+  double p = 0, q = 0, period = 0;
+  Vec x0;
+  double residual = 0;            // max-norm of φ - x0 and the phase condition
+  double g = 0;                   // the bordered test function
+  // PD: |mu_trivial - 1| and |mu + 1| of the multiplier nearest -1. LPC:
+  // the two multipliers nearest 1 form a Jordan block, split by about the
+  // square root of the monodromy's error; trivial_distance is |their mean - 1|
+  // (accurate to that error), critical_distance half their separation.
+  double trivial_distance = 0;
+  double critical_distance = 0;
+  std::string type;               // "", "EP" end, "UZ"
+};
+
+struct CycleCurve {
+  std::string type, parameter, vary;
+  std::vector<CycleCurvePoint> points;
+  bool completed = false, failed = false;
+  std::string status;
+};
+
+// Follows the curve of opts.type ("LPC" or "PD") through sp, a special point
+// of that type on a cycle branch in opts.parameter of m (whose value of
+// opts.vary is the start's), until opts.vary reaches opts.target; points
+// exactly at opts.at ("UZ"). Never throws for numerical trouble.
+CycleCurve continue_cycle_curve(const Model& m, const CycleSpecialPoint& sp,
+                                const CurveOptions& opts,
+                                const IntegratorOptions& integrator =
+                                    CycleContinuationOptions::default_integrator());
+
+// The equations' residual and Jacobian at u = (x0, T, p, q): exposed for the
+// test of the analytic blocks against finite differences of the whole map.
+struct CycleCurveSystem {
+  Vec F;   // n + 2
+  Mat J;   // (n + 2) x (n + 3)
+};
+CycleCurveSystem cycle_curve_system(const Model& m, const std::string& type,
+                                    const std::string& parameter, const std::string& vary,
+                                    ConstVecRef u, ConstVecRef x_ref, ConstVecRef b, ConstVecRef c,
+                                    const IntegratorOptions& integrator, bool finite_differences);
+
+}  // namespace stsp
