@@ -2,6 +2,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <iomanip>
+#include <iostream>
 
 #include "cycle_support.hpp"
 #include "stsp/continuation/cycle_curve.hpp"
@@ -52,6 +54,10 @@ TEST(CycleCurve, LpcCurveInW0PassesThroughTheZ0BranchFoldAtW0Of250) {
   const auto br250 = c1_branch(m250, "z0", 3000.0);
   const auto* sp250 = first_lpc(br250);
   ASSERT_NE(sp250, nullptr) << br250.status << " curve at z0 = " << uz->p;
+  std::cout << std::setprecision(12) << "curve at w0 = 250: z0 = " << uz->p << ", T = " << uz->period
+            << "; z0 branch LPC: z0 = " << sp250->point.p << ", T = " << sp250->point.period
+            << "; " << cv.points.size() << " curve points, z0 = " << cv.points.back().p
+            << " at w0 = 260\n";
   EXPECT_NEAR(uz->p, sp250->point.p, 1e-6 * sp250->point.p);
   EXPECT_NEAR(uz->period, sp250->point.period, 1e-6 * sp250->point.period);
 }
