@@ -16,7 +16,9 @@ void run_continue(const ContinueCliOptions& o, const Invocation& inv) {
   auto cases = o.model.resolve(false);
   const Model& m = *cases.front().model;
   (void)m.parameter(o.parameter);  // unknown names fail before any work
-  const ContinuationOptions co = continuation_options(o, m);
+  ContinuationOptions co = continuation_options(o, m);
+  ProgressLine progress(o.progress.enabled(), "continue " + o.parameter);
+  co.progress = progress.callback();
   (void)o.output.resolve_format();
   check_output_path(o.output.output);
   const auto meta = metadata(inv, cases);

@@ -53,6 +53,8 @@ void run_summary(const RobotOptions& o, std::vector<ModelCase>& cases) {
     const report::RobotRunId id{c.label, c.params, c.preset ? c.preset->ground_mode : "",
                                 o.environment, o.actuator};
     World world = loaded ? std::move(*loaded) : World(configs[ci]);
+    ProgressLine progress(o.progress.enabled(), "robot " + c.label);
+    mo.progress = progress.callback();
     MeasuredRun m;
     try {
       m = measure_run(world, configs[ci], mo);

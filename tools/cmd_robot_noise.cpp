@@ -24,9 +24,9 @@ void run_robot_noise_ramp(const RobotOptions& o, std::vector<ModelCase>& cases) 
   const Format f = o.output.resolve_format();
   if (cases.size() != 1)
     throw InputError("--noise-ramp continues the state of one run: select a single preset");
-  if (!o.series.empty() || !o.save_state.empty() || o.lyapunov || o.compare || o.starts > 0)
-    throw InputError("--noise-ramp does not combine with --series, --save-state, --lyapunov, "
-                     "--compare or --starts");
+  if (!o.series.empty() || !o.save_state.empty() || o.compare || o.starts > 0)
+    throw InputError("--noise-ramp does not combine with --series, --save-state, --compare or "
+                     "--starts");
   if (o.robots != 1) throw InputError("--noise-ramp follows one robot: use --robots 1");
   if (o.quick > 0)
     throw InputError("--noise-ramp carries the state over: use the direct solver (--quick-step 0)");
@@ -53,6 +53,10 @@ void run_robot_noise_ramp(const RobotOptions& o, std::vector<ModelCase>& cases) 
   } catch (const InputError& e) {
     throw InputError(fmt::format("--hold {} s: {}", o.hold, e.what()));
   }
+  // Both copies of the world draw the same noise: the exponent is that of
+  // the noisy loop's common-noise dynamics (negative or zero for a mode that
+  // noise only shakes, positive for chaos), measured at every level.
+  ro.start.lyapunov = ro.level.lyapunov = lyapunov_of(o);
   for (int k = 0; k < sig.count; ++k) ro.sigmas.push_back(sig.value(k));
   std::optional<WorldSnapshot> loaded;
   if (!o.load_state.empty()) {

@@ -50,6 +50,7 @@ ContinuationOptions continuation_options(const ContinueCliOptions& o, const Mode
 void add_continue_options(CLI::App& sub, ContinueCliOptions& o) {
   o.model.add_to(sub, false);
   o.output.add_to(sub);
+  o.progress.add_to(sub);
   sub.add_option("--param", o.parameter, "parameter to continue in (e.g. z0, w0, umax)")
       ->required();
   sub.add_option("--to", o.to, "final value of the parameter")->required();

@@ -17,6 +17,7 @@ namespace stsp::cli {
 struct ContinueCliOptions {
   ModelOptions model;
   OutputOptions output;
+  ProgressOptions progress;
   std::string parameter;
   double to = 0;
   std::string branch = "cycle";

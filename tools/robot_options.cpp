@@ -45,6 +45,7 @@ void add_robot_options(CLI::App& sub, RobotOptions& o) {
   sub.add_option("--noise", o.noise, "relative sensor noise sigma: x^a (1 + N(0, sigma))")
       ->capture_default_str();
   add_seed_option(sub, o.seed, "the noise, of the block positions and of the --starts");
+  o.progress.add_to(sub);
   sub.add_option("--controller-step", o.controller_step,
                  "network step over one physics step: rk4 or euler")
       ->capture_default_str();

@@ -16,6 +16,7 @@ namespace stsp::cli {
 struct RobotOptions {
   ModelOptions model;
   OutputOptions output;
+  ProgressOptions progress;
   double t_end = 600.0, dt = 0.001, sample = 0.01;
   std::optional<double> transient;         // default: a tenth of t_end
   std::optional<double> tau_min, tau_max;  // default: see msd_lags

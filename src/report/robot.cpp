@@ -234,6 +234,8 @@ Record noise_level_record(const std::string& set, int level, double sigma, std::
       .num("msd_exponent", ok ? st.summary.msd.exponent : NAN)
       .num("turn_per_period_rad", ok ? st.mode.turn_per_period : NAN)
       .num("return_spread", ok ? st.mode.returns.spread : NAN)
+      .num("lyap_max", ok && st.lyapunov ? st.lyapunov->exponent : NAN)
+      .num("lyap_max_se", ok && st.lyapunov ? st.lyapunov->standard_error : NAN)
       .set("same_as_start", ok && start ? Cell(std::string(robot::same_mode(st.mode, *start)
                                                                ? "yes"
                                                                : "no"))

@@ -11,6 +11,7 @@ MeasuredRun measure_run(World& world, const WorldConfig& config, const MeasureOp
   ro.track_interval = o.sample;
   ro.sample_interval = o.series_interval;
   ro.on_sample = o.on_sample;
+  ro.progress = o.progress;
   if (o.ramp) {
     ro.ramp = *o.ramp;
     ro.ramp->start += t0;

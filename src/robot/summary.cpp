@@ -92,7 +92,8 @@ RunRecord run(World& world, double t_end, const RunOptions& o) {
   RunRecord rec;
   rec.tracks.resize(static_cast<std::size_t>(world.robot_count()));
   for (auto& tr : rec.tracks) tr.interval = o.track_interval;
-  for (long k = world.steps();; ++k) {
+  const long first = world.steps();
+  for (long k = first;; ++k) {
     if (k % track_every == 0) {
       const auto d = world.diagnostics();
       for (int i = 0; i < world.robot_count(); ++i) {
@@ -114,6 +115,8 @@ RunRecord run(World& world, double t_end, const RunOptions& o) {
       rec.max_kinetic_energy = std::max(rec.max_kinetic_energy, d.kinetic_energy);
     }
     if (sample_every && k % sample_every == 0 && o.on_sample) o.on_sample(world);
+    if (o.progress && k % track_every == 0 && end > first)
+      o.progress(static_cast<double>(k - first) / static_cast<double>(end - first));
     if (k >= end) break;
     if (o.ramp) set_parameters();
     world.step();

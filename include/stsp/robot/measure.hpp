@@ -28,6 +28,8 @@ struct MeasureOptions {
   // Called every series_interval (0: never), e.g. to write a time series.
   double series_interval = 0;
   std::function<void(const World&)> on_sample;
+  // The share of the run done, in [0, 1], now and then (RunOptions::progress).
+  std::function<void(double)> progress;
   // Every robot summarised and classified; false: robot 1 only.
   bool every_robot = false;
 };

@@ -60,6 +60,8 @@ struct RunOptions {
   std::function<void(const World&)> on_sample;
   std::optional<ParameterRamp> ramp;
   std::function<void(const World&)> after_step;  // after every step (a Lyapunov copy)
+  // Called at every track sample with the share of the run done, in [0, 1].
+  std::function<void(double)> progress;
 };
 
 // Steps `world` until t_end, recording one Track per robot every
