@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "stsp/continuation/curve.hpp"
 #include "stsp/continuation/cycle_branch.hpp"
 #include "stsp/continuation/equilibrium_branch.hpp"
 #include "stsp/equilibria/search.hpp"
@@ -30,6 +31,21 @@ inline std::vector<const SpecialPoint*> of_type(const EquilibriumBranch& b, cons
   for (const auto& s : b.special)
     if (s.type == type) out.push_back(&s);
   return out;
+}
+
+inline const CycleSpecialPoint* first_lpc(const CycleBranch& br) {
+  const auto lpc = of_type(br, "LPC");
+  return lpc.empty() ? nullptr : lpc[0];
+}
+
+// An LPC curve from the z0 branch's fold, in w0 up to `target`.
+inline CurveOptions lpc_options(double target) {
+  CurveOptions o;
+  o.type = "LPC";
+  o.parameter = "z0";
+  o.vary = "w0";
+  o.target = target;
+  return o;
 }
 
 inline ContinuationOptions towards(const std::string& p, double target) {

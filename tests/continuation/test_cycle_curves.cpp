@@ -10,20 +10,6 @@
 namespace stsp::test {
 namespace {
 
-const CycleSpecialPoint* first_lpc(const CycleBranch& br) {
-  const auto lpc = of_type(br, "LPC");
-  return lpc.empty() ? nullptr : lpc[0];
-}
-
-CurveOptions lpc_options(double target) {
-  CurveOptions o;
-  o.type = "LPC";
-  o.parameter = "z0";
-  o.vary = "w0";
-  o.target = target;
-  return o;
-}
-
 TEST(CycleCurve, JacobianBlocksAgreeWithDifferencesOfTheWholeSystem) {
   IsolatedNetwork m(preset("C1"));
   const auto br = c1_branch(m, "z0", 1500.0);
