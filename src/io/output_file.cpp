@@ -1,6 +1,7 @@
 #include "stsp/io/output_file.hpp"
 
 #include <fcntl.h>
+#include <pthread.h>
 #include <sys/file.h>
 #include <sys/stat.h>
 #include <unistd.h>
@@ -86,6 +87,25 @@ void install_cleanup_handlers() {
     }
   });
 }
+
+// Blocks the cleanup signals while it lives: a signal between creating a
+// temporary file and registering its path would leave the file behind;
+// blocked, it arrives once the path is registered, and the handler removes it.
+class CleanupSignalsBlocked {
+ public:
+  CleanupSignalsBlocked() {
+    sigset_t s;
+    sigemptyset(&s);
+    for (int sig : kCleanupSignals) sigaddset(&s, sig);
+    ::pthread_sigmask(SIG_BLOCK, &s, &old_);
+  }
+  ~CleanupSignalsBlocked() { ::pthread_sigmask(SIG_SETMASK, &old_, nullptr); }
+  CleanupSignalsBlocked(const CleanupSignalsBlocked&) = delete;
+  CleanupSignalsBlocked& operator=(const CleanupSignalsBlocked&) = delete;
+
+ private:
+  sigset_t old_;
+};
 
 // -1 if the path does not fit or every slot is taken: the file is then only
 // removed by the next run on its target.
@@ -224,9 +244,15 @@ Temp create_temporary(const Target& t, const std::string& given) {
   remove_stale_temporaries(dir, filename);
   for (int attempt = 0; attempt < 100; ++attempt) {
     std::string templ = (dir / (temp_prefix(filename) + std::string(kTempSuffix, 'X'))).string();
-    const int fd = ::mkostemp(templ.data(), O_CLOEXEC);
-    if (fd < 0) refuse(given, std::strerror(errno));
-    Temp tmp{fd, templ, register_temporary(templ)};
+    install_cleanup_handlers();
+    Temp tmp;
+    {
+      const CleanupSignalsBlocked blocked;
+      const int fd = ::mkostemp(templ.data(), O_CLOEXEC);
+      if (fd < 0) refuse(given, std::strerror(errno));
+      tmp = Temp{fd, templ, register_temporary(templ)};
+    }
+    const int fd = tmp.fd;
     // The lock marks the file as alive. A cleaner may have taken the new
     // file for a stale one in the instant before it was locked; then it is
     // gone and another name is tried.
