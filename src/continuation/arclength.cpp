@@ -1,6 +1,25 @@
 #include "arclength.hpp"
 
+#include <cmath>
+#include <fmt/format.h>
+
+#include "stsp/core/error.hpp"
+
 namespace stsp::detail {
+
+void check_arclength_steps(const char* what, const ArclengthSteps& s) {
+  auto bad = [what](const char* name, double v) {
+    throw InputError(fmt::format("{} {} = {} is invalid", what, name, v));
+  };
+  if (!(s.ds >= 0) || !std::isfinite(s.ds)) bad("ds", s.ds);
+  if (!(s.ds_min >= 0) || !std::isfinite(s.ds_min)) bad("ds_min", s.ds_min);
+  if (!(s.ds_max >= 0) || !std::isfinite(s.ds_max)) bad("ds_max", s.ds_max);
+  if (s.max_points < 2) bad("max_points", s.max_points);
+  if (!(s.newton_tol > 0)) bad("newton_tol", s.newton_tol);
+  if (s.newton_max_iterations < 1) bad("newton_max_iterations", s.newton_max_iterations);
+  if (!(s.max_turn > 0 && s.max_turn < 3.2)) bad("max_turn", s.max_turn);
+  if (!(s.locate_tol > 0 && s.locate_tol < 1)) bad("locate_tol", s.locate_tol);
+}
 
 std::optional<Vec> arclength_tangent(const ArcEval& eval, const Vec& Y, const Vec& ref) {
   Vec F;

@@ -29,6 +29,17 @@ struct Corrected {
 std::optional<Corrected> arclength_correct(const ArcEval& eval, const Vec& base, const Vec& t,
                                            double s, double tol, int max_it);
 
+// The step and corrector options that equilibrium branches and curves share.
+struct ArclengthSteps {
+  double ds, ds_min, ds_max;
+  int max_points;
+  double newton_tol;
+  int newton_max_iterations;
+  double max_turn, locate_tol;
+};
+// Throws InputError "<what> <name> = <value> is invalid" for the first bad one.
+void check_arclength_steps(const char* what, const ArclengthSteps& s);
+
 // The progress a branch reports: the largest share so far of the way from
 // p0 to target that it has covered, passed on whenever it grows by a
 // percent or more (a branch that folds back does not move it back).

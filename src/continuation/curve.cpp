@@ -23,14 +23,8 @@ void CurveOptions::validate() const {
   if (parameter == vary)
     throw InputError(fmt::format("a curve needs two different parameters, not {} twice", vary));
   if (!std::isfinite(target)) bad("target", target);
-  if (!(ds >= 0) || !std::isfinite(ds)) bad("ds", ds);
-  if (!(ds_min >= 0) || !std::isfinite(ds_min)) bad("ds_min", ds_min);
-  if (!(ds_max >= 0) || !std::isfinite(ds_max)) bad("ds_max", ds_max);
-  if (max_points < 2) bad("max_points", max_points);
-  if (!(newton_tol > 0)) bad("newton_tol", newton_tol);
-  if (newton_max_iterations < 1) bad("newton_max_iterations", newton_max_iterations);
-  if (!(max_turn > 0 && max_turn < 3.2)) bad("max_turn", max_turn);
-  if (!(locate_tol > 0 && locate_tol < 1)) bad("locate_tol", locate_tol);
+  detail::check_arclength_steps("curve option", {ds, ds_min, ds_max, max_points, newton_tol,
+                                       newton_max_iterations, max_turn, locate_tol});
   for (double v : at)
     if (!std::isfinite(v)) bad("at", v);
 }

@@ -18,14 +18,8 @@ void ContinuationOptions::validate() const {
   };
   if (parameter.empty()) throw InputError("continuation needs a parameter name");
   if (!std::isfinite(target)) bad("target", target);
-  if (!(ds >= 0) || !std::isfinite(ds)) bad("ds", ds);
-  if (!(ds_min >= 0) || !std::isfinite(ds_min)) bad("ds_min", ds_min);
-  if (!(ds_max >= 0) || !std::isfinite(ds_max)) bad("ds_max", ds_max);
-  if (max_points < 2) bad("max_points", max_points);
-  if (!(newton_tol > 0)) bad("newton_tol", newton_tol);
-  if (newton_max_iterations < 1) bad("newton_max_iterations", newton_max_iterations);
-  if (!(max_turn > 0 && max_turn < 3.2)) bad("max_turn", max_turn);
-  if (!(locate_tol > 0 && locate_tol < 1)) bad("locate_tol", locate_tol);
+  detail::check_arclength_steps("continuation option", {ds, ds_min, ds_max, max_points, newton_tol,
+                                       newton_max_iterations, max_turn, locate_tol});
   if (std::isinf(p_min) || std::isinf(p_max) || p_min >= p_max) bad("p_min/p_max", p_min);
   for (double v : at)
     if (!std::isfinite(v)) bad("at", v);
