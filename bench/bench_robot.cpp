@@ -71,24 +71,39 @@ void BM_MazeChaosU4(benchmark::State& state) {
 }
 BENCHMARK(BM_MazeChaosU4)->Unit(benchmark::kMillisecond);
 
-void BM_OpenGroundPhysicsOnly(benchmark::State& state) {
-  WorldConfig c;
-  c.robots.front().controller = Controller::Fixed;
-  c.robots.front().velocity = {1.0, 0.0, 0.0};
-  c.robots.front().angular_velocity = {0.0, 4.0, 0.0};
+// The baseline of each closed loop: the same world driven by the slider forces
+// the loop applied, recorded once before the timing, with the network and the
+// sensors off. The physics is the loop's, bit for bit (test
+// RobotLoop.ReplayedSliderForcesRepeatTheRunBitForBit), so the difference in
+// cost is what the loop adds to it.
+void run_replay(benchmark::State& state, WorldConfig c) {
+  auto forces = std::make_shared<std::vector<std::array<double, 3>>>();
+  {
+    World loop(c);
+    while (loop.time() < kSimulated - 1e-12) {
+      loop.step();
+      forces->push_back(loop.slider_forces(0));
+    }
+  }
+  c.robots.front().controller = Controller::Replay;
+  c.robots.front().replay_forces = forces;
   run_world(state, c);
 }
-BENCHMARK(BM_OpenGroundPhysicsOnly)->Unit(benchmark::kMillisecond);
 
-void BM_MazePhysicsOnly(benchmark::State& state) {
+void BM_OpenGroundReplay(benchmark::State& state) {
+  WorldConfig c;
+  c.robots.front().network = preset("C1");
+  run_replay(state, c);
+}
+BENCHMARK(BM_OpenGroundReplay)->Unit(benchmark::kMillisecond);
+
+void BM_MazeReplay(benchmark::State& state) {
   WorldConfig c;
   c.layout = load_maze(default_maze_path());
-  c.robots.front().controller = Controller::Fixed;
-  c.robots.front().velocity = {1.0, 0.0, 0.0};
-  c.robots.front().angular_velocity = {0.0, 4.0, 0.0};
-  run_world(state, c);
+  c.robots.front().network = preset("chaos-U4");
+  run_replay(state, c);
 }
-BENCHMARK(BM_MazePhysicsOnly)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_MazeReplay)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 

@@ -1,10 +1,11 @@
 #!/usr/bin/python3
 """Real-time factors of the robot (simulated seconds per CPU second, one
 core) from bench_robot: the closed loop on open ground (C1) and in the maze
-(chaos-U4), each next to its in-process baseline, the same ODE physics with
-the controller off. There is no SciPy counterpart of a rigid-body engine, so
-the baseline is ODE itself; "loop / physics cost" is what the network, the
-sensors and the bookkeeping add.
+(chaos-U4), each next to its in-process baseline: the same world driven by
+the slider forces the loop applied, recorded before the timing, network and
+sensors off, which is the loop's physics bit for bit. There is no SciPy
+counterpart of a rigid-body engine, so the baseline is ODE itself; "loop /
+physics cost" is what the network, the sensors and the bookkeeping add.
 
 usage: bench/bench_robot.py [BUILD_DIR]
 """
@@ -20,19 +21,19 @@ def measure(build, quick=False):
     res = bc.gbench(build, "bench_robot", ".", repetitions=1 if quick else 3)
     rows, checks = [], []
     for env, loop_name, label in WORLDS:
-        loop, plain = res[loop_name], res[f"BM_{env}PhysicsOnly"]
+        loop, plain = res[loop_name], res[f"BM_{env}Replay"]
         # One iteration simulates 10 s: the real-time factor is 10 s over
         # the least CPU time of the repetitions.
         rows.append({"work": f"robot, {label}, 10 s simulated",
                      "toolkit": f"closed loop, {10.0 / loop['cpu_s']:.0f}× real time",
                      "cpu_s": loop["cpu_s"], "wall_s": loop["wall_s"],
-                     "baseline": f"physics only, {10.0 / plain['cpu_s']:.0f}× real time",
+                     "baseline": f"its physics (forces replayed), {10.0 / plain['cpu_s']:.0f}× real time",
                      "baseline_cpu_s": plain["cpu_s"],
                      "baseline_wall_s": plain["wall_s"], "ratio": plain["cpu_s"] / loop["cpu_s"],
                      "realtime_factor": 10.0 / loop["cpu_s"],
                      "baseline_realtime_factor": 10.0 / plain["cpu_s"]})
         checks.append(f"{label}: closed loop {10.0 / loop['cpu_s']:.0f}x real time, physics "
-                      f"only {10.0 / plain['cpu_s']:.0f}x; the loop costs "
+                      f"alone (forces replayed) {10.0 / plain['cpu_s']:.0f}x; the loop costs "
                       f"{loop['cpu_s'] / plain['cpu_s']:.2f} times the physics "
                       f"({100 * (loop['cpu_s'] / plain['cpu_s'] - 1):+.0f} %)")
     ly, loop = res["BM_OpenGroundC1Lyapunov"], res["BM_OpenGroundC1"]

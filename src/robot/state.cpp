@@ -49,7 +49,9 @@ ordered_json world_identity(const WorldConfig& c) {
   const auto& b = c.body;
   ordered_json controllers = ordered_json::array();
   for (const auto& r : c.robots)
-    controllers.push_back(r.controller == Controller::Network ? "network" : "fixed");
+    controllers.push_back(r.controller == Controller::Network ? "network"
+                          : r.controller == Controller::Fixed ? "fixed"
+                                                              : "replay");
   return {{"robots", c.robots.size()},
           {"dt_s", c.dt},
           {"actuator", actuator_name(c.actuator)},

@@ -131,6 +131,8 @@ void WorldConfig::validate() const {
     require(r.initial_network.size() == 0 || r.initial_network.size() == 9,
             fmt::format("robot {} initial network state has {} values, not 9", i + 1,
                         r.initial_network.size()));
+    require(r.controller != Controller::Replay || (r.replay_forces && !r.replay_forces->empty()),
+            fmt::format("robot {} replays slider forces but has none", i + 1));
     require(r.initial_network.allFinite(),
             fmt::format("robot {} initial network state is not finite", i + 1));
     // u and phi live in [1, U_max] and [0, 1]; a start outside leaves the
@@ -196,6 +198,8 @@ struct RobotBody {
   Controller controller;
   std::array<double, 3> fixed_targets;
   Vec s, k1, k2, k3, k4, tmp, xa_in;
+  std::shared_ptr<const std::vector<std::array<double, 3>>> replay;
+  std::array<double, 3> forces{};  // of the last step
   std::array<double, 3> integral{};  // servo I term
   std::array<double, 3> last_error{};
   bool servo_started = false;
@@ -210,6 +214,7 @@ struct RobotBody {
         fixed_targets(c.fixed_targets),
         s(c.initial_network.size() ? c.initial_network : net.default_initial_state()),
         k1(9), k2(9), k3(9), k4(9), tmp(9), xa_in(3),
+        replay(c.replay_forces),
         noise_sigma(c.noise_sigma),
         rng(seed, {index}) {}
 
@@ -389,8 +394,41 @@ struct World::Impl {
   }
 
   void control_and_apply(RobotBody& r) {
-    const auto& p = r.net.params();
+    if (r.controller == Controller::Replay) replay_forces(r);
+    else drive_sliders(r);
+    // What follows is physics, the same for a replayed run.
     const auto& b = cfg.body;
+    if (cfg.actuator == Actuator::Servo) {
+      r.servo_started = true;
+      for (dBodyID body : bodies(r)) {
+        const V3 v = vec3(dBodyGetLinearVel(body));
+        const double speed = std::sqrt(dot(v, v));
+        if (speed > cfg.servo.max_speed) {
+          const double s = cfg.servo.max_speed / speed;
+          dBodySetLinearVel(body, s * v[0], s * v[1], s * v[2]);
+        }
+      }
+    }
+    dBodyID shell = r.shell.get();
+    const dReal* w = dBodyGetAngularVel(shell);
+    dBodyAddTorque(shell, -b.rolling_friction * w[0], -b.rolling_friction * w[1],
+                   -b.rolling_friction * w[2]);
+    if (std::abs(w[2]) > b.yaw_threshold)
+      dBodyAddTorque(shell, 0, 0, -b.yaw_damping * cfg.surface.roughness * w[2]);
+  }
+
+  void replay_forces(RobotBody& r) const {
+    const auto& all = *r.replay;
+    if (k >= static_cast<long>(all.size()))
+      throw NumericalError(fmt::format("the replayed slider forces end after {} steps, at t = "
+                                       "{:.6g} s",
+                                       all.size(), static_cast<double>(k) * cfg.dt));
+    r.forces = all[static_cast<std::size_t>(k)];
+    for (std::size_t i = 0; i < 3; ++i) dJointAddSliderForce(r.sliders[i].get(), r.forces[i]);
+  }
+
+  void drive_sliders(RobotBody& r) {
+    const auto& p = r.net.params();
     // ODE computes a slider's position from both bodies' poses at every
     // call: read once per step.
     std::array<double, 3> xa_true{};
@@ -426,24 +464,8 @@ struct World::Impl {
         f = std::clamp(f, -k_spring, k_spring);
       }
       dJointAddSliderForce(j, f);
+      r.forces[static_cast<std::size_t>(i)] = f;
     }
-    if (cfg.actuator == Actuator::Servo) {
-      r.servo_started = true;
-      for (dBodyID body : bodies(r)) {
-        const V3 v = vec3(dBodyGetLinearVel(body));
-        const double speed = std::sqrt(dot(v, v));
-        if (speed > cfg.servo.max_speed) {
-          const double s = cfg.servo.max_speed / speed;
-          dBodySetLinearVel(body, s * v[0], s * v[1], s * v[2]);
-        }
-      }
-    }
-    dBodyID shell = r.shell.get();
-    const dReal* w = dBodyGetAngularVel(shell);
-    dBodyAddTorque(shell, -b.rolling_friction * w[0], -b.rolling_friction * w[1],
-                   -b.rolling_friction * w[2]);
-    if (std::abs(w[2]) > b.yaw_threshold)
-      dBodyAddTorque(shell, 0, 0, -b.yaw_damping * cfg.surface.roughness * w[2]);
   }
 
   void advance_network(RobotBody& r) {
@@ -551,6 +573,10 @@ long World::steps() const { return impl_->k; }
 long World::solver_messages() const { return impl_->solver_messages; }
 int World::robot_count() const { return static_cast<int>(impl_->robots.size()); }
 const WorldConfig& World::config() const { return impl_->cfg; }
+
+std::array<double, 3> World::slider_forces(int i) const {
+  return impl_->robots.at(static_cast<std::size_t>(i)).forces;
+}
 
 double World::path_length(int i) const {
   return impl_->robots.at(static_cast<std::size_t>(i)).path;

@@ -212,6 +212,50 @@ TEST(RobotLoop, RepeatRunsAreBitIdentical) {
   EXPECT_NE(a.position[0], other.position[0]);  // the seed does reach the noise
 }
 
+// The replay baseline of bench_robot is only fair if it is the same physics:
+// the slider forces of a closed-loop run, replayed without the network, give
+// the same bodies to the last bit, in the maze (contacts with walls) and with
+// the servo (its speed limit acts after the forces) too.
+TEST(RobotLoop, ReplayedSliderForcesRepeatTheRunBitForBit) {
+  auto check = [](WorldConfig c, const std::string& what) {
+    constexpr int kSteps = 3000;
+    World loop(c);
+    auto forces = std::make_shared<std::vector<std::array<double, 3>>>();
+    for (int k = 0; k < kSteps; ++k) {
+      loop.step();
+      forces->push_back(loop.slider_forces(0));
+    }
+    c.robots.front().controller = Controller::Replay;
+    c.robots.front().replay_forces = forces;
+    World replay(c);
+    for (int k = 0; k < kSteps; ++k) replay.step();
+    const auto a = loop.robot(0), b = replay.robot(0);
+    EXPECT_EQ(0, std::memcmp(a.position.data(), b.position.data(), sizeof(a.position))) << what;
+    EXPECT_EQ(0, std::memcmp(a.quaternion.data(), b.quaternion.data(), sizeof(a.quaternion)))
+        << what;
+    EXPECT_EQ(0, std::memcmp(a.xa.data(), b.xa.data(), sizeof(a.xa))) << what;
+    EXPECT_GT(std::hypot(a.position[0], a.position[1]), 0.05) << what << ": the robot moved";
+    EXPECT_EQ(replay.slider_forces(0), forces->back()) << what;
+    // One step past the recording: refused, not made up.
+    EXPECT_THROW(replay.step(), NumericalError) << what;
+  };
+  WorldConfig open;
+  open.robots.front().network = preset("C1");
+  open.robots.front().noise_sigma = 0.05;  // the replay draws no noise: the forces carry it
+  check(open, "open ground, noisy sensors");
+  WorldConfig maze;
+  maze.layout = load_maze(default_maze_path());
+  maze.robots.front().network = preset("chaos-U4");
+  check(maze, "maze");
+  WorldConfig servo;
+  servo.actuator = Actuator::Servo;
+  servo.robots.front().network = preset("C1");
+  check(servo, "servo");
+  WorldConfig none;
+  none.robots.front().controller = Controller::Replay;
+  EXPECT_THROW(World{none}, InputError);  // nothing to replay
+}
+
 TEST(RobotLoop, HalvingTheStepConverges) {
   auto end_position = [](double dt) {
     WorldConfig c;

@@ -85,6 +85,10 @@ struct ServoParameters {
 enum class Controller {
   Network,  // the STSP network sets the targets (the closed loop)
   Fixed,    // targets held at fixed_targets (controller off, for physics checks)
+  // The slider forces of every step taken from replay_forces: with the forces
+  // World::slider_forces() recorded in a run, the same physics without the
+  // network or the sensors, bit for bit (the baseline of the loop's cost).
+  Replay,
 };
 
 struct RobotConfig {
@@ -99,6 +103,9 @@ struct RobotConfig {
   std::array<double, 3> velocity{0.0, 0.0, 0.0};          // initial, of shell and weights [m/s]
   std::array<double, 3> angular_velocity{0.0, 0.0, 0.0};  // initial, of shell and weights [rad/s]
   double noise_sigma = 0.0;  // relative sensor noise σ
+  // Controller::Replay: the forces of step k (from 0) on the three sliders;
+  // shared, so that configurations stay cheap to copy.
+  std::shared_ptr<const std::vector<std::array<double, 3>>> replay_forces;
 };
 
 struct WorldConfig {
@@ -210,6 +217,9 @@ class World {
   // Length of the path of robot i's centre in the ground plane, summed over
   // every physics step.
   double path_length(int i) const;
+  // The forces robot i's sliders were driven with in the last step (zero
+  // before the first), as Controller::Replay takes them.
+  std::array<double, 3> slider_forces(int i) const;
   std::vector<std::array<double, 3>> block_positions() const;
   Diagnostics diagnostics() const;
   const WorldConfig& config() const;
