@@ -33,6 +33,7 @@ add_library(stsp SHARED
   equilibria/equilibrium.cpp
   equilibria/search.cpp
   orbit/shooting.cpp
+  orbit/krylov_shooting.cpp
   orbit/periodic_qr.cpp
   orbit/floquet.cpp
   orbit/transient.cpp

@@ -62,6 +62,7 @@ if(STSP_PYTHON)
     ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/python;STSP_NOTEBOOK_QUICK=1;STSP_FIGURES=${PROJECT_BINARY_DIR}/figures;MPLBACKEND=Agg;PYDEVD_DISABLE_FILE_VALIDATION=1")
 endif()
 stsp_test(test_orbit orbit/test_orbit.cpp)
+stsp_test(test_orbit_krylov orbit/test_krylov_shooting.cpp)
 add_dependencies(test_orbit stsp_tool)
 
 if(NOT STSP_SANITIZE)

@@ -31,11 +31,22 @@ void OrbitOptions::validate() const {
     throw InputError(fmt::format("symmetry tolerance = {} must be > 0", symmetry_tolerance));
   if (!(equilibrium_tolerance > 0))
     throw InputError(fmt::format("equilibrium tolerance = {} must be > 0", equilibrium_tolerance));
+  if (krylov.leading < 1)
+    throw InputError(fmt::format("leading multipliers = {} must be >= 1", krylov.leading));
 }
 
 AttractorResult find_attractor(const Model& m, ConstVecRef start, const OrbitOptions& o) {
   o.validate();
   AttractorResult a;
+  a.path = resolve_shooting_path(o.path, m.dim());
+  const bool matrix_free = a.path == ShootingPath::MatrixFree;
+  if (matrix_free) {
+    o.krylov.validate(m.dim());
+    if (o.shooting.segments != 1)
+      throw InputError(fmt::format("matrix-free shooting takes 1 segment, not {}",
+                                   o.shooting.segments));
+    a.leading = o.krylov.leading;
+  }
   try {
     a.transient = detect_oscillation(m, start, o.transient);
   } catch (const NumericalError& e) {
@@ -59,12 +70,16 @@ AttractorResult find_attractor(const Model& m, ConstVecRef start, const OrbitOpt
     return a;
   }
   try {
-    a.orbit = shoot(m, tr.x, tr.period, o.shooting);
+    a.orbit = matrix_free ? shoot_matrix_free(m, tr.x, tr.period, o.shooting, o.krylov)
+                          : shoot(m, tr.x, tr.period, o.shooting);
     if (!a.orbit.converged) {
       a.message = a.orbit.message;
       return a;
     }
-    a.floquet = floquet_analysis(m, a.orbit.x0(), a.orbit.period, a.orbit.monodromy_factors);
+    a.floquet = matrix_free ? leading_floquet(m, a.orbit.x0(), a.orbit.period,
+                                              o.shooting.integrator, o.krylov)
+                            : floquet_analysis(m, a.orbit.x0(), a.orbit.period,
+                                               a.orbit.monodromy_factors);
     IntegratorOptions ci = o.shooting.integrator;
     // The samples only classify the orbit; Dopri5 at the shooting tolerance is
     // several times cheaper than BDF for it.

@@ -11,11 +11,9 @@
 
 namespace stsp {
 
-namespace {
+namespace detail {
 
-// Trivial multiplier, leading nontrivial one, verdict and kind, from the
-// sorted multipliers already in r.
-void classify(FloquetResult& r, double marginal_band) {
+void classify_multipliers(FloquetResult& r, double marginal_band) {
   const int n = static_cast<int>(r.multipliers.size());
   double best = INFINITY;
   for (int k = 0; k < n; ++k) {
@@ -47,7 +45,7 @@ void classify(FloquetResult& r, double marginal_band) {
   }
 }
 
-}  // namespace
+}  // namespace detail
 
 FloquetResult floquet_analysis(const Model& m, ConstVecRef x0, double period, const Mat& M,
                                double marginal_band) {
@@ -85,7 +83,7 @@ FloquetResult floquet_analysis(const Model& m, ConstVecRef x0, double period, co
   // The trivial multiplier belongs to the eigenvector along the flow. It is
   // picked as the multiplier closest to 1; its alignment with f is reported
   // so that a wrong pick (another multiplier near 1) is visible.
-  classify(r, marginal_band);
+  detail::classify_multipliers(r, marginal_band);
   if (fnorm > 0) {
     const Eigen::VectorXcd v = vecs.col(r.trivial);
     r.trivial_alignment = std::abs(v.dot(f.cast<std::complex<double>>())) / (v.norm() * fnorm);
@@ -107,7 +105,7 @@ FloquetResult floquet_analysis(const Model& m, ConstVecRef x0, double period,
     r.exponents[k] = r.periodic.log_modulus[k] / period;
   }
   // trivial_alignment stays the monodromy eigenvector's, the one along f.
-  classify(r, marginal_band);
+  detail::classify_multipliers(r, marginal_band);
   r.method_agreement = 0;
   for (int k = 0; k < n; ++k)
     if (r.modulus[k] >= 1e-6)
@@ -156,7 +154,7 @@ FloquetResult floquet_analysis(const Model& m, ConstVecRef x0, double period,
     r.monodromy_multipliers[j] = mono[midx[static_cast<std::size_t>(j)]];
   }
   // trivial_alignment and flow_invariance stay R's (R f = f as M f = f).
-  classify(r, marginal_band);
+  detail::classify_multipliers(r, marginal_band);
   r.method_agreement = 0;
   for (int j = 0; j < n; ++j)
     if (r.modulus[j] >= 1e-6)

@@ -14,6 +14,7 @@
 #include "stsp/equilibria/equilibrium.hpp"
 #include "stsp/orbit/character.hpp"
 #include "stsp/orbit/floquet.hpp"
+#include "stsp/orbit/krylov_shooting.hpp"
 #include "stsp/orbit/shooting.hpp"
 #include "stsp/orbit/transient.hpp"
 
@@ -25,6 +26,10 @@ struct OrbitOptions {
   int samples = 1200;               // per period, for the character
   double symmetry_tolerance = 1e-5;
   double equilibrium_tolerance = 1e-10;
+  // Dense shooting + all multipliers, or matrix-free shooting + the
+  // krylov.leading multipliers (Auto: by the state dimension).
+  ShootingPath path = ShootingPath::Auto;
+  KrylovOptions krylov;
   void validate() const;
 };
 
@@ -34,6 +39,10 @@ std::string attractor_kind_name(AttractorKind k);  // "cycle", "equilibrium", "u
 struct AttractorResult {
   AttractorKind kind = AttractorKind::Failed;
   std::string message;              // why it failed / is unresolved; "ok" otherwise
+  // The path taken (Dense or MatrixFree, never Auto) and, for MatrixFree,
+  // how many leading multipliers floquet holds.
+  ShootingPath path = ShootingPath::Dense;
+  int leading = 0;
   TransientResult transient;
   ShootingResult orbit;             // Cycle
   FloquetResult floquet;            // Cycle

@@ -27,6 +27,10 @@ struct FloquetResult {
   double trivial_distance = 0;      // |mu_trivial - 1|: the accuracy check
   double trivial_alignment = 0;     // |cos| of its eigenvector with f(x_0)
   double flow_invariance = 0;       // |M f(x0) - f(x0)| / |f(x0)|, another check
+  // method "Arnoldi" (krylov_shooting.hpp): only the leading multipliers, the
+  // largest residual |M y - mu y| of their Ritz pairs, and the products used.
+  double ritz_residual = NAN;
+  long products = 0;
   int leading = -1;                 // largest nontrivial multiplier (-1 if dim 1)
   std::string leading_kind;         // "real positive", "real negative", "complex pair"
   Stability stability = Stability::Marginal;

@@ -88,7 +88,9 @@ struct ShootingResult {
   double period = 0;
   double residual_norm = 0;         // |r|_2 at the final point
   double tolerance_used = 0;        // the bound |r|_2 was compared with
-  int iterations = 0;               // Ceres iterations
+  int iterations = 0;               // Ceres iterations (matrix-free: Newton steps)
+  std::string path = "dense";       // "dense" (Ceres) or "matrix-free" (krylov_shooting.hpp)
+  long products = 0;                // matrix-free: monodromy-vector products of GMRES
   int evaluations = 0;              // shooting-map evaluations (with or without Jacobian)
   long steps = 0;                   // integrator steps, all evaluations
   Mat monodromy;                    // n x n, at the final point
