@@ -13,6 +13,8 @@ OrbitOptions orbit_options(const OrbitCliOptions& o) {
   oo.transient.integrator.atol = o.transient_rtol * 1e-2;
   oo.transient.t_max = o.t_max;
   oo.samples = o.samples;
+  oo.path = parse_shooting_path(o.shooting);
+  oo.krylov.leading = o.leading;
   oo.validate();
   return oo;
 }
@@ -30,6 +32,13 @@ void add_orbit_options(CLI::App& sub, OrbitCliOptions& o) {
       ->capture_default_str();
   add_seed_option(sub, o.seed, "the random starts");
   sub.add_option("--segments", o.segments, "shooting segments (1: single shooting)")
+      ->capture_default_str();
+  sub.add_option("--shooting", o.shooting,
+                 "auto (matrix-free from 30 state components, i.e. N >= 10), dense (Ceres, all "
+                 "multipliers) or matrix-free (Newton-GMRES, the --leading K multipliers)")
+      ->capture_default_str();
+  sub.add_option("--leading", o.leading,
+                 "K: Floquet multipliers of the matrix-free path (Arnoldi), 1..state dimension")
       ->capture_default_str();
   sub.add_option("--tolerance", o.tolerance,
                  "converged when |residual|_2 <= tolerance * (1 + |x0|_inf)")

@@ -12,7 +12,8 @@ struct OrbitCliOptions {
   IntegratorCliOptions integrator;  // the shooting integrator
   OutputOptions output;
   ProgressOptions progress;
-  std::string x0, orbit_file;
+  std::string x0, orbit_file, shooting = "auto";
+  int leading = 6;
   int segments = 1, max_iterations = 40, samples = 1200, starts = 0;
   double tolerance = 1e-9, transient_rtol = 1e-9, t_max = 2000.0, max_period_change = 0.5;
   std::uint64_t seed = 1;

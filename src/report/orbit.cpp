@@ -53,8 +53,17 @@ Record attractor_record(const Model& m, const AttractorRowId& id, const Attracto
     r.set_var("{state}_amp", names[static_cast<std::size_t>(i)],
               cycle ? Cell(a.character.amplitude[i]) : eq ? Cell(0.0) : Cell());
   }
+  // The matrix-free path's own columns (dense rows keep their columns as
+  // they were): its work and the check of its leading multipliers.
+  if (a.path == ShootingPath::MatrixFree)
+    r.set("shooting", shooting_path_name(a.path))
+        .set("products", shot ? Cell(static_cast<std::int64_t>(s.products)) : Cell())
+        .set("mu_ritz_residual",
+             cycle && std::isfinite(fl.ritz_residual) ? Cell(fl.ritz_residual) : Cell());
+  // Matrix-free: only the leading multipliers are known.
+  const int known = a.path == ShootingPath::MatrixFree ? a.leading : m.dim();
   if (multipliers)
-    for (int k = 0; k < m.dim(); ++k) {
+    for (int k = 0; k < known; ++k) {
       r.set_k("mu{k}_abs", k + 1, cycle ? Cell(fl.modulus[k]) : Cell());
       r.set_k("mu{k}_arg", k + 1, cycle ? Cell(fl.argument[k]) : Cell());
       r.set_k("floquet{k}", k + 1,
