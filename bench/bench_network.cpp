@@ -1,7 +1,9 @@
 // Cost against the number of neurons N: `stsp simulate` (CVODE BDF with the
 // dense LU or the Krylov solver), the leading Lyapunov exponents and the
 // pieces of an orbit computation (the variational flow with the full
-// monodromy, the Floquet multipliers of a formed monodromy). Every figure is
+// monodromy, the Floquet multipliers of a formed monodromy), whole orbits on
+// the dense and the matrix-free path, and one Newton iteration of each for
+// any N. Every figure is
 // per simulated second where time is simulated; bench/network_scaling.py
 // fits the exponent of N and plots it.
 #include <benchmark/benchmark.h>
@@ -11,6 +13,8 @@
 #include "stsp/lyapunov/spectrum.hpp"
 #include "stsp/model/stsp_network.hpp"
 #include "stsp/orbit/floquet.hpp"
+#include "stsp/orbit/krylov_shooting.hpp"
+#include "stsp/orbit/transient.hpp"
 #include "stsp/orbit/shooting.hpp"
 
 namespace {
@@ -129,6 +133,111 @@ void BM_NetworkFloquet(benchmark::State& state) {
   state.counters["n"] = static_cast<double>(state.range(0));
 }
 BENCHMARK(BM_NetworkFloquet)->Arg(3)->Arg(10)->Arg(30)->Arg(100)->Arg(300)
+    ->Unit(benchmark::kMillisecond);
+
+// Whole orbits from their transient guess to the converged orbit and its
+// leading Floquet multipliers (`stsp orbit --neurons N` without the
+// transient and the samples): the dense path (Ceres on the full monodromy,
+// all multipliers by periodic QR) or the matrix-free one (Newton-GMRES, 6
+// leading multipliers by Arnoldi), per period of the orbit. The orbits are
+// the two known rotating waves of more than three neurons, started with
+// neuron 1 active: N = 4 at w0 = 185.7, z0 = 150 and N = 10 at U_max = 3,
+// w0 = 400, z0 = 74.4 (no periodic orbit of that family was found for
+// N >= 30; the scaling in N is BM_NetworkNewtonStep's).
+stsp::IsolatedNetwork orbit_network(int n) {
+  stsp::StspParameters p;
+  p.n = n;
+  if (n == 4) {
+    p.w0 = 185.7;
+    p.z0 = 150.0;
+  } else {
+    p.umax = 3.0;
+    p.w0 = 400.0;
+    p.z0 = 74.4;
+  }
+  return stsp::IsolatedNetwork(p);
+}
+
+stsp::Vec one_active(const stsp::IsolatedNetwork& m) {
+  stsp::Vec x = m.default_initial_state();
+  for (int i = 0; i < m.n(); ++i) x[i] = i == 0 ? 10.0 : -5.0;
+  return x;
+}
+
+void BM_NetworkOrbit(benchmark::State& state, stsp::ShootingPath path) {
+  const auto m = orbit_network(static_cast<int>(state.range(0)));
+  const auto tr = stsp::detect_oscillation(m, one_active(m), stsp::TransientOptions{});
+  if (tr.kind != stsp::TransientKind::Cycle) {
+    state.SkipWithError(("no cycle: " + tr.message).c_str());
+    return;
+  }
+  const stsp::ShootingOptions so;
+  stsp::KrylovOptions k;
+  k.leading = 6;
+  stsp::ShootingResult orbit;
+  stsp::FloquetResult fl;
+  for (auto _ : state) {
+    if (path == stsp::ShootingPath::Dense) {
+      orbit = stsp::shoot(m, tr.x, tr.period, so);
+      if (orbit.converged)
+        fl = stsp::floquet_analysis(m, orbit.x0(), orbit.period, orbit.monodromy_factors);
+    } else {
+      orbit = stsp::shoot_matrix_free(m, tr.x, tr.period, so, k);
+      if (orbit.converged)
+        fl = stsp::leading_floquet(m, orbit.x0(), orbit.period, so.integrator, k);
+    }
+    if (!orbit.converged) {
+      state.SkipWithError(orbit.message.c_str());
+      return;
+    }
+    benchmark::DoNotOptimize(fl.multipliers.data());
+  }
+  state.counters["n"] = static_cast<double>(state.range(0));
+  state.counters["simulated_s"] = orbit.period;
+  state.counters["iterations"] = orbit.iterations;
+  state.counters["products"] = static_cast<double>(orbit.products + fl.products);
+  state.counters["steps"] = static_cast<double>(orbit.steps);
+  state.counters["mu_trivial_err"] = fl.trivial_distance;
+}
+BENCHMARK_CAPTURE(BM_NetworkOrbit, dense, stsp::ShootingPath::Dense)
+    ->Arg(4)->Arg(10)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_NetworkOrbit, krylov, stsp::ShootingPath::MatrixFree)
+    ->Arg(4)->Arg(10)->Unit(benchmark::kMillisecond);
+
+// One Newton iteration of shooting with a 1 s return time at C1's
+// parameters for any N, from the state after a 1 s transient (not on an
+// orbit: the cost of the iteration, not its outcome, is measured): the
+// dense one (the variational flow with the full monodromy, one Ceres step)
+// or the matrix-free one (GMRES on monodromy-vector products, each one
+// integration with one tangent, plus the residuals of the line search).
+// Per simulated second of the shooting span.
+void BM_NetworkNewtonStep(benchmark::State& state, stsp::ShootingPath path) {
+  const auto m = network(static_cast<int>(state.range(0)));
+  stsp::IntegratorOptions warm;
+  warm.linear_solver = stsp::LinearSolver::Krylov;
+  auto integ = stsp::make_integrator(m, warm);
+  integ->reset(0.0, m.default_initial_state());
+  integ->advance(1.0);
+  const stsp::Vec x = integ->state();
+  stsp::ShootingOptions so;
+  so.max_iterations = 1;
+  stsp::ShootingResult r;
+  for (auto _ : state) {
+    r = path == stsp::ShootingPath::Dense ? stsp::shoot(m, x, 1.0, so)
+                                          : stsp::shoot_matrix_free(m, x, 1.0, so, {});
+    benchmark::DoNotOptimize(r.residual_norm);
+  }
+  state.counters["n"] = static_cast<double>(state.range(0));
+  state.counters["simulated_s"] = 1.0;
+  state.counters["products"] = static_cast<double>(r.products);
+  state.counters["evaluations"] = r.evaluations;
+  state.counters["steps"] = static_cast<double>(r.steps);
+}
+BENCHMARK_CAPTURE(BM_NetworkNewtonStep, dense, stsp::ShootingPath::Dense)
+    ->Arg(3)->Arg(10)->Arg(30)->Arg(100)
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_NetworkNewtonStep, krylov, stsp::ShootingPath::MatrixFree)
+    ->Arg(3)->Arg(10)->Arg(30)->Arg(100)->Arg(300)->Arg(1000)->Arg(3000)
     ->Unit(benchmark::kMillisecond);
 
 }  // namespace

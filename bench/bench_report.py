@@ -57,9 +57,9 @@ def markdown(results):
     net = results["sections"].get("network")
     if net:
         ns = sorted({n for s in net["series"] for n in s["n"]})
-        out += ["", "CPU time per simulated second (Floquet: per call) against the number of "
-                "neurons N; the exponent of N is the least-squares slope of log cost against "
-                "log N over N ≥ 30:", "",
+        out += ["", "CPU time per simulated second (Floquet: per call; orbit: per period) "
+                "against the number of neurons N; the exponent of N is the least-squares slope "
+                "of log cost against log N over N ≥ 30:", "",
                 "| network of N neurons | " + " | ".join(f"N = {n}" for n in ns)
                 + " | exponent of N |", "|---|" + "---|" * (len(ns) + 1)]
         for s in net["series"]:

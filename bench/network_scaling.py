@@ -3,10 +3,12 @@
 CVODE BDF and the Krylov or the dense Newton solver, the three leading
 Lyapunov exponents (Dopri5, the default), and the two dense pieces of an
 orbit computation (the variational flow with the full 3N x 3N monodromy,
-the Floquet multipliers of a formed monodromy). Each is CPU time per
-simulated second (per call for the Floquet multipliers); the exponent of N
-is fitted by least squares on log cost against log N over N >= 30, where
-the fixed cost per step no longer dominates.
+the Floquet multipliers of a formed monodromy), and whole orbits from their
+transient guess, dense and matrix-free (per period of the orbit), and one
+Newton iteration of shooting of either kind for any N. Each is
+CPU time per simulated second (per call for the Floquet multipliers); the
+exponent of N is fitted by least squares on log cost against log N over
+N >= 30, where the fixed cost per step no longer dominates.
 
 usage: bench/network_scaling.py [BUILD_DIR] [--plot PNG]
 """
@@ -23,6 +25,15 @@ SERIES = [
     ("BM_NetworkMonodromy", "orbit: variational flow with the 3N x 3N monodromy",
      "per simulated s"),
     ("BM_NetworkFloquet", "orbit: Floquet multipliers of a formed monodromy", "per call"),
+    ("BM_NetworkOrbit/dense",
+     "orbit (N = 4, 10 rotating waves): dense shooting + all multipliers", "per period"),
+    ("BM_NetworkOrbit/krylov",
+     "orbit (N = 4, 10 rotating waves): matrix-free Newton-GMRES + 6 leading multipliers",
+     "per period"),
+    ("BM_NetworkNewtonStep/dense", "orbit: one dense Newton iteration (Ceres, full monodromy)",
+     "per simulated s"),
+    ("BM_NetworkNewtonStep/krylov", "orbit: one matrix-free Newton iteration (GMRES)",
+     "per simulated s"),
 ]
 FIT_FROM = 30
 
@@ -36,9 +47,10 @@ def fit_exponent(ns, costs):
 
 
 def measure(build, quick=False):
-    sizes = "(3|10|30)" if quick else "[0-9]+"
+    sizes = "(3|4|10|30)" if quick else "[0-9]+"
     res = bc.gbench(build, "bench_network",
-                    f"^BM_Network(Simulate/(krylov|dense)|Lyapunov/dopri5|Monodromy|Floquet)/{sizes}$",
+                    f"^BM_Network(Simulate/(krylov|dense)|Lyapunov/dopri5|Monodromy|Floquet"
+                    f"|Orbit/(dense|krylov)|NewtonStep/(dense|krylov))/{sizes}$",
                     repetitions=1)
     series = []
     for prefix, label, unit in SERIES:
@@ -71,14 +83,14 @@ def plot(result, path):
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
     fig, ax = plt.subplots(figsize=(7, 5.6))
-    for s, marker in zip(result["series"], "osD^v"):
+    for s, marker in zip(result["series"], "osD^v<>ph"):
         exp = f" (slope {s['exponent']:.2f})" if s["exponent"] is not None else ""
         ax.loglog(s["n"], s["cpu_s"], marker=marker, label=s["label"] + exp)
     ns = np.array([3, 10000.0])
     ax.loglog(ns, 2e-4 * ns, "k:", lw=1, label="slope 1")
     ax.loglog(ns, 3e-6 * ns ** 3, "k--", lw=1, label="slope 3")
     ax.set_xlabel("neurons N")
-    ax.set_ylabel("CPU seconds per simulated second (Floquet: per call)")
+    ax.set_ylabel("CPU seconds per simulated second (Floquet: per call; orbit: per period)")
     ax.set_ylim(5e-6, 1e2)
     ax.grid(True, which="major", alpha=0.3)
     ax.legend(fontsize=7, loc="upper center", bbox_to_anchor=(0.5, -0.12), ncol=2)
