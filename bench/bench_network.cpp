@@ -240,6 +240,34 @@ BENCHMARK_CAPTURE(BM_NetworkNewtonStep, krylov, stsp::ShootingPath::MatrixFree)
     ->Arg(3)->Arg(10)->Arg(30)->Arg(100)->Arg(300)->Arg(1000)->Arg(3000)
     ->Unit(benchmark::kMillisecond);
 
+// The 6 leading multipliers of the 1 s flow map at the same state by
+// Arnoldi on its vector products (the Floquet step of the matrix-free path;
+// not an orbit, so the trivial multiplier is absent).
+void BM_NetworkLeadingMultipliers(benchmark::State& state) {
+  const auto m = network(static_cast<int>(state.range(0)));
+  stsp::IntegratorOptions warm;
+  warm.linear_solver = stsp::LinearSolver::Krylov;
+  auto integ = stsp::make_integrator(m, warm);
+  integ->reset(0.0, m.default_initial_state());
+  integ->advance(1.0);
+  const stsp::Vec x = integ->state();
+  stsp::FloquetResult fl;
+  for (auto _ : state) {
+    fl = stsp::leading_floquet(m, x, 1.0, stsp::ShootingOptions::default_integrator(), {});
+    benchmark::DoNotOptimize(fl.multipliers.data());
+  }
+  state.counters["n"] = static_cast<double>(state.range(0));
+  state.counters["simulated_s"] = 1.0;
+  state.counters["products"] = static_cast<double>(fl.products);
+  state.counters["ritz_residual"] = fl.ritz_residual;
+}
+// Near a symmetric state the multipliers come in tight clusters of about N
+// each, and explicit restarts grow the Krylov space until it resolves them:
+// the product count grows with N (196 at N = 30, 317 at N = 100).
+BENCHMARK(BM_NetworkLeadingMultipliers)
+    ->Arg(3)->Arg(10)->Arg(30)->Arg(100)->Arg(300)
+    ->Unit(benchmark::kMillisecond);
+
 }  // namespace
 
 BENCHMARK_MAIN();

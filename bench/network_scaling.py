@@ -34,6 +34,8 @@ SERIES = [
      "per simulated s"),
     ("BM_NetworkNewtonStep/krylov", "orbit: one matrix-free Newton iteration (GMRES)",
      "per simulated s"),
+    ("BM_NetworkLeadingMultipliers",
+     "6 leading multipliers by Arnoldi (1 s flow map near a symmetric state)", "per simulated s"),
 ]
 FIT_FROM = 30
 
@@ -50,7 +52,7 @@ def measure(build, quick=False):
     sizes = "(3|4|10|30)" if quick else "[0-9]+"
     res = bc.gbench(build, "bench_network",
                     f"^BM_Network(Simulate/(krylov|dense)|Lyapunov/dopri5|Monodromy|Floquet"
-                    f"|Orbit/(dense|krylov)|NewtonStep/(dense|krylov))/{sizes}$",
+                    f"|Orbit/(dense|krylov)|NewtonStep/(dense|krylov)|LeadingMultipliers)/{sizes}$",
                     repetitions=1)
     series = []
     for prefix, label, unit in SERIES:
@@ -83,7 +85,7 @@ def plot(result, path):
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
     fig, ax = plt.subplots(figsize=(7, 5.6))
-    for s, marker in zip(result["series"], "osD^v<>ph"):
+    for s, marker in zip(result["series"], "osD^v<>ph*"):
         exp = f" (slope {s['exponent']:.2f})" if s["exponent"] is not None else ""
         ax.loglog(s["n"], s["cpu_s"], marker=marker, label=s["label"] + exp)
     ns = np.array([3, 10000.0])

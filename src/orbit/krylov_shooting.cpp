@@ -277,7 +277,7 @@ FloquetResult leading_floquet(const Model& m, ConstVecRef x0, double period,
   const int n = m.dim();
   k.validate(n);
   const int want = k.leading;
-  const int dim = std::min(n, k.arnoldi_dim > 0 ? k.arnoldi_dim : std::max(2 * want + 10, 24));
+  int dim = std::min(n, k.arnoldi_dim > 0 ? k.arnoldi_dim : std::max(2 * want + 10, 24));
   MonodromyProduct M(m, integrator);
   M.at(x0, period);
   Vec start = spread_vector(n, 0.0);
@@ -337,7 +337,11 @@ FloquetResult leading_floquet(const Model& m, ConstVecRef x0, double period,
                                        want, resid.maxCoeff(), k.eigen_tolerance, cycle));
     // Explicit restart from the wanted Ritz vectors (real and imaginary
     // parts), so the next Krylov space starts inside their span.
+    // A tight cluster of multipliers around the wanted ones needs a larger
+    // space than the first guess: it grows by half each restart (at most
+    // the whole space, where Arnoldi is exact).
     start.setZero(n);
+    dim = std::min(n, dim + dim / 2);
     for (int i = 0; i < want; ++i) start += Y.col(i).real() + Y.col(i).imag();
   }
 
