@@ -263,7 +263,8 @@ void BM_NetworkLeadingMultipliers(benchmark::State& state) {
 }
 // Near a symmetric state the multipliers come in tight clusters of about N
 // each, and explicit restarts grow the Krylov space until it resolves them:
-// the product count grows with N (196 at N = 30, 317 at N = 100).
+// the product count depends on the clusters (10, 25, 196, 317, 25 at
+// N = 3, 10, 30, 100, 300 in one run).
 BENCHMARK(BM_NetworkLeadingMultipliers)
     ->Arg(3)->Arg(10)->Arg(30)->Arg(100)->Arg(300)
     ->Unit(benchmark::kMillisecond);
