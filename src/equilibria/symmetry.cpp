@@ -25,10 +25,27 @@ Vec unit_vars(ConstVecRef x, int units, int i) {
   return v;
 }
 
-std::int64_t factorial(int k) {
-  std::int64_t f = 1;
-  for (int i = 2; i <= k; ++i) f *= i;
-  return f;
+// N! / prod(k!) as a product of binomials, each built up exactly
+// (C(m, j) = C(m, j-1) (m - j + 1) / j divides without remainder); -1 once it
+// passes int64 (from about 21 units on): the quotient of two overflowed
+// factorials was garbage and, wrapped to zero, a division by zero.
+std::int64_t multinomial(const std::vector<int>& sizes) {
+  std::int64_t total = 1;
+  int m = 0;
+  for (int k : sizes) {
+    std::int64_t binomial = 1;
+    for (int j = 1; j <= k; ++j) {
+      const int top = m + j;
+      const std::int64_t q = binomial / j, r = binomial % j;
+      // binomial * top / j without overflowing the intermediate product.
+      std::int64_t a = 0, b = 0;
+      if (__builtin_mul_overflow(q, top, &a) || __builtin_mul_overflow(r, top, &b)) return -1;
+      binomial = a + b / j;
+    }
+    m += k;
+    if (__builtin_mul_overflow(total, binomial, &total)) return -1;
+  }
+  return total;
 }
 
 }  // namespace
@@ -77,8 +94,7 @@ SymmetryInfo symmetry_of(const Model& m, ConstVecRef x, double tol) {
     sizes.push_back(size);
   }
   std::sort(sizes.rbegin(), sizes.rend());
-  s.copies = factorial(units);
-  for (int k : sizes) s.copies /= factorial(k);
+  s.copies = multinomial(sizes);
   s.pattern = fmt::format("{}", fmt::join(sizes, "+"));
 
   const Vec xs = x;

@@ -163,7 +163,7 @@ const std::vector<ColumnInfo>& vocabulary() {
       {"id", "1", "equilibrium number within its set", "equilibria"},
       {"class", "1", "symmetry class: equilibria with the same class are permutations of each other",
        "equilibria"},
-      {"copies", "1", "distinct permuted copies of the equilibrium", "equilibria"},
+      {"copies", "1", "distinct permuted copies of the equilibrium (-1: more than 2^63 - 1)", "equilibria"},
       {"pattern", "", "sizes of the groups of equal units: 3, 2+1, 1+1+1", "equilibria"},
       {"hits", "1", "seeds whose Newton iteration converged to this equilibrium", "equilibria"},
       {"attractors", "1", "distinct attractors found from the point's starts", "scan"},

@@ -173,6 +173,32 @@ TEST(Equilibria, PermutingAnEquilibriumGivesTheSameClass) {
   EXPECT_EQ(s.copies, 3);
 }
 
+// The number of copies is N! / prod(k!) over the groups of equal neurons,
+// exact while it fits in 64 bits and -1 beyond (a network of 100 neurons used
+// to die of a division by zero here).
+TEST(Equilibria, CopiesOfLargeNetworksAreExactOrFlagged) {
+  auto copies = [](int n, int distinct) {
+    StspParameters p;
+    p.n = n;
+    IsolatedNetwork m(p);
+    Vec x(3 * n);
+    for (int i = 0; i < n; ++i) {
+      const double v = i < distinct ? -1.0 - i : 0.5;  // neurons >= distinct alike
+      x[i] = v;
+      x[n + i] = 1.0;
+      x[2 * n + i] = 0.5;
+    }
+    return symmetry_of(m, x, 1e-9).copies;
+  };
+  EXPECT_EQ(copies(5, 2), 20);                          // 5! / 3!
+  EXPECT_EQ(copies(20, 20), 2432902008176640000);       // 20!
+  EXPECT_EQ(copies(21, 21), -1);                        // 21! > 2^63
+  EXPECT_EQ(copies(100, 1), 100);                       // one neuron apart
+  EXPECT_EQ(copies(100, 2), 9900);
+  EXPECT_EQ(copies(66, 33), -1);
+  EXPECT_EQ(copies(60, 4), 60LL * 59 * 58 * 57);
+}
+
 // The search, Newton refinement from a guess and the start of a branch give
 // one record of the symmetric C1 equilibrium: state, spectrum, verdict, symmetry.
 TEST(Equilibria, SearchRefinementAndBranchGiveOneRecord) {

@@ -13,7 +13,7 @@ struct SymmetryInfo {
   // units): units i and j are equal when their variables differ by at most
   // tol * (1 + |x|_inf).
   std::string pattern;
-  std::int64_t copies = 1;  // distinct permuted copies: N! / prod(group size!)
+  std::int64_t copies = 1;  // distinct permuted copies: N! / prod(group size!); -1: > 2^63 - 1
   // The permutations that map x to itself, each component within tol
   // relative to 1 + |x_i|: "(2 3)", "synchronous S3", "none"; "n/a" without
   // units (or with too many to enumerate).
