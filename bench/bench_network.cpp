@@ -85,17 +85,23 @@ BENCHMARK_CAPTURE(BM_NetworkLyapunov, bdf, stsp::Method::Bdf, 2.0)
     ->Arg(3)->Arg(10)->Arg(30)
     ->Unit(benchmark::kMillisecond);
 
-// The orbit's variational flow: 1 s of phi(x0, t) with the full 3N x 3N
-// monodromy (Dopri5, the shooting default), from the state after a 1 s
-// transient.
-void BM_NetworkMonodromy(benchmark::State& state) {
-  const auto m = network(static_cast<int>(state.range(0)));
+// The state after a 1 s transient from the default start (BDF with the
+// Krylov solver, linear in N), where the orbit benchmarks begin.
+stsp::Vec after_transient(const stsp::Model& m) {
   stsp::IntegratorOptions warm;
   warm.linear_solver = stsp::LinearSolver::Krylov;
   auto integ = stsp::make_integrator(m, warm);
   integ->reset(0.0, m.default_initial_state());
   integ->advance(1.0);
-  const stsp::Vec x = integ->state();
+  return integ->state();
+}
+
+// The orbit's variational flow: 1 s of phi(x0, t) with the full 3N x 3N
+// monodromy (Dopri5, the shooting default), from the state after a 1 s
+// transient.
+void BM_NetworkMonodromy(benchmark::State& state) {
+  const auto m = network(static_cast<int>(state.range(0)));
+  const stsp::Vec x = after_transient(m);
   // The flow as shooting configures it.
   stsp::ShootingProblem shooting(m, 1, stsp::ShootingOptions::default_integrator());
   stsp::VariationalFlow& flow = shooting.flow();
@@ -213,12 +219,7 @@ BENCHMARK_CAPTURE(BM_NetworkOrbit, krylov, stsp::ShootingPath::MatrixFree)
 // Per simulated second of the shooting span.
 void BM_NetworkNewtonStep(benchmark::State& state, stsp::ShootingPath path) {
   const auto m = network(static_cast<int>(state.range(0)));
-  stsp::IntegratorOptions warm;
-  warm.linear_solver = stsp::LinearSolver::Krylov;
-  auto integ = stsp::make_integrator(m, warm);
-  integ->reset(0.0, m.default_initial_state());
-  integ->advance(1.0);
-  const stsp::Vec x = integ->state();
+  const stsp::Vec x = after_transient(m);
   stsp::ShootingOptions so;
   so.max_iterations = 1;
   stsp::ShootingResult r;
@@ -245,12 +246,7 @@ BENCHMARK_CAPTURE(BM_NetworkNewtonStep, krylov, stsp::ShootingPath::MatrixFree)
 // not an orbit, so the trivial multiplier is absent).
 void BM_NetworkLeadingMultipliers(benchmark::State& state) {
   const auto m = network(static_cast<int>(state.range(0)));
-  stsp::IntegratorOptions warm;
-  warm.linear_solver = stsp::LinearSolver::Krylov;
-  auto integ = stsp::make_integrator(m, warm);
-  integ->reset(0.0, m.default_initial_state());
-  integ->advance(1.0);
-  const stsp::Vec x = integ->state();
+  const stsp::Vec x = after_transient(m);
   stsp::FloquetResult fl;
   for (auto _ : state) {
     fl = stsp::leading_floquet(m, x, 1.0, stsp::ShootingOptions::default_integrator(), {});
