@@ -11,6 +11,8 @@
 
 #include "stsp/core/error.hpp"
 #include "stsp/integrate/variational_flow.hpp"
+#include "arclength.hpp"
+#include "second_variation.hpp"
 
 namespace stsp {
 
@@ -93,8 +95,13 @@ Eval evaluate(const Model& m, const std::string& type, const std::string& pn,
 double fd_step(double v) { return 1e-6 * (1.0 + std::abs(v)); }
 
 struct Checks {
-  double trivial = 0, critical = 0;
+  double trivial = 0, critical = 0, tolerance = 0;
 };
+
+// The check bounds: a simple multiplier is as accurate as the trivial one;
+// a Jordan block splits by the square root of the monodromy's error.
+constexpr double kPdFloor = 1e-7, kPdFactor = 100.0;
+constexpr double kLpcFloor = 1e-4, kLpcFactor = 100.0;
 
 Checks multiplier_checks(const std::string& type, const Mat& M) {
   const Eigen::VectorXcd mu = Eigen::EigenSolver<Mat>(M, false).eigenvalues();
@@ -109,11 +116,13 @@ Checks multiplier_checks(const std::string& type, const Mat& M) {
   if (type == "PD") {
     ch.trivial = d1[0].first;
     ch.critical = dm1;
+    ch.tolerance = std::max(kPdFloor, kPdFactor * ch.trivial);
   } else {
     // At a fold the two multipliers at 1 form a Jordan block: an error e in
     // M splits them by about sqrt(e), while their mean stays accurate to e.
     ch.trivial = std::abs(0.5 * (d1[0].second + d1[1].second) - 1.0);
     ch.critical = 0.5 * std::abs(d1[0].second - d1[1].second);
+    ch.tolerance = std::max(kLpcFloor, kLpcFactor * std::sqrt(ch.trivial));
   }
   return ch;
 }
@@ -135,38 +144,71 @@ CycleCurveSystem cycle_curve_system(const Model& m, const std::string& type,
   CycleCurveSystem s;
   s.F = e.F;
   s.J = Mat::Zero(n + 2, n + 3);
-  auto column = [&](int i, bool g_only) {
-    Vec up = u, um = u;
-    const double h = fd_step(u[i]);
-    up[i] += h;
-    um[i] -= h;
-    Vec d(n + 2);
-    if (g_only) {
-      d.setZero();
-      d[n + 1] = (evaluate(m, type, pn, qn, up, x_ref, b, c, io).F[n + 1] -
-                  evaluate(m, type, pn, qn, um, x_ref, b, c, io).F[n + 1]) / (2 * h);
-    } else {
-      d = (evaluate(m, type, pn, qn, up, x_ref, b, c, io).F -
-           evaluate(m, type, pn, qn, um, x_ref, b, c, io).F) / (2 * h);
-    }
-    return d;
-  };
   if (finite_differences) {
-    for (int i = 0; i < n + 3; ++i) s.J.col(i) = column(i, false);
+    for (int i = 0; i < n + 3; ++i) {
+      Vec up = u, um = u;
+      const double h = fd_step(u[i]);
+      up[i] += h;
+      um[i] -= h;
+      s.J.col(i) = (evaluate(m, type, pn, qn, up, x_ref, b, c, io).F -
+                    evaluate(m, type, pn, qn, um, x_ref, b, c, io).F) / (2 * h);
+    }
     return s;
   }
+  // The bordered system and its adjoint: g' = -w·A' v (Govaerts), with
+  // A' from the second variation of the flow in the direction of v's first
+  // n components.
+  const Eigen::Index N = e.A.rows();
+  Mat B = Mat::Zero(N + 1, N + 1);
+  B.topLeftCorner(N, N) = e.A;
+  B.topRightCorner(N, 1) = b;
+  B.bottomLeftCorner(1, N) = c.transpose();
+  Vec r = Vec::Zero(N + 1);
+  r[N] = 1.0;
+  const Eigen::PartialPivLU<Mat> lu(B);
+  const Vec v = lu.solve(r).head(N);
+  const Vec w = Eigen::PartialPivLU<Mat>(B.transpose()).solve(r).head(N);
+  auto mp = m.clone();
+  mp->set_parameter(pn, u[n + 1]);
+  mp->set_parameter(qn, u[n + 2]);
+  const detail::SecondVariation sv =
+      detail::second_variation(*mp, pn, qn, u.head(n), u[n], v.head(n), io);
+  Vec fphi(n), fref(n);
+  mp->rhs(0.0, e.phi, fphi);
+  mp->rhs(0.0, x_ref, fref);
+  Mat Jphi(n, n);
+  mp->jacobian(0.0, e.phi, Jphi);
+  Vec fp(n);
+
   s.J.topLeftCorner(n, n) = e.M - Mat::Identity(n, n);
-  s.J.block(0, n, n, 1) = rhs_at(m, pn, qn, u, e.phi);
-  for (int i : {n + 1, n + 2}) {
-    Vec up = u, um = u;
-    const double h = fd_step(u[i]);
-    up[i] += h;
-    um[i] -= h;
-    s.J.block(0, i, n, 1) =
-        (flow(m, pn, qn, up, io, false).phi - flow(m, pn, qn, um, io, false).phi) / (2 * h);
+  s.J.block(0, n, n, 1) = fphi;
+  s.J.block(0, n + 1, n, 2) = sv.S;
+  s.J.block(n, 0, 1, n) = fref.transpose();
+  for (int k = 0; k < 2; ++k) {
+    mp->parameter_derivative(k == 0 ? pn : qn, 0.0, x_ref, fp);
+    s.J(n, n + 1 + k) = fp.dot(u.head(n) - x_ref);
   }
-  s.J.block(n, 0, 1, n) = rhs_at(m, pn, qn, u, x_ref).transpose();
-  for (int i = 0; i < n + 3; ++i) s.J(n + 1, i) = column(i, true)[n + 1];
+  const Vec w1 = w.head(n);
+  const Vec JMv = Jphi * sv.y;  // ∂(M v)/∂T
+  s.J.block(n + 1, 0, 1, n) = -(w1.transpose() * sv.H.leftCols(n));
+  s.J(n + 1, n) = -w1.dot(JMv);
+  s.J(n + 1, n + 1) = -w1.dot(sv.H.col(n));
+  s.J(n + 1, n + 2) = -w1.dot(sv.H.col(n + 1));
+  if (type != "PD") {
+    // A = [[M - I, f(φ)], [f(x_ref)ᵀ, 0]]: the border column f(φ(x0, T; p, q))
+    // and row f(x_ref; p, q) vary too.
+    const double v2 = v[n], w2 = w[n];
+    const Vec v1 = v.head(n);
+    s.J.block(n + 1, 0, 1, n) -= v2 * (w1.transpose() * Jphi * e.M);
+    s.J(n + 1, n) -= v2 * w1.dot(Jphi * fphi);
+    for (int k = 0; k < 2; ++k) {
+      const std::string& name = k == 0 ? pn : qn;
+      mp->parameter_derivative(name, 0.0, e.phi, fp);
+      s.J(n + 1, n + 1 + k) -= v2 * w1.dot(Jphi * sv.S.col(k) + fp);
+      mp->parameter_derivative(name, 0.0, x_ref, fp);
+      s.J(n + 1, n + 1 + k) -= w2 * fp.dot(v1);
+    }
+  }
   return s;
 }
 
@@ -186,10 +228,14 @@ CycleCurve continue_cycle_curve(const Model& m, const CycleSpecialPoint& sp,
   const double sigma = std::max(std::abs(opts.target - q0) / 10.0, 1e-12);
   Vec D = Vec::Ones(n + 3);
   D[n + 1] = D[n + 2] = 1.0 / sigma;
-  const double ds_max = opts.ds_max > 0 ? opts.ds_max : 0.5;
+  // Along an LPC curve the first parameter moves several times as far as
+  // the second: steps of 0.5 in the scaled arclength took 330 points from
+  // w0 = 190 to 260, steps of 4 took 63 to the same accuracy at w0 = 250.
+  const double ds_max = opts.ds_max > 0 ? opts.ds_max : 2.0;
   const double ds_min = opts.ds_min > 0 ? opts.ds_min : ds_max * 1e-8;
   double ds = opts.ds > 0 ? opts.ds : 0.05;
 
+  detail::ProgressShare share(q0, opts.target, opts.progress);
   Vec u(n + 3);
   u << sp.point.x0, sp.point.period, sp.point.p, q0;
   Vec x_ref = sp.point.x0;
@@ -245,7 +291,13 @@ CycleCurve continue_cycle_curve(const Model& m, const CycleSpecialPoint& sp,
     }
     return t;
   };
-  auto record = [&](const Vec& w, const CycleCurveSystem& sys, const std::string& type) {
+  auto record = [&](const Vec& w, const CycleCurveSystem& newton, const std::string& type) {
+    // Newton's last system is that of the iterate before its last step: the
+    // residual and the checks are those of the point written.
+    CycleCurveSystem sys = newton;
+    const Eval e = evaluate(m, opts.type, pn, qn, w, x_ref, b, c, io);
+    sys.F = e.F;
+    sys.J.topLeftCorner(n, n) = e.M - Mat::Identity(n, n);
     CycleCurvePoint pt;
     pt.x0 = w.head(n);
     pt.period = w[n];
@@ -257,6 +309,7 @@ CycleCurve continue_cycle_curve(const Model& m, const CycleSpecialPoint& sp,
     const Checks ch = multiplier_checks(opts.type, M);
     pt.trivial_distance = ch.trivial;
     pt.critical_distance = ch.critical;
+    pt.tolerance = ch.tolerance;
     pt.type = type;
     cv.points.push_back(pt);
   };
@@ -326,6 +379,7 @@ CycleCurve continue_cycle_curve(const Model& m, const CycleSpecialPoint& sp,
           return cv;
         }
         record(we, se, "EP");
+        share.at(opts.target);
         cv.completed = true;
         cv.status = fmt::format("{} reached {}", qn, opts.target);
         return cv;
@@ -333,6 +387,7 @@ CycleCurve continue_cycle_curve(const Model& m, const CycleSpecialPoint& sp,
       u = w;
       t = t2;
       record(u, s2, "");
+      share.at(u[n + 2]);
       x_ref = u.head(n);
       borders(critical_matrix(opts.type, s2.J.topLeftCorner(n, n) + Mat::Identity(n, n),
                               s2.J.col(n).head(n), s2.J.row(n).head(n).transpose()),

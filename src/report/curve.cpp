@@ -56,4 +56,49 @@ std::string curve_summary(const BifurcationCurve& cv) {
   return s;
 }
 
+std::vector<Record> cycle_curve_records(const Model& m, const CycleCurve& cv, bool special_only) {
+  const auto names = m.state_names();
+  std::vector<Record> rows;
+  for (std::size_t k = 0; k < cv.points.size(); ++k) {
+    const auto& pt = cv.points[k];
+    if (special_only && pt.type.empty()) continue;
+    Record r;
+    r.set("index", static_cast<std::int64_t>(k))
+        .set("type", pt.type)
+        .set_var("{parameter}", cv.parameter, pt.p)
+        .set_var("{parameter}", cv.vary, pt.q)
+        .set("period_s", pt.period)
+        .set("residual", pt.residual)
+        .set("test_g", pt.g)
+        .set("mu_trivial_err", pt.trivial_distance)
+        .set("distance", pt.critical_distance)
+        .set("tolerance", pt.tolerance);
+    for (Eigen::Index i = 0; i < pt.x0.size(); ++i)
+      r.set_var("{state}", names[static_cast<std::size_t>(i)], pt.x0[i]);
+    rows.push_back(std::move(r));
+  }
+  return rows;
+}
+
+std::string cycle_curve_summary(const CycleCurve& cv) {
+  std::string s = fmt::format("{} curve of cycles in ({}, {}): {} points; {}\n", cv.type,
+                              cv.parameter, cv.vary, cv.points.size(), cv.status);
+  double worst = 0;  // the largest share of its bound a point's distance uses
+  const CycleCurvePoint* at = nullptr;
+  for (const auto& p : cv.points) {
+    if (p.type == "UZ")
+      s += fmt::format("  UZ at ({}, {}) = ({:.12g}, {:.12g}), period {:.10g}\n", cv.parameter,
+                       cv.vary, p.p, p.q, p.period);
+    if (p.tolerance > 0 && p.critical_distance / p.tolerance >= worst) {
+      worst = p.critical_distance / p.tolerance;
+      at = &p;
+    }
+  }
+  if (at)
+    s += fmt::format("  largest distance from the {} condition: {:.2e} (bound {:.1e}) at {} = {:.10g}{}\n",
+                     cv.type, at->critical_distance, at->tolerance, cv.vary, at->q,
+                     worst > 1 ? " -- beyond its bound" : "");
+  return s;
+}
+
 }  // namespace stsp::report

@@ -68,22 +68,27 @@ const std::vector<ColumnInfo>& vocabulary() {
        "circle (cycle)",
        "equilibria, continue, curve"},
       // Periodic orbits.
-      {"period_s", "s", "period of the cycle, from shooting", "analyse, orbit, continue, scan, lyapunov --floquet, robot --compare"},
+      {"period_s", "s", "period of the cycle, from shooting", "analyse, orbit, continue, curve, scan, lyapunov --floquet, robot --compare"},
       {"residual", "1",
        "norm of the final residual (shooting: 2-norm; Newton: max-norm of f; curve: of the "
        "extended system)",
        "orbit, equilibria, continue, curve"},
       {"tolerance", "1",
-       "the bound a check was compared with (orbit: the residual; continue: a special point's "
-       "distance)",
+       "the bound a check was compared with (orbit: the residual; continue and curve: a special "
+       "point's distance)",
        "orbit, continue, curve"},
       {"iterations", "1", "Ceres (Levenberg-Marquardt) iterations of the shooting solve", "orbit"},
       {"termination", "", "Ceres' termination type", "orbit"},
       {"segments", "1", "shooting segments (1: single shooting)", "orbit"},
       {"returns", "1", "section crossings per period found by the transient (period-k: k)",
        "orbit"},
-      {"mu_trivial_err", "1", "|mu_trivial - 1|: the accuracy check of the Floquet multipliers",
-       "analyse, orbit, continue, scan, robot --compare"},
+      {"mu_trivial_err", "1",
+       "|mu_trivial - 1|: the accuracy check of the Floquet multipliers (LPC curve: of the mean "
+       "of the two multipliers nearest 1)",
+       "analyse, orbit, continue, curve, scan, robot --compare"},
+      {"test_g", "1",
+       "the bordered test function of a cycle curve, 0 where the LPC or PD condition holds",
+       "curve"},
       {"mu_trivial_align", "1",
        "|cos| of the angle between the trivial multiplier's eigenvector and f(x0)", "orbit"},
       {"mu_agreement", "1",
@@ -142,7 +147,8 @@ const std::vector<ColumnInfo>& vocabulary() {
       {"distance", "1",
        "a special point's distance from its condition: |mu - 1| (LPC), ||mu| - 1| (PD, NS, BPC), "
        "|Re lambda| of the equilibrium at a Hopf end; on a curve, |check| of a codimension-two "
-       "point",
+       "point; on a cycle curve, |mu + 1| (PD) or half the split of the two multipliers nearest "
+       "1 (LPC)",
        "continue, curve"},
       {"eq_symmetry", "", "permutation pattern of an equilibrium: 3, 2+1, 1+1+1", "scan"},
       {"id", "1", "equilibrium number within its set", "equilibria"},

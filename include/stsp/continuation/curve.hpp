@@ -12,6 +12,7 @@
 // need the second derivatives of f; these are central differences of the
 // model's analytic Jacobian (d/dε J(x + ε a) is the matrix of B(a, ·)).
 #include <cmath>
+#include <functional>
 #include <optional>
 #include <string>
 #include <vector>
@@ -23,7 +24,7 @@
 namespace stsp {
 
 struct CurveOptions {
-  std::string type;        // "H" or "LP"
+  std::string type;        // "H" or "LP"; cycles: "LPC" or "PD"
   std::string parameter;   // the one-parameter branch's parameter (the first of the plane)
   std::string vary;        // the second parameter
   double target = 0;       // stop when `vary` reaches it
@@ -35,6 +36,10 @@ struct CurveOptions {
   double max_turn = 0.3;       // largest angle between successive tangents [rad]
   double locate_tol = 1e-11;   // relative arclength accuracy of codimension-two points
   std::vector<double> at;      // values of `vary` at which a point is written exactly ("UZ")
+  // Called with the largest share so far of the way from the start's `vary`
+  // to target, in [0, 1] (the cycle curves; the equilibrium curves take
+  // milliseconds).
+  std::function<void(double)> progress;
   void validate() const;       // throws InputError naming the bad option
 };
 

@@ -13,7 +13,11 @@
 //   PD:  A = M + I                            (n x n, singular at a multiplier -1),
 // M the monodromy from the variational flow; b, c the singular vectors of A
 // for its smallest singular value, renewed at every accepted point. The
-// derivatives of g and of φ in (p, q) are central differences.
+// Jacobian is analytic up to the model's second derivatives: φ's columns in
+// (p, q) from the variational flow with df/dp, g's row as -w·A' v with w the
+// adjoint bordered solution and A' from the second variation of the flow in
+// the direction of v (src/continuation/second_variation.hpp), where D²f comes
+// from central differences of the analytic Jacobian and of df/dp.
 #include <string>
 #include <vector>
 
@@ -33,6 +37,10 @@ struct CycleCurvePoint {
   // (accurate to that error), critical_distance half their separation.
   double trivial_distance = 0;
   double critical_distance = 0;
+  // The bound critical_distance is checked against: what the accuracy of the
+  // monodromy (shown by trivial_distance) allows for a simple multiplier at
+  // -1 (PD) or for the split of a Jordan block at 1 (LPC).
+  double tolerance = 0;
   std::string type;               // "", "EP" end, "UZ"
 };
 

@@ -1,0 +1,160 @@
+#include "second_variation.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <boost/numeric/odeint.hpp>
+#include <cmath>
+#include <vector>
+
+#include "stsp/core/error.hpp"
+
+namespace stsp::detail {
+
+namespace {
+
+namespace odeint = boost::numeric::odeint;
+
+// odeint's error norm over the first n components only: the variations ride
+// along on the steps the state chooses, as in VariationalFlow, so the orbit
+// is integrated on the same steps as the shooting residual's.
+class StateOnlyError {
+ public:
+  using value_type = double;
+  StateOnlyError() : StateOnlyError(1e-6, 1e-6, 0) {}
+  StateOnlyError(double eps_abs, double eps_rel, std::size_t n)
+      : abs_(eps_abs), rel_(eps_rel), n_(n) {}
+  template <class Algebra, class StateT, class Deriv, class Err, class Time>
+  double error(Algebra&, const StateT& x_old, const Deriv& dxdt_old, Err& x_err, Time dt) const {
+    const double adt = std::abs(dt);
+    double e = 0;
+    for (std::size_t i = 0; i < n_; ++i)
+      e = std::max(e, std::abs(x_err[i]) /
+                          (abs_ + rel_ * (std::abs(x_old[i]) + adt * std::abs(dxdt_old[i]))));
+    return e;
+  }
+
+ private:
+  double abs_, rel_;
+  std::size_t n_;
+};
+
+using State = std::vector<double>;
+using Stepper = odeint::controlled_runge_kutta<odeint::runge_kutta_dopri5<State>, StateOnlyError,
+                                               odeint::default_step_adjuster<double, double>>;
+
+// Layout of the augmented state: x | Φ | s | y | η (column-major blocks).
+class Rhs {
+ public:
+  Rhs(const Model& m, std::string p, std::string q)
+      : m_(m), p_(std::move(p)), q_(std::move(q)), n_(m.dim()), J_(n_, n_), Jp_(n_, n_),
+        Jm_(n_, n_), fp_(n_), fq_(n_), a_(n_), b_(n_), xs_(n_) {}
+  int size() const { return n_ + n_ * n_ + 2 * n_ + n_ + n_ * (n_ + 2); }
+
+  // Products by lazyProduct: GEMM's blocking costs more than it saves at
+  // these sizes (it was a fifth of the run).
+  void operator()(const State& zs, State& dzs, double t) {
+    const int n = n_;
+    const double* z = zs.data();
+    double* dz = dzs.data();
+    Eigen::Map<const Vec> x(z, n);
+    Eigen::Map<const Mat> Xi(z + n, n, n + 2);  // [Φ, s]
+    Eigen::Map<const Vec> y(z + n + n * (n + 2), n);
+    Eigen::Map<const Mat> eta(z + 2 * n + n * (n + 2), n, n + 2);
+    Eigen::Map<Vec> dx(dz, n);
+    Eigen::Map<Mat> dXi(dz + n, n, n + 2);
+    Eigen::Map<Vec> dy(dz + n + n * (n + 2), n);
+    Eigen::Map<Mat> deta(dz + 2 * n + n * (n + 2), n, n + 2);
+
+    m_.rhs(t, x, dx);
+    if (!dx.allFinite())
+      throw NumericalError(fmt::format("second variation: non-finite derivative at t = {:.10g}", t));
+    m_.jacobian(t, x, J_);
+    dXi.noalias() = J_.lazyProduct(Xi);
+    m_.parameter_derivative(p_, t, x, fp_);
+    m_.parameter_derivative(q_, t, x, fq_);
+    dXi.col(n) += fp_;
+    dXi.col(n + 1) += fq_;
+    dy.noalias() = J_ * y;
+    deta.noalias() = J_.lazyProduct(eta);
+
+    // Central differences in the direction of y, at the step that is
+    // rounding-optimal for a first difference, scaled by the state.
+    const double ny = y.lpNorm<Eigen::Infinity>();
+    if (ny == 0) return;
+    const double h = 6e-6 * std::max(1.0, x.lpNorm<Eigen::Infinity>());
+    const double scale = ny / (2 * h);
+    xs_ = x + (h / ny) * y;
+    m_.jacobian(t, xs_, Jp_);
+    m_.parameter_derivative(p_, t, xs_, a_);
+    m_.parameter_derivative(q_, t, xs_, b_);
+    xs_ = x - (h / ny) * y;
+    m_.jacobian(t, xs_, Jm_);
+    m_.parameter_derivative(p_, t, xs_, fp_);
+    m_.parameter_derivative(q_, t, xs_, fq_);
+    Jp_ -= Jm_;  // B(y) * 2h / |y|
+    Jp_ *= scale;
+    deta.noalias() += Jp_.lazyProduct(Xi);
+    deta.col(n) += scale * (a_ - fp_);
+    deta.col(n + 1) += scale * (b_ - fq_);
+  }
+
+ private:
+  const Model& m_;
+  std::string p_, q_;
+  int n_;
+  Mat J_, Jp_, Jm_;
+  Vec fp_, fq_, a_, b_, xs_;
+};
+
+}  // namespace
+
+SecondVariation second_variation(const Model& m, const std::string& p, const std::string& q,
+                                 ConstVecRef x0, double T, ConstVecRef v,
+                                 const IntegratorOptions& io) {
+  const int n = m.dim();
+  Rhs rhs(m, p, q);
+  State z(static_cast<std::size_t>(rhs.size()), 0.0);
+  Eigen::Map<Vec>(z.data(), n) = x0;
+  Eigen::Map<Mat>(z.data() + n, n, n).setIdentity();
+  Eigen::Map<Vec>(z.data() + n + n * (n + 2), n) = v;
+
+  Stepper stepper(StateOnlyError(io.atol, io.rtol, static_cast<std::size_t>(n)),
+                  odeint::default_step_adjuster<double, double>(io.max_step));
+  auto sys = [&rhs](const State& zz, State& dzz, double tt) { rhs(zz, dzz, tt); };
+  // The same first step and landing rule as VariationalFlow's Dopri5 carrier.
+  double t = 0, dt = T / 100.0;
+  long taken = 0;
+  while (t < T) {
+    const bool last = dt >= T - t;
+    double h = last ? T - t : dt;
+    odeint::controlled_step_result r;
+    try {
+      r = stepper.try_step(sys, z, t, h);
+    } catch (const odeint::step_adjustment_error& err) {
+      throw NumericalError(fmt::format("second variation: {}", err.what()));
+    }
+    if (r == odeint::success) {
+      if (last) t = T;
+      if (!last || h > dt) dt = h;
+    } else {
+      dt = h;
+    }
+    if (++taken > io.max_steps)
+      throw NumericalError(fmt::format("second variation: more than {} steps, at t = {:.10g}",
+                                       io.max_steps, t));
+    if (!(dt > 1e-14 * std::max(1.0, std::abs(t))))
+      throw NumericalError(
+          fmt::format("second variation: step size collapsed to {:.3g} at t = {:.10g}", dt, t));
+  }
+  SecondVariation sv;
+  const double* zz = z.data();
+  sv.phi = Eigen::Map<const Vec>(zz, n);
+  sv.M = Eigen::Map<const Mat>(zz + n, n, n);
+  sv.S = Eigen::Map<const Mat>(zz + n + n * n, n, 2);
+  sv.y = Eigen::Map<const Vec>(zz + n + n * (n + 2), n);
+  sv.H = Eigen::Map<const Mat>(zz + 2 * n + n * (n + 2), n, n + 2);
+  return sv;
+}
+
+}  // namespace stsp::detail
