@@ -1,6 +1,6 @@
 # Thin front ends: option parsing and output only; the science is in libstsp.
 add_library(stsp_cli STATIC cli_common.cpp cli_model.cpp cmd_simulate.cpp cmd_analyse.cpp
-  cmd_equilibria.cpp cmd_continue.cpp continue_options.cpp continue_cycle.cpp cmd_curve.cpp
+  cmd_equilibria.cpp cmd_continue.cpp continue_options.cpp continue_cycle.cpp cmd_curve.cpp curve_options.cpp curve_cycle.cpp
   cmd_robot.cpp cmd_robot_starts.cpp cmd_robot_noise.cpp
   cmd_robot_compare.cpp robot_options.cpp robot_config.cpp robot_checks.cpp cmd_scan.cpp
   cmd_lyapunov.cpp lyapunov_options.cpp

@@ -534,3 +534,32 @@ TEST(CliCurve, HopfCurveOfTheFocusInW0) {
   EXPECT_NE(d.err.find("pairs on the imaginary axis at once"), std::string::npos) << d.err;
   EXPECT_EQ(lines(d.err), 2) << d.err;  // the start announcement and the refusal
 }
+
+// `stsp curve --type PD` starts from the first period doubling of the cycle
+// branch of C1's rotating wave in z0 and follows it in w0: the first row is
+// the branch's PD, the last the target, every row within the bound printed
+// with it; JSON carries the same rows.
+TEST(CliCurve, PeriodDoublingCurveOfTheRotatingWaveInW0) {
+  const std::string cmd =
+      "curve --preset C1 --type PD --start z0 --start-to 150 --vary w0 --to 192 --at 191";
+  const auto r = run(cmd + " --format csv");
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.err.find("starting from the PD at z0 = 196.94596"), std::string::npos) << r.err;
+  const auto t = text_columns(r.out);
+  ASSERT_GE(t.at("type").size(), 3u);
+  EXPECT_EQ(t.at("type").front(), "EP");
+  EXPECT_NEAR(std::stod(t.at("z0").front()), 196.945967, 1e-5);
+  EXPECT_EQ(t.at("w0").front(), "190");
+  EXPECT_EQ(t.at("type").back(), "EP");
+  EXPECT_EQ(t.at("w0").back(), "192");
+  EXPECT_NE(std::find(t.at("type").begin(), t.at("type").end(), "UZ"), t.at("type").end());
+  for (std::size_t i = 0; i < t.at("distance").size(); ++i)
+    EXPECT_LE(std::stod(t.at("distance")[i]), std::stod(t.at("tolerance")[i])) << i;
+  const auto j = run(cmd + " --special-only --format json");
+  ASSERT_EQ(j.status, 0) << j.err;
+  const auto rows = nlohmann::json::parse(j.out)["rows"];
+  ASSERT_EQ(rows.size(), 3u);  // EP, UZ, EP
+  EXPECT_EQ(rows[1]["type"], "UZ");
+  EXPECT_EQ(rows[1]["w0"].get<double>(), 191.0);
+  EXPECT_TRUE(rows[1].contains("period_s") && rows[1].contains("test_g"));
+}
