@@ -336,6 +336,10 @@ CycleCurve continue_cycle_curve(const Model& m, const CycleSpecialPoint& sp,
         ok = correct(w, t, w_pred, std::nullopt, s2, iters);
       } catch (const NumericalError&) {
         ok = false;
+      } catch (const InputError&) {
+        // A Newton iterate left the parameters' valid range (the model
+        // refuses the value): a step too long, not bad input.
+        ok = false;
       }
       Vec t2;
       if (ok) {

@@ -44,7 +44,16 @@ using Stepper = odeint::controlled_runge_kutta<odeint::runge_kutta_dopri5<State>
                                                odeint::default_step_adjuster<double, double>>;
 
 // Layout of the augmented state: x | Φ | s | y | η (column-major blocks).
+// N: the state's dimension at compile time (the three-neuron network, 9) or
+// Eigen::Dynamic; fixed sizes let Eigen unroll the small products, which
+// are most of the cost.
+template <int N>
 class Rhs {
+  static constexpr int W = N == Eigen::Dynamic ? Eigen::Dynamic : N + 2;
+  using VecN = Eigen::Matrix<double, N, 1>;
+  using MatN = Eigen::Matrix<double, N, N>;
+  using MatW = Eigen::Matrix<double, N, W>;
+
  public:
   Rhs(const Model& m, std::string p, std::string q)
       : m_(m), p_(std::move(p)), q_(std::move(q)), n_(m.dim()), J_(n_, n_), Jp_(n_, n_),
@@ -57,14 +66,14 @@ class Rhs {
     const int n = n_;
     const double* z = zs.data();
     double* dz = dzs.data();
-    Eigen::Map<const Vec> x(z, n);
-    Eigen::Map<const Mat> Xi(z + n, n, n + 2);  // [Φ, s]
-    Eigen::Map<const Vec> y(z + n + n * (n + 2), n);
-    Eigen::Map<const Mat> eta(z + 2 * n + n * (n + 2), n, n + 2);
-    Eigen::Map<Vec> dx(dz, n);
-    Eigen::Map<Mat> dXi(dz + n, n, n + 2);
-    Eigen::Map<Vec> dy(dz + n + n * (n + 2), n);
-    Eigen::Map<Mat> deta(dz + 2 * n + n * (n + 2), n, n + 2);
+    Eigen::Map<const VecN> x(z, n);
+    Eigen::Map<const MatW> Xi(z + n, n, n + 2);  // [Φ, s]
+    Eigen::Map<const VecN> y(z + n + n * (n + 2), n);
+    Eigen::Map<const MatW> eta(z + 2 * n + n * (n + 2), n, n + 2);
+    Eigen::Map<VecN> dx(dz, n);
+    Eigen::Map<MatW> dXi(dz + n, n, n + 2);
+    Eigen::Map<VecN> dy(dz + n + n * (n + 2), n);
+    Eigen::Map<MatW> deta(dz + 2 * n + n * (n + 2), n, n + 2);
 
     m_.rhs(t, x, dx);
     if (!dx.allFinite())
@@ -80,9 +89,9 @@ class Rhs {
 
     // Central differences in the direction of y, at the step that is
     // rounding-optimal for a first difference, scaled by the state.
-    const double ny = y.lpNorm<Eigen::Infinity>();
+    const double ny = y.template lpNorm<Eigen::Infinity>();
     if (ny == 0) return;
-    const double h = 6e-6 * std::max(1.0, x.lpNorm<Eigen::Infinity>());
+    const double h = 6e-6 * std::max(1.0, x.template lpNorm<Eigen::Infinity>());
     const double scale = ny / (2 * h);
     xs_ = x + (h / ny) * y;
     m_.jacobian(t, xs_, Jp_);
@@ -103,17 +112,15 @@ class Rhs {
   const Model& m_;
   std::string p_, q_;
   int n_;
-  Mat J_, Jp_, Jm_;
-  Vec fp_, fq_, a_, b_, xs_;
+  MatN J_, Jp_, Jm_;
+  VecN fp_, fq_, a_, b_, xs_;
 };
 
-}  // namespace
-
-SecondVariation second_variation(const Model& m, const std::string& p, const std::string& q,
-                                 ConstVecRef x0, double T, ConstVecRef v,
-                                 const IntegratorOptions& io) {
+template <int N>
+SecondVariation integrate(const Model& m, const std::string& p, const std::string& q,
+                          ConstVecRef x0, double T, ConstVecRef v, const IntegratorOptions& io) {
   const int n = m.dim();
-  Rhs rhs(m, p, q);
+  Rhs<N> rhs(m, p, q);
   State z(static_cast<std::size_t>(rhs.size()), 0.0);
   Eigen::Map<Vec>(z.data(), n) = x0;
   Eigen::Map<Mat>(z.data() + n, n, n).setIdentity();
@@ -155,6 +162,15 @@ SecondVariation second_variation(const Model& m, const std::string& p, const std
   sv.y = Eigen::Map<const Vec>(zz + n + n * (n + 2), n);
   sv.H = Eigen::Map<const Mat>(zz + 2 * n + n * (n + 2), n, n + 2);
   return sv;
+}
+
+}  // namespace
+
+SecondVariation second_variation(const Model& m, const std::string& p, const std::string& q,
+                                 ConstVecRef x0, double T, ConstVecRef v,
+                                 const IntegratorOptions& io) {
+  if (m.dim() == 9) return integrate<9>(m, p, q, x0, T, v, io);
+  return integrate<Eigen::Dynamic>(m, p, q, x0, T, v, io);
 }
 
 }  // namespace stsp::detail
