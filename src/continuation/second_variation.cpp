@@ -43,67 +43,52 @@ using State = std::vector<double>;
 using Stepper = odeint::controlled_runge_kutta<odeint::runge_kutta_dopri5<State>, StateOnlyError,
                                                odeint::default_step_adjuster<double, double>>;
 
-// Layout of the augmented state: x | Φ | s | y | η (column-major blocks).
-// N: the state's dimension at compile time (the three-neuron network, 9) or
-// Eigen::Dynamic; fixed sizes let Eigen unroll the small products, which
-// are most of the cost.
-template <int N>
+// Layout of the augmented state: x | Φ | s | y | η (column-major blocks),
+// so that [Φ, s, y, η] is one n x (2n + 5) block. Every product with J goes
+// through the model's tangent product (for the network O(N) per column,
+// where forming J and multiplying densely was half the run).
 class Rhs {
-  static constexpr int W = N == Eigen::Dynamic ? Eigen::Dynamic : N + 2;
-  using VecN = Eigen::Matrix<double, N, 1>;
-  using MatN = Eigen::Matrix<double, N, N>;
-  using MatW = Eigen::Matrix<double, N, W>;
-
  public:
   Rhs(const Model& m, std::string p, std::string q)
-      : m_(m), p_(std::move(p)), q_(std::move(q)), n_(m.dim()), J_(n_, n_), Jp_(n_, n_),
-        Jm_(n_, n_), fp_(n_), fq_(n_), a_(n_), b_(n_), xs_(n_) {}
+      : m_(m), p_(std::move(p)), q_(std::move(q)), n_(m.dim()), Bp_(n_, n_ + 2),
+        Bm_(n_, n_ + 2), fp_(n_), fq_(n_), a_(n_), b_(n_), xs_(n_), fs_(n_) {}
   int size() const { return n_ + n_ * n_ + 2 * n_ + n_ + n_ * (n_ + 2); }
 
-  // Products by lazyProduct: GEMM's blocking costs more than it saves at
-  // these sizes (it was a fifth of the run).
   void operator()(const State& zs, State& dzs, double t) {
     const int n = n_;
     const double* z = zs.data();
     double* dz = dzs.data();
-    Eigen::Map<const VecN> x(z, n);
-    Eigen::Map<const MatW> Xi(z + n, n, n + 2);  // [Φ, s]
-    Eigen::Map<const VecN> y(z + n + n * (n + 2), n);
-    Eigen::Map<const MatW> eta(z + 2 * n + n * (n + 2), n, n + 2);
-    Eigen::Map<VecN> dx(dz, n);
-    Eigen::Map<MatW> dXi(dz + n, n, n + 2);
-    Eigen::Map<VecN> dy(dz + n + n * (n + 2), n);
-    Eigen::Map<MatW> deta(dz + 2 * n + n * (n + 2), n, n + 2);
+    Eigen::Map<const Vec> x(z, n);
+    Eigen::Map<const Mat> all(z + n, n, 2 * n + 5);  // [Φ, s, y, η]
+    Eigen::Map<const Mat> Xi(z + n, n, n + 2);       // [Φ, s]
+    Eigen::Map<const Vec> y(z + n + n * (n + 2), n);
+    Eigen::Map<Vec> dx(dz, n);
+    Eigen::Map<Mat> dall(dz + n, n, 2 * n + 5);
+    Eigen::Map<Mat> deta(dz + 2 * n + n * (n + 2), n, n + 2);
 
-    m_.rhs(t, x, dx);
+    m_.rhs_tangent(t, x, all, dx, dall);
     if (!dx.allFinite())
       throw NumericalError(fmt::format("second variation: non-finite derivative at t = {:.10g}", t));
-    m_.jacobian(t, x, J_);
-    dXi.noalias() = J_.lazyProduct(Xi);
     m_.parameter_derivative(p_, t, x, fp_);
     m_.parameter_derivative(q_, t, x, fq_);
-    dXi.col(n) += fp_;
-    dXi.col(n + 1) += fq_;
-    dy.noalias() = J_ * y;
-    deta.noalias() = J_.lazyProduct(eta);
+    dall.col(n) += fp_;
+    dall.col(n + 1) += fq_;
 
     // Central differences in the direction of y, at the step that is
     // rounding-optimal for a first difference, scaled by the state.
-    const double ny = y.template lpNorm<Eigen::Infinity>();
+    const double ny = y.lpNorm<Eigen::Infinity>();
     if (ny == 0) return;
-    const double h = 6e-6 * std::max(1.0, x.template lpNorm<Eigen::Infinity>());
+    const double h = 6e-6 * std::max(1.0, x.lpNorm<Eigen::Infinity>());
     const double scale = ny / (2 * h);
     xs_ = x + (h / ny) * y;
-    m_.jacobian(t, xs_, Jp_);
+    m_.rhs_tangent(t, xs_, Xi, fs_, Bp_);
     m_.parameter_derivative(p_, t, xs_, a_);
     m_.parameter_derivative(q_, t, xs_, b_);
     xs_ = x - (h / ny) * y;
-    m_.jacobian(t, xs_, Jm_);
+    m_.rhs_tangent(t, xs_, Xi, fs_, Bm_);
     m_.parameter_derivative(p_, t, xs_, fp_);
     m_.parameter_derivative(q_, t, xs_, fq_);
-    Jp_ -= Jm_;  // B(y) * 2h / |y|
-    Jp_ *= scale;
-    deta.noalias() += Jp_.lazyProduct(Xi);
+    deta += scale * (Bp_ - Bm_);  // B(y) [Φ, s]
     deta.col(n) += scale * (a_ - fp_);
     deta.col(n + 1) += scale * (b_ - fq_);
   }
@@ -112,15 +97,14 @@ class Rhs {
   const Model& m_;
   std::string p_, q_;
   int n_;
-  MatN J_, Jp_, Jm_;
-  VecN fp_, fq_, a_, b_, xs_;
+  Mat Bp_, Bm_;
+  Vec fp_, fq_, a_, b_, xs_, fs_;
 };
 
-template <int N>
 SecondVariation integrate(const Model& m, const std::string& p, const std::string& q,
                           ConstVecRef x0, double T, ConstVecRef v, const IntegratorOptions& io) {
   const int n = m.dim();
-  Rhs<N> rhs(m, p, q);
+  Rhs rhs(m, p, q);
   State z(static_cast<std::size_t>(rhs.size()), 0.0);
   Eigen::Map<Vec>(z.data(), n) = x0;
   Eigen::Map<Mat>(z.data() + n, n, n).setIdentity();
@@ -169,8 +153,7 @@ SecondVariation integrate(const Model& m, const std::string& p, const std::strin
 SecondVariation second_variation(const Model& m, const std::string& p, const std::string& q,
                                  ConstVecRef x0, double T, ConstVecRef v,
                                  const IntegratorOptions& io) {
-  if (m.dim() == 9) return integrate<9>(m, p, q, x0, T, v, io);
-  return integrate<Eigen::Dynamic>(m, p, q, x0, T, v, io);
+  return integrate(m, p, q, x0, T, v, io);
 }
 
 }  // namespace stsp::detail
