@@ -3,7 +3,8 @@
 // Dopri5, tangent vectors at 20x the state's tolerances), the run
 // bench/lyapunov_scipy.py repeats in SciPy; the same for Lorenz; and, for
 // comparison, the strict (tangents as strictly controlled as the state) and
-// the state-only error control. The 100 s averaging is the quick mode's job
+// the state-only error control, and the state+columns control (tangent
+// entries against their column's size, at 100x). The 100 s averaging is the quick mode's job
 // (bench/run_all.sh --quick).
 #include <benchmark/benchmark.h>
 
@@ -14,7 +15,7 @@
 
 namespace {
 
-enum class Control { Default, Strict, StateOnly };
+enum class Control { Default, Strict, StateOnly, Columns };
 
 void run(benchmark::State& state, const stsp::Model& m, stsp::Method method, double duration,
          Control control) {
@@ -23,6 +24,7 @@ void run(benchmark::State& state, const stsp::Model& m, stsp::Method method, dou
   o.duration = duration;
   if (control == Control::Strict) o.tangent_tolerance = 1.0;
   if (control == Control::StateOnly) o.error_control = stsp::ErrorControl::State;
+  if (control == Control::Columns) o.error_control = stsp::ErrorControl::StateAndTangentColumns;
   stsp::LyapunovResult r;
   for (auto _ : state) {
     r = stsp::lyapunov_spectrum(m, m.default_initial_state(), o);
@@ -51,6 +53,10 @@ BENCHMARK_CAPTURE(BM_LyapunovC1, dopri5_strict_1000s, stsp::Method::Dopri5, 1000
     ->Iterations(3);
 BENCHMARK_CAPTURE(BM_LyapunovC1, dopri5_state_only_1000s, stsp::Method::Dopri5, 1000.0,
                   Control::StateOnly)
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(3);
+BENCHMARK_CAPTURE(BM_LyapunovC1, dopri5_columns_1000s, stsp::Method::Dopri5, 1000.0,
+                  Control::Columns)
     ->Unit(benchmark::kMillisecond)
     ->Iterations(3);
 BENCHMARK_CAPTURE(BM_LyapunovC1, dopri5_100s, stsp::Method::Dopri5, 100.0, Control::Default)

@@ -34,11 +34,13 @@ void add_lyapunov_options(CLI::App& sub, LyapunovCliOptions& o) {
       ->capture_default_str();
   sub.add_option("--error-control", o.error_control,
                  "what the step-size control watches: state (the tangent vectors ride on its "
-                 "steps) or state+tangents")
+                 "steps), state+tangents (each tangent entry to its own size) or "
+                 "state+columns (each tangent entry to its column's size)")
       ->capture_default_str();
   sub.add_option("--tangent-tolerance", l.tangent_tolerance,
-                 "with state+tangents: the tangent vectors' tolerances as a multiple of "
-                 "--rtol and --atol (>= 1; 0: 20 for dopri5, 1 for bdf and adams)")
+                 "with state+tangents or state+columns: the tangent vectors' tolerances as a "
+                 "multiple of --rtol and --atol (>= 1; 0: 100 with state+columns and 20 with "
+                 "state+tangents for dopri5, 1 for bdf and adams)")
       ->capture_default_str();
   sub.add_option("--x0", o.x0, "initial state, comma-separated (default: the model's)")
       ->check(non_empty());

@@ -125,7 +125,7 @@ class CvodesCarrier final : public VariationalFlow::Carrier {
       if (cols > 0)
         slot->enable_sensitivities(
             cols, with_parameter ? std::vector<std::string>{o_.parameter} : std::vector<std::string>{},
-            o_.error_control == ErrorControl::StateAndTangents, o_.tangent_tolerance);
+            o_.error_control != ErrorControl::State, o_.tangent_tolerance);
     }
     current_ = slot.get();
   }

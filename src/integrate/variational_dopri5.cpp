@@ -25,21 +25,38 @@ namespace odeint = boost::numeric::odeint;
 // over the state (the first n components of z) and, unless `derivatives`
 // is 0, over the rest of z with its terms divided by `derivative_factor`.
 // Without them the derivatives ride along on the state's steps, as CVODES
-// does with sensitivity error control off.
+// does with sensitivity error control off. With `columns`, |z_i| of a
+// derivative entry is the largest |z_j| of its column of n entries (the
+// entries after the last whole column, the divergence, keep their own).
 class StateErrorChecker {
  public:
   using value_type = double;
   // Odeint's controlled stepper names error_checker_type() as a default
   // argument, which clang instantiates; every use passes the tolerances.
-  StateErrorChecker() : StateErrorChecker(1e-6, 1e-6, 0, 0, 1.0) {}
+  StateErrorChecker() : StateErrorChecker(1e-6, 1e-6, 0, 0, 1.0, false) {}
   StateErrorChecker(double eps_abs, double eps_rel, std::size_t n, std::size_t derivatives,
-                    double derivative_factor)
+                    double derivative_factor, bool columns)
       : abs_(eps_abs), rel_(eps_rel), n_(n), end_(n + derivatives),
-        inv_factor_(1.0 / derivative_factor) {}
+        inv_factor_(1.0 / derivative_factor), columns_(columns && n > 0) {}
   template <class Algebra, class StateT, class Deriv, class Err, class Time>
   double error(Algebra&, const StateT& x_old, const Deriv& dxdt_old, Err& x_err, Time dt) const {
     const double adt = std::abs(dt);
     double e = 0;
+    if (columns_) {
+      auto term = [&](std::size_t i, double size) {
+        return std::abs(x_err[i]) / (abs_ + rel_ * (size + adt * std::abs(dxdt_old[i])));
+      };
+      for (std::size_t i = 0; i < n_; ++i) e = std::max(e, term(i, std::abs(x_old[i])));
+      double d = 0;  // the derivatives' terms, before the factor
+      std::size_t i = n_;
+      for (; i + n_ <= end_; i += n_) {
+        double size = 0;
+        for (std::size_t r = 0; r < n_; ++r) size = std::max(size, std::abs(x_old[i + r]));
+        for (std::size_t r = 0; r < n_; ++r) d = std::max(d, term(i + r, size));
+      }
+      for (; i < end_; ++i) d = std::max(d, term(i, std::abs(x_old[i])));
+      return std::max(e, d * inv_factor_);
+    }
     if (end_ < kChunk) {  // small systems: the plain loop is quicker
       auto term = [&](std::size_t i) {
         return std::abs(x_err[i]) /
@@ -76,6 +93,7 @@ class StateErrorChecker {
   double abs_, rel_;
   std::size_t n_, end_;
   double inv_factor_;
+  bool columns_;
 };
 
 // The augmented state z and its stepper. The three-neuron network with its
@@ -114,8 +132,9 @@ class Dopri5Carrier final : public VariationalFlow::Carrier {
     if (!engine_ || size != size_) {
       const std::size_t n = static_cast<std::size_t>(n_);
       const std::size_t derivatives = o_.error_control == ErrorControl::State ? 0 : size - n;
-      const StateErrorChecker checker(o_.integrator.atol, o_.integrator.rtol, n, derivatives,
-                                      o_.tangent_tolerance);
+      const StateErrorChecker checker(
+          o_.integrator.atol, o_.integrator.rtol, n, derivatives, o_.tangent_tolerance,
+          o_.error_control == ErrorControl::StateAndTangentColumns);
       const odeint::default_step_adjuster<double, double> adjuster(o_.integrator.max_step);
       auto make = [&](auto tag) {
         using E = Engine<typename decltype(tag)::type>;

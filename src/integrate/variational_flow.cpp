@@ -13,14 +13,17 @@ std::string error_control_name(ErrorControl e) {
   switch (e) {
     case ErrorControl::State: return "state";
     case ErrorControl::StateAndTangents: return "state+tangents";
+    case ErrorControl::StateAndTangentColumns: return "state+columns";
   }
   return "?";
 }
 
 ErrorControl parse_error_control(const std::string& name) {
-  for (ErrorControl e : {ErrorControl::State, ErrorControl::StateAndTangents})
+  for (ErrorControl e : {ErrorControl::State, ErrorControl::StateAndTangents,
+                         ErrorControl::StateAndTangentColumns})
     if (name == error_control_name(e)) return e;
-  throw InputError(fmt::format("unknown error control '{}' (known: state, state+tangents)", name));
+  throw InputError(fmt::format(
+      "unknown error control '{}' (known: state, state+tangents, state+columns)", name));
 }
 
 void VariationalFlowOptions::validate() const {

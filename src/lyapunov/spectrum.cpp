@@ -114,8 +114,9 @@ struct Reorthonormalised {
   double log_contraction = 0;  // max_i log(|V_i| / R_ii)
 };
 
-// `where` names the place in the error message.
-Reorthonormalised reorthonormalise(const Mat& V, const std::string& where) {
+// The error message names the time t; formatted only on failure (this runs
+// thousands of times per spectrum).
+Reorthonormalised reorthonormalise(const Mat& V, double t) {
   const Eigen::Index n = V.rows(), k = V.cols();
   Eigen::HouseholderQR<Mat> qr(V);
   Reorthonormalised out;
@@ -125,7 +126,8 @@ Reorthonormalised reorthonormalise(const Mat& V, const std::string& where) {
     const double r = qr.matrixQR()(i, i);
     if (!(std::abs(r) > 0) || !std::isfinite(r))
       throw NumericalError(fmt::format(
-          "tangent vector {} collapsed {} (R_ii = {}); shorten the interval", i + 1, where, r));
+          "tangent vector {} collapsed at t = {:.10g} (R_ii = {}); shorten the interval", i + 1,
+          t, r));
     if (r < 0) out.Q.col(i) = -out.Q.col(i);
     out.log_r[i] = std::log(std::abs(r));
     out.log_contraction = std::max(out.log_contraction, std::log(V.col(i).norm()) - out.log_r[i]);
@@ -162,7 +164,8 @@ LyapunovResult lyapunov_spectrum(const Model& m, ConstVecRef x0, const LyapunovO
   fo.error_control = o.error_control;
   fo.tangent_tolerance = o.tangent_tolerance > 0        ? o.tangent_tolerance
                          : is_cvode(o.integrator.method) ? 1.0
-                                                         : 20.0;
+                         : o.error_control == ErrorControl::StateAndTangentColumns ? 100.0
+                                                                                   : 20.0;
   fo.first_step = 1e-4;  // the controller finds its step within a few steps
   fo.keep_step_size = true;  // every interval continues the one trajectory
   VariationalFlow flow(m, fo);
@@ -200,7 +203,7 @@ LyapunovResult lyapunov_spectrum(const Model& m, ConstVecRef x0, const LyapunovO
     if (boundary - stop < 1e-6 * h) stop = boundary;  // no sliver interval
     flow.reset(t, x, Q);
     flow.advance(stop);
-    auto qr = reorthonormalise(flow.tangents(), fmt::format("at t = {:.10g}", stop));
+    auto qr = reorthonormalise(flow.tangents(), stop);
     if (adaptive) {
       const double len = stop - t;
       const double lc = std::max(qr.log_contraction, 1e-3);

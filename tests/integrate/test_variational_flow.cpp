@@ -49,7 +49,8 @@ TEST(VariationalFlow, TangentsAndParameterColumnMatchFiniteDifferences) {
   const std::pair<ErrorControl, double> controls[] = {
       {ErrorControl::State, 1.0},
       {ErrorControl::StateAndTangents, 1.0},
-      {ErrorControl::StateAndTangents, 100.0}};
+      {ErrorControl::StateAndTangents, 100.0},
+      {ErrorControl::StateAndTangentColumns, 100.0}};
   for (Method meth : kCarriers) {
     for (auto [ec, factor] : controls) {
       SCOPED_TRACE(method_name(meth) + " " + error_control_name(ec) + " " + std::to_string(factor));
@@ -146,6 +147,12 @@ TEST(VariationalFlow, ErrorControlOnTheTangentsTakesMoreSteps) {
   const long strict = steps(ErrorControl::StateAndTangents, 1.0);
   EXPECT_GT(loose, state);
   EXPECT_GT(strict, loose);
+  // Measured against its column's size, an entry near zero no longer holds
+  // the step to the absolute tolerance: fewer steps at the same factor, more
+  // than the state alone.
+  const long columns = steps(ErrorControl::StateAndTangentColumns, 100.0);
+  EXPECT_LT(columns, loose);
+  EXPECT_GT(columns, state);
 }
 
 TEST(VariationalFlow, RejectsBadInput) {
@@ -162,6 +169,7 @@ TEST(VariationalFlow, RejectsBadInput) {
   tight.tangent_tolerance = 0.5;
   EXPECT_THROW(VariationalFlow(m, tight), InputError);
   EXPECT_EQ(parse_error_control("state+tangents"), ErrorControl::StateAndTangents);
+  EXPECT_EQ(parse_error_control("state+columns"), ErrorControl::StateAndTangentColumns);
   EXPECT_THROW(parse_error_control("tangents"), InputError);
   for (Method meth : kCarriers) {
     SCOPED_TRACE(method_name(meth));

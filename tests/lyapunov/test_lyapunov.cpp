@@ -199,6 +199,22 @@ TEST(Lyapunov, DefaultErrorControlKeepsC1SpectrumOfTheStrictPath) {
   stsp_test::expect_default_error_control_keeps_spectrum(*c1(), 1e-4);
 }
 
+// The state+columns control (tangent entries measured against their
+// column's size, at 100x the tolerances) keeps C1's 1000 s spectrum of the
+// default path to 1e-4 in every exponent (the degenerate ones as a set), for
+// at most 70 % of its steps.
+TEST(Lyapunov, TangentColumnControlKeepsC1SpectrumOfTheDefaultPath) {
+  const auto m = c1();
+  LyapunovOptions columns;
+  columns.integrator.method = Method::Dopri5;
+  const LyapunovOptions reference = columns;
+  columns.error_control = ErrorControl::StateAndTangentColumns;
+  const auto a = lyapunov_spectrum(*m, m->default_initial_state(), columns);
+  stsp_test::expect_spectrum_of_path(*m, a, reference, 1e-4, 0.7);
+  // Its own check, looser than the default's 1e-5 by the factor's trade.
+  EXPECT_NEAR(a.sum, a.mean_divergence, 1e-4);
+}
+
 // CVODES keeps its tangents as strictly controlled as the state by default.
 TEST(Lyapunov, CvodesDefaultIsTheStrictPath) {
   Lorenz m;

@@ -1,9 +1,10 @@
 #pragma once
-// The Lyapunov spectrum with the default error control against the strict
-// one (tangent vectors as strictly error-controlled as the state), at the
-// same duration, start and tolerances: every exponent within `tolerance`,
-// in Gram-Schmidt order except the degenerate -1/T_u ones of U_max = 1
-// (their order among themselves is arbitrary), which are compared as a set.
+// A Lyapunov spectrum against a reference path at the same duration, start
+// and tolerances (the default error control against the strict one, tangent
+// vectors as strictly error-controlled as the state; the state+columns
+// control against the default). Every exponent within `tolerance`, in
+// Gram-Schmidt order except the degenerate -1/T_u ones of U_max = 1 (their
+// order among themselves is arbitrary), which are compared as a set.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -15,15 +16,12 @@
 
 namespace stsp_test {
 
-inline void expect_default_error_control_keeps_spectrum(const stsp::Model& m,
-                                                        double tolerance) {
-  stsp::LyapunovOptions fast;  // the defaults, with the command line's integrator
-  fast.integrator.method = stsp::Method::Dopri5;
-  stsp::LyapunovOptions strict = fast;
-  strict.error_control = stsp::ErrorControl::StateAndTangents;
-  strict.tangent_tolerance = 1.0;
-  const auto a = stsp::lyapunov_spectrum(m, m.default_initial_state(), fast);
-  const auto b = stsp::lyapunov_spectrum(m, m.default_initial_state(), strict);
+// The default path against one reference; `fewer_steps`: the default's
+// steps must be below this fraction of the reference's.
+inline void expect_spectrum_of_path(const stsp::Model& m, const stsp::LyapunovResult& a,
+                                    const stsp::LyapunovOptions& reference, double tolerance,
+                                    double fewer_steps) {
+  const auto b = stsp::lyapunov_spectrum(m, m.default_initial_state(), reference);
   ASSERT_EQ(a.exponents.size(), b.exponents.size());
   const double rate = 1.0 / m.parameter("tu");
   auto degenerate = [&](double l) { return m.parameter("umax") == 1 && std::abs(l + rate) < 0.01; };
@@ -44,8 +42,19 @@ inline void expect_default_error_control_keeps_spectrum(const stsp::Model& m,
   EXPECT_EQ(a.verdict, b.verdict);
   EXPECT_NEAR(a.mean_divergence, b.mean_divergence, 1e-6);
   // What the default is for: fewer steps.
-  EXPECT_LT(static_cast<double>(a.stats.steps), 0.65 * static_cast<double>(b.stats.steps))
+  EXPECT_LT(static_cast<double>(a.stats.steps), fewer_steps * static_cast<double>(b.stats.steps))
       << a.stats.steps << " vs " << b.stats.steps;
+}
+
+inline void expect_default_error_control_keeps_spectrum(const stsp::Model& m,
+                                                        double tolerance) {
+  stsp::LyapunovOptions fast;  // the defaults, with the command line's integrator
+  fast.integrator.method = stsp::Method::Dopri5;
+  const auto a = stsp::lyapunov_spectrum(m, m.default_initial_state(), fast);
+  stsp::LyapunovOptions strict = fast;
+  strict.error_control = stsp::ErrorControl::StateAndTangents;
+  strict.tangent_tolerance = 1.0;
+  expect_spectrum_of_path(m, a, strict, tolerance, 0.65);
 }
 
 }  // namespace stsp_test

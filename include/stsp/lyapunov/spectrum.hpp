@@ -57,7 +57,18 @@ struct LyapunovOptions {
   // The exponent that moves most moves by about the residual. 20 keeps it
   // below 1e-5 at C1 and 1e-6 at Lorenz. CVODES gains nothing from looser
   // tangents (its cost is the restart at every interval) and they move
-  // C1's -29.5 by 4e-4. 0: 20 with Dopri5, 1 with CVODES.
+  // C1's -29.5 by 4e-4.
+  // With state+columns each tangent entry's tolerance scales with the
+  // largest entry of its column: what log R_ii needs is the column's
+  // relative accuracy, and entries near zero no longer hold the step to the
+  // absolute tolerance. C1, 1000 s (steps; Liouville residual; largest
+  // exponent deviation from the state+tangents path at 20, the default):
+  //   columns, factor 10: 194k, 6.9e-6    factor 15: 181k, 9.5e-6
+  //   factor 20: 174k, 1.2e-5, 7.5e-6     factor 100: 144k, 4.2e-5, 3.6e-5
+  // (chaos-U4 at 100: 151k -> 103k steps, 1.2e-5). The exponent that moves
+  // is the most contracting one. Lorenz gains little (171k -> 164k at 20).
+  // 0: 100 with state+columns and Dopri5, 20 with state+tangents and
+  // Dopri5, 1 with CVODES.
   ErrorControl error_control = ErrorControl::StateAndTangents;
   double tangent_tolerance = 0.0;
   // Called with the fraction done (0..1) about a hundred times per run.
