@@ -44,7 +44,8 @@ TEST(ClosedLoopLyapunovLong, C1AgreesAtHalfTheStep) {
 }
 
 // The slow ramp S2 (240, 380) -> S1 (250, 530) over 1500 s ends in the
-// symmetry-broken snake; eight random starts at S1 find it next to the circle.
+// symmetry-broken snake; of 32 random starts at S1 some find it next to the
+// circle (2 of 32 with seed 1, none of the first 8).
 TEST(CoexistingModesLong, TheSlowRampAndRandomStartsFindTheS1Snake) {
   const auto c = loop("S1");
   SurveyOptions o;
@@ -71,7 +72,7 @@ TEST(CoexistingModesLong, TheSlowRampAndRandomStartsFindTheS1Snake) {
   s.tau_min = 5;
   s.tau_max = 60;
   s.threads = 2;
-  const auto runs = survey_starts(c, random_robot_starts(c.robots.front().network, 8, 1), s);
+  const auto runs = survey_starts(c, random_robot_starts(c.robots.front().network, 32, 1), s);
   bool circle = false, snake = false;
   for (const auto& g : distinct_modes(runs)) {
     const auto& m = runs[g.example].mode;
