@@ -6,9 +6,14 @@ written into docs/benchmarks.md between the markers
     <!-- bench/run_all.sh: end -->
 
 (everything between them is replaced), with the figure of the network
-scaling into docs/figures/network_scaling.png.
+scaling into docs/figures/network_scaling.png; the table of the issues'
+targets (bench/targets.py) goes into README.md between
 
-usage: bench/bench_report.py RESULTS_JSON [--doc docs/benchmarks.md] [--figure PNG]
+    <!-- bench/run_all.sh targets: begin -->
+    <!-- bench/run_all.sh targets: end -->
+
+usage: bench/bench_report.py RESULTS_JSON [--doc docs/benchmarks.md] [--readme README.md]
+                             [--figure PNG]
 """
 import argparse
 import json
@@ -16,8 +21,11 @@ import sys
 from pathlib import Path
 
 import bench_common as bc  # first: it selects Debian's Python
+import targets
 
 BEGIN, END = "<!-- bench/run_all.sh: begin -->", "<!-- bench/run_all.sh: end -->"
+TARGETS_BEGIN = "<!-- bench/run_all.sh targets: begin -->"
+TARGETS_END = "<!-- bench/run_all.sh targets: end -->"
 SECTIONS = ["integrate", "orbit", "lyapunov", "scan", "continuation", "robot", "robot-scan"]
 
 
@@ -67,6 +75,9 @@ def markdown(results):
             exp = "—" if s["exponent"] is None else f"{s['exponent']:.2f}"
             out.append(f"| {s['label']} | "
                        + " | ".join(fmt_time(cost.get(n)) for n in ns) + f" | {exp} |")
+    goals = targets.markdown(results)
+    if goals:
+        out += ["", goals]
     out += ["", "Checks of the same run:", ""]
     for key in SECTIONS + ["network"]:
         for c in results["sections"].get(key, {}).get("checks", []):
@@ -74,23 +85,32 @@ def markdown(results):
     return "\n".join(out)
 
 
-def rewrite_doc(doc, text):
+def rewrite_doc(doc, text, begin=BEGIN, end=END):
     s = Path(doc).read_text()
-    if BEGIN not in s or END not in s:
-        sys.exit(f"bench: {doc} has no '{BEGIN}' ... '{END}' section to rewrite")
-    head, rest = s.split(BEGIN, 1)
-    _, tail = rest.split(END, 1)
-    Path(doc).write_text(f"{head}{BEGIN}\n{text}\n{END}{tail}")
+    if begin not in s or end not in s:
+        sys.exit(f"bench: {doc} has no '{begin}' ... '{end}' section to rewrite")
+    head, rest = s.split(begin, 1)
+    _, tail = rest.split(end, 1)
+    # Through a temporary file: an interrupted rewrite leaves the page whole.
+    tmp = Path(f"{doc}.tmp")
+    tmp.write_text(f"{head}{begin}\n{text}\n{end}{tail}")
+    tmp.replace(doc)
+
+
+def rewrite_readme(readme, results):
+    rewrite_doc(readme, targets.markdown(results), TARGETS_BEGIN, TARGETS_END)
 
 
 def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("results")
     ap.add_argument("--doc", default=str(bc.ROOT / "docs" / "benchmarks.md"))
+    ap.add_argument("--readme", default=str(bc.ROOT / "README.md"))
     ap.add_argument("--figure", default=str(bc.ROOT / "docs" / "figures" / "network_scaling.png"))
     args = ap.parse_args()
     results = json.loads(Path(args.results).read_text())
     rewrite_doc(args.doc, markdown(results))
+    rewrite_readme(args.readme, results)
     if "network" in results["sections"]:
         import network_scaling
         Path(args.figure).parent.mkdir(parents=True, exist_ok=True)

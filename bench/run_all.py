@@ -2,8 +2,9 @@
 """Every benchmark docs/benchmarks.md quotes, each next to its baseline in
 this one run: prints one table with the machine's load average before and
 after, writes it as JSON (BUILD_DIR/bench/results.json) and, unless
---no-docs, rewrites the generated section of docs/benchmarks.md and the
-figure docs/figures/network_scaling.png from that JSON.
+--no-docs, rewrites the generated section of docs/benchmarks.md, the
+targets table of README.md and the figure docs/figures/network_scaling.png
+from that JSON.
 
 Figures are CPU times, the least of a few repetitions (SciPy's too): on a
 shared machine the least disturbed one. Only a run on a quiet machine (load
@@ -84,10 +85,11 @@ def main():
     if not args.no_docs and not args.quick and args.only is None:
         doc = bc.ROOT / "docs" / "benchmarks.md"
         bench_report.rewrite_doc(doc, bench_report.markdown(results))
+        bench_report.rewrite_readme(bc.ROOT / "README.md", results)
         fig = bc.ROOT / "docs" / "figures" / "network_scaling.png"
         fig.parent.mkdir(parents=True, exist_ok=True)
         network_scaling.plot(results["sections"]["network"], fig)
-        print(f"bench: rewrote {doc.relative_to(bc.ROOT)} and {fig.relative_to(bc.ROOT)}",
+        print(f"bench: rewrote {doc.relative_to(bc.ROOT)}, README.md and {fig.relative_to(bc.ROOT)}",
               file=sys.stderr)
     busy = max(results["load_before"][0], results["load_after"][0])
     if busy > 0.5 * (results["machine"]["cores"] or 1):

@@ -65,9 +65,11 @@ def main():
         # must be the printed table, and the rest of the page unchanged.
         doc = tmp / "benchmarks.md"
         shutil.copy(HERE.parent / "docs" / "benchmarks.md", doc)
+        readme = tmp / "README.md"
+        shutil.copy(HERE.parent / "README.md", readme)
         fig = tmp / "network_scaling.png"
-        subprocess.run([str(HERE / "bench_report.py"), str(js), "--doc", str(doc), "--figure",
-                        str(fig)], check=True)
+        subprocess.run([str(HERE / "bench_report.py"), str(js), "--doc", str(doc), "--readme",
+                        str(readme), "--figure", str(fig)], check=True)
         text = doc.read_text()
         begin, end = "<!-- bench/run_all.sh: begin -->", "<!-- bench/run_all.sh: end -->"
         inner = text.split(begin, 1)[1].split(end, 1)[0].strip()
@@ -76,6 +78,25 @@ def main():
         orig = (HERE.parent / "docs" / "benchmarks.md").read_text()
         if text.split(begin)[0] != orig.split(begin)[0] or text.split(end)[1] != orig.split(end)[1]:
             fail("the rewrite changed the page outside its markers")
+        # The README's targets: every section's target judged, and the same
+        # table as the one inside the printed report.
+        tb, te = "<!-- bench/run_all.sh targets: begin -->", "<!-- bench/run_all.sh targets: end -->"
+        goals = readme.read_text().split(tb, 1)[1].split(te, 1)[0].strip()
+        # The quick jobs are not the targets' jobs (no 16 x 16 robot scan, no
+        # Lorenz spectrum): those rows must say so, not judge another job.
+        verdicts = [l.rsplit("|", 2)[-2].strip() for l in goals.splitlines()
+                    if l.startswith("| 1")]
+        if len(verdicts) < 13 or not set(verdicts) <= {"met", "missed", "not measured"}:
+            fail(f"the README's targets table does not list every target:\n{goals}")
+        if not any(l.startswith("| 12 | 16 × 16") and l.endswith("| not measured |")
+                   for l in goals.splitlines()):
+            fail("the quick run's 2 x 4 robot scan was judged against the 16 x 16 target")
+        if goals not in table:
+            fail("the README's targets table is not the one in the printed report")
+        rorig = (HERE.parent / "README.md").read_text()
+        if (readme.read_text().split(tb)[0] != rorig.split(tb)[0]
+                or readme.read_text().split(te)[1] != rorig.split(te)[1]):
+            fail("the rewrite changed the README outside its markers")
         if not fig.exists() or fig.stat().st_size < 1000:
             fail("the network figure was not written")
     print("test_run_all: quick run, JSON, table and docs rewrite consistent")
