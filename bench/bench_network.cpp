@@ -258,9 +258,10 @@ void BM_NetworkLeadingMultipliers(benchmark::State& state) {
   state.counters["ritz_residual"] = fl.ritz_residual;
 }
 // Near a symmetric state the multipliers come in tight clusters of about N
-// each, and explicit restarts grow the Krylov space until it resolves them:
-// the product count depends on the clusters (10, 25, 196, 317, 25 at
-// N = 3, 10, 30, 100, 300 in one run).
+// each; the Krylov-Schur restarts keep the wanted invariant subspace, and
+// the product count (deterministic) depends on the clusters: 10, 25, 70,
+// 106, 25 at N = 3, 10, 30, 100, 300, where the explicit restarts from one
+// vector this replaced needed 10, 25, 196, 317, 25.
 BENCHMARK(BM_NetworkLeadingMultipliers)
     ->Arg(3)->Arg(10)->Arg(30)->Arg(100)->Arg(300)
     ->Unit(benchmark::kMillisecond);

@@ -1,6 +1,9 @@
 // Matrix-free shooting (Newton-GMRES) and leading Floquet multipliers
-// (restarted Arnoldi), both on monodromy-vector products.
+// (Arnoldi with Krylov-Schur restarts), both on monodromy-vector products.
+#include <Eigen/Eigenvalues>
+#include <Eigen/QR>
 #include <algorithm>
+#include <complex>
 #include <cmath>
 #include <fmt/format.h>
 #include <numeric>
@@ -271,33 +274,107 @@ ShootingResult shoot_matrix_free(const Model& m, ConstVecRef x0, double period,
   return finish("converged");
 }
 
+namespace {
+
+// An orthonormal real basis U (m x p) of H's invariant subspace belonging to
+// its p eigenvalues of largest modulus, p raised by one where the cut would
+// split a complex-conjugate pair. From the complex Schur form, reordered by
+// swapping neighbouring diagonal entries (a unitary rotation each), so the
+// basis stays well-conditioned where eigenvectors are not (clusters,
+// Jordan blocks); the real span of the leading Schur vectors' real and
+// imaginary parts is the real invariant subspace of a conjugation-closed set.
+Mat leading_invariant_basis(const Mat& H, int& p) {
+  using C = std::complex<double>;
+  const Eigen::Index m = H.rows();
+  Eigen::ComplexSchur<Mat> cs(H, true);
+  if (cs.info() != Eigen::Success) throw NumericalError("Krylov-Schur: Schur form failed");
+  Eigen::MatrixXcd T = cs.matrixT(), Q = cs.matrixU();
+  std::vector<int> order(static_cast<std::size_t>(m));
+  std::iota(order.begin(), order.end(), 0);
+  std::stable_sort(order.begin(), order.end(), [&](int a, int b) {
+    return eigenvalue_before(std::abs(T(a, a)), T(a, a).imag(), std::abs(T(b, b)), T(b, b).imag());
+  });
+  if (p < m) {
+    const C last = T(order[static_cast<std::size_t>(p - 1)], order[static_cast<std::size_t>(p - 1)]);
+    const C next = T(order[static_cast<std::size_t>(p)], order[static_cast<std::size_t>(p)]);
+    if (last.imag() != 0 && std::abs(next - std::conj(last)) <= 1e-10 * std::abs(last)) ++p;
+  }
+  std::vector<char> wanted(static_cast<std::size_t>(m), 0);
+  for (int i = 0; i < p; ++i) wanted[static_cast<std::size_t>(order[static_cast<std::size_t>(i)])] = 1;
+  // Bubble every wanted entry up to the first free place.
+  int placed = 0;
+  for (Eigen::Index k = 0; k < m && placed < p; ++k) {
+    if (!wanted[static_cast<std::size_t>(k)]) continue;
+    for (Eigen::Index j = k; j > placed; --j) {
+      // Swap diagonal entries j-1 and j: the first column of the rotation
+      // is T's eigenvector for T(j, j) in the 2 x 2 block.
+      const C a = T(j - 1, j - 1), b = T(j - 1, j), c = T(j, j);
+      const C x1 = b, x2 = c - a;
+      const double r = std::hypot(std::abs(x1), std::abs(x2));
+      if (r == 0) continue;  // equal entries: nothing to swap
+      const C g1 = x1 / r, g2 = x2 / r;
+      // G = [g1, -conj(g2); g2, conj(g1)]: T <- G^H T G, Q <- Q G.
+      for (Eigen::Index col = 0; col < m; ++col) {
+        const C t1 = T(j - 1, col), t2 = T(j, col);
+        T(j - 1, col) = std::conj(g1) * t1 + std::conj(g2) * t2;
+        T(j, col) = -g2 * t1 + g1 * t2;
+      }
+      for (Eigen::Index row = 0; row < m; ++row) {
+        const C t1 = T(row, j - 1), t2 = T(row, j);
+        T(row, j - 1) = t1 * g1 + t2 * g2;
+        T(row, j) = -t1 * std::conj(g2) + t2 * std::conj(g1);
+        const C q1 = Q(row, j - 1), q2 = Q(row, j);
+        Q(row, j - 1) = q1 * g1 + q2 * g2;
+        Q(row, j) = -q1 * std::conj(g2) + q2 * std::conj(g1);
+      }
+      T(j, j - 1) = 0;
+    }
+    wanted[static_cast<std::size_t>(k)] = 0;
+    ++placed;
+  }
+  Mat W(m, 2 * p);
+  W << Q.leftCols(p).real(), Q.leftCols(p).imag();
+  Eigen::ColPivHouseholderQR<Mat> qr(W);
+  return Mat(qr.householderQ()).leftCols(p);
+}
+
+}  // namespace
+
 FloquetResult leading_floquet(const Model& m, ConstVecRef x0, double period,
                               const IntegratorOptions& integrator, const KrylovOptions& k,
                               double marginal_band) {
   const int n = m.dim();
   k.validate(n);
   const int want = k.leading;
-  int dim = std::min(n, k.arnoldi_dim > 0 ? k.arnoldi_dim : std::max(2 * want + 10, 24));
+  const int dim = std::min(n, k.arnoldi_dim > 0 ? k.arnoldi_dim : std::max(2 * want + 10, 24));
   MonodromyProduct M(m, integrator);
   M.at(x0, period);
-  Vec start = spread_vector(n, 0.0);
   Eigen::VectorXcd theta;
   Eigen::MatrixXcd Y;  // the wanted Ritz vectors, unit length
   Vec resid;
   const double tiny = 1e-13;
   int fresh = 0;
   double dropped = 0;  // the largest |w| replaced by a fresh direction
-  for (int cycle = 0;; ++cycle) {
-    Mat V(n, dim + 1), H = Mat::Zero(dim + 1, dim);
+  // A Krylov decomposition M V_k = V_k H_k + v_{k+1} b^T, grown by Arnoldi
+  // steps to k = dim and restarted on the invariant subspace of the wanted
+  // Ritz values (Stewart's Krylov-Schur): a restart keeps that subspace
+  // whole instead of squeezing it into one start vector, so each cycle
+  // costs only the dim - kept new products.
+  Mat V(n, dim + 1), H = Mat::Zero(dim + 1, dim);
+  {
+    const Vec start = spread_vector(n, 0.0);
     V.col(0) = start / start.norm();
-    for (int j = 0; j < dim; ++j) {
+  }
+  int kept = 0;
+  for (int cycle = 0;; ++cycle) {
+    for (int j = kept; j < dim; ++j) {
       Vec w = M.apply(V.col(j));
       const double scale = w.norm();
       orthogonalise(V, j + 1, w, H.col(j).data());
       double h = w.norm();
       if (j + 1 < n && h <= tiny * std::max(1.0, scale)) {
         // An invariant subspace: continue the basis with a fresh direction
-        // (subdiagonal 0, so the Arnoldi relation stays exact).
+        // (subdiagonal 0, so the Krylov relation stays exact).
         dropped = std::max(dropped, h);
         w = spread_vector(n, 1.0 + fresh++);
         orthogonalise(V, j + 1, w, nullptr);
@@ -308,7 +385,8 @@ FloquetResult leading_floquet(const Model& m, ConstVecRef x0, double period,
       }
       H(j + 1, j) = h;
     }
-    Eigen::EigenSolver<Mat> es(H.topLeftCorner(dim, dim), true);
+    const Mat Hk = H.topLeftCorner(dim, dim);
+    Eigen::EigenSolver<Mat> es(Hk, true);
     if (es.info() != Eigen::Success) throw NumericalError("Arnoldi: Hessenberg eigenvalues failed");
     const Eigen::VectorXcd ev = es.eigenvalues();
     std::vector<int> idx(static_cast<std::size_t>(dim));
@@ -319,6 +397,7 @@ FloquetResult leading_floquet(const Model& m, ConstVecRef x0, double period,
     theta.resize(want);
     Y.resize(n, want);
     resid.resize(want);
+    // After a cycle's Arnoldi steps only the last column reaches v_{dim+1}.
     const double beta = dim < n ? H(dim, dim - 1) : 0.0;
     for (int i = 0; i < want; ++i) {
       const int s = idx[static_cast<std::size_t>(i)];
@@ -331,18 +410,22 @@ FloquetResult leading_floquet(const Model& m, ConstVecRef x0, double period,
       resid[i] = std::abs(beta) * std::abs(sv[dim - 1]) / sv.norm() + dropped;
     }
     if (resid.maxCoeff() <= k.eigen_tolerance) break;
-    if (cycle >= k.arnoldi_restarts)
+    if (cycle >= k.arnoldi_restarts || dim == n)
       throw NumericalError(fmt::format("Arnoldi: the {} leading Ritz pairs reached a residual of "
                                        "{:.3g} > {:.3g} after {} restarts",
                                        want, resid.maxCoeff(), k.eigen_tolerance, cycle));
-    // Explicit restart from the wanted Ritz vectors (real and imaginary
-    // parts), so the next Krylov space starts inside their span.
-    // A tight cluster of multipliers around the wanted ones needs a larger
-    // space than the first guess: it grows by half each restart (at most
-    // the whole space, where Arnoldi is exact).
-    start.setZero(n);
-    dim = std::min(n, dim + dim / 2);
-    for (int i = 0; i < want; ++i) start += Y.col(i).real() + Y.col(i).imag();
+    // Keep the wanted pairs and half of the rest of the space.
+    kept = std::min(std::max(want + 1, (dim + want) / 2), dim - 2);
+    const Mat U = leading_invariant_basis(Hk, kept);
+    const Mat S = U.transpose() * Hk * U;
+    const Eigen::RowVectorXd b = beta * U.row(dim - 1);
+    const Mat Vk = V.leftCols(dim) * U;
+    const Vec next = V.col(dim);
+    V.leftCols(kept) = Vk;
+    V.col(kept) = next;
+    H.setZero();
+    H.topLeftCorner(kept, kept) = S;
+    H.row(kept).head(kept) = b;
   }
 
   FloquetResult r;

@@ -3,10 +3,16 @@
 // of all multipliers) on the same orbits.
 #include <gtest/gtest.h>
 
+#include <Eigen/Eigenvalues>
+#include <algorithm>
 #include <cmath>
+#include <complex>
+#include <vector>
 
 #include "stsp/core/error.hpp"
+#include "stsp/integrate/variational_flow.hpp"
 #include "stsp/model/factory.hpp"
+#include "stsp/orbit/periodic_qr.hpp"
 #include "stsp/model/stsp_network.hpp"
 #include "stsp/orbit/attractor.hpp"
 #include "stsp/orbit/krylov_shooting.hpp"
@@ -89,6 +95,44 @@ TEST(KrylovShooting, SameOrbitAndMultipliersAsDenseForFourNeurons) {
 TEST(KrylovShooting, SameOrbitAndMultipliersAsDenseForTenNeurons) {
   const auto m = network({10, 3.0, 400.0, 74.4});
   expect_same_orbit(m, one_active(m));
+}
+
+// Near a symmetric state of 30 neurons the multipliers of the 1 s flow map
+// come in tight clusters of about N each, and the 90-dimensional space is
+// much larger than the Krylov space of 24: several restarts are needed.
+// Every leading pair against the eigenvalues of the formed monodromy (the
+// same linear map: the products follow the state's own steps); the
+// Krylov-Schur restart keeps the wanted invariant subspace whole, where the
+// explicit restart from one vector it replaced needed 196 products here.
+TEST(KrylovShooting, RestartedArnoldiResolvesClusteredMultipliersOfThirtyNeurons) {
+  StspParameters par;
+  par.n = 30;
+  const IsolatedNetwork m(par);
+  auto integ = make_integrator(m, IntegratorOptions{});
+  integ->reset(0.0, m.default_initial_state());
+  integ->advance(1.0);
+  const Vec x = integ->state();
+  const IntegratorOptions io = ShootingOptions::default_integrator();
+  KrylovOptions k;
+  k.leading = 6;
+  const FloquetResult fm = leading_floquet(m, x, 1.0, io, k);
+  VariationalFlow flow(m, VariationalFlowOptions(io, ErrorControl::State));
+  flow.reset(0.0, x, Mat::Identity(m.dim(), m.dim()));
+  flow.advance(1.0);
+  Eigen::EigenSolver<Mat> es(flow.tangents(), false);
+  ASSERT_EQ(es.info(), Eigen::Success);
+  std::vector<std::complex<double>> dense(es.eigenvalues().begin(), es.eigenvalues().end());
+  std::sort(dense.begin(), dense.end(), [](auto a, auto b) {
+    return eigenvalue_before(std::abs(a), a.imag(), std::abs(b), b.imag());
+  });
+  ASSERT_EQ(fm.multipliers.size(), 6);
+  EXPECT_LE(fm.ritz_residual, k.eigen_tolerance);
+  for (int i = 0; i < 6; ++i)
+    EXPECT_LE(std::abs(fm.multipliers[i] - dense[static_cast<std::size_t>(i)]), 1e-7)
+        << "multiplier " << i << ": " << fm.multipliers[i] << " against "
+        << dense[static_cast<std::size_t>(i)];
+  EXPECT_GT(fm.products, 24);  // it did restart
+  EXPECT_LT(fm.products, 120);
 }
 
 TEST(KrylovShooting, AllMultipliersOfTheVanDerPolCycle) {

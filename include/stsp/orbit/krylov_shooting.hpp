@@ -33,7 +33,7 @@ struct KrylovOptions {
   int gmres_restart = 40;       // Krylov vectors before GMRES restarts
   int gmres_max_products = 400; // per Newton step
   // Arnoldi: Krylov dimension per cycle (0: max(2 leading + 10, 24), at
-  // most dim), explicit restarts, and the bound on each wanted Ritz pair's
+  // most dim, fixed), Krylov-Schur restarts, and the bound on each wanted Ritz pair's
   // residual |M y - mu y| (|y| = 1).
   int arnoldi_dim = 0;
   int arnoldi_restarts = 20;
@@ -50,7 +50,7 @@ ShootingResult shoot_matrix_free(const Model& m, ConstVecRef x0, double period,
                                  const ShootingOptions& o, const KrylovOptions& k);
 
 // The k leading Floquet multipliers of the orbit through x0 (period T) by
-// restarted Arnoldi on M v (integrator as for shooting). multipliers and
+// Arnoldi with Krylov-Schur restarts on M v (integrator as for shooting). multipliers and
 // its companions have k entries, sorted by decreasing modulus; method
 // "Arnoldi"; ritz_residual the largest |M y - mu y| of the k pairs;
 // trivial_distance the check (the trivial multiplier must be among the k);
