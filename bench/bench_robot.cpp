@@ -5,6 +5,11 @@
 // factors and their ratios.
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
+#include <chrono>
+#include <ctime>
+#include <vector>
+
 #include "stsp/model/presets.hpp"
 #include "stsp/robot/lyapunov.hpp"
 #include "stsp/robot/summary.hpp"
@@ -20,6 +25,8 @@ stsp::StspParameters preset(const char* name) {
   return stsp::select_presets(stsp::load_presets(), name).at(0).apply();
 }
 
+// bench/bench_robot.py counts the instructions of this function under
+// valgrind (--toggle-collect=*run_world*): keep the name.
 void run_world(benchmark::State& state, const WorldConfig& c) {
   long steps = 0;
   for (auto _ : state) {
@@ -75,8 +82,9 @@ BENCHMARK(BM_MazeChaosU4)->Unit(benchmark::kMillisecond);
 // the loop applied, recorded once before the timing, with the network and the
 // sensors off. The physics is the loop's, bit for bit (test
 // RobotLoop.ReplayedSliderForcesRepeatTheRunBitForBit), so the difference in
-// cost is what the loop adds to it.
-void run_replay(benchmark::State& state, WorldConfig c) {
+// cost is what the loop adds to it. replay_of() gives the loop's
+// configuration with its forces recorded.
+WorldConfig replay_of(WorldConfig c) {
   auto forces = std::make_shared<std::vector<std::array<double, 3>>>();
   {
     World loop(c);
@@ -87,8 +95,91 @@ void run_replay(benchmark::State& state, WorldConfig c) {
   }
   c.robots.front().controller = Controller::Replay;
   c.robots.front().replay_forces = forces;
-  run_world(state, c);
+  return c;
 }
+
+void run_replay(benchmark::State& state, const WorldConfig& c) {
+  run_world(state, replay_of(c));
+}
+
+double cpu_seconds() {
+  timespec ts{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
+}
+
+struct Seconds {
+  double cpu, wall;
+};
+
+// CPU and wall seconds of one 10 s run of the world.
+Seconds timed_run(const WorldConfig& c) {
+  const double c0 = cpu_seconds();
+  const auto w0 = std::chrono::steady_clock::now();
+  World w(c);
+  while (w.time() < kSimulated - 1e-12) w.step();
+  benchmark::DoNotOptimize(w.robot(0).position);
+  return {cpu_seconds() - c0,
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - w0).count()};
+}
+
+double quantile(std::vector<double> v, double q) {
+  std::sort(v.begin(), v.end());
+  const double pos = q * static_cast<double>(v.size() - 1);
+  const auto lo = static_cast<std::size_t>(pos);
+  const std::size_t hi = std::min(lo + 1, v.size() - 1);
+  return v[lo] + (pos - static_cast<double>(lo)) * (v[hi] - v[lo]);
+}
+
+// The closed loop and its replay interleaved in one process: every
+// iteration runs one of each, in alternating order, so that both see the
+// same drift of this shared machine's speed, and the ratio of each pair is
+// one sample of what the loop costs over its physics. Counters (not
+// averaged: one repetition): the medians of both runs' CPU times, and the
+// median, quartiles and extremes of the pairs' ratios loop / replay.
+void run_paired(benchmark::State& state, const WorldConfig& loop) {
+  const WorldConfig replay = replay_of(loop);
+  std::vector<double> t_loop, t_replay, w_loop, w_replay, ratio;
+  for (auto _ : state) {
+    const bool loop_first = t_loop.size() % 2 == 0;
+    const Seconds a = timed_run(loop_first ? loop : replay);
+    const Seconds b = timed_run(loop_first ? replay : loop);
+    const Seconds& l = loop_first ? a : b;
+    const Seconds& r = loop_first ? b : a;
+    t_loop.push_back(l.cpu);
+    t_replay.push_back(r.cpu);
+    w_loop.push_back(l.wall);
+    w_replay.push_back(r.wall);
+    ratio.push_back(l.cpu / r.cpu);
+  }
+  state.counters["loop_cpu_s"] = quantile(t_loop, 0.5);
+  state.counters["replay_cpu_s"] = quantile(t_replay, 0.5);
+  state.counters["loop_wall_s"] = quantile(w_loop, 0.5);
+  state.counters["replay_wall_s"] = quantile(w_replay, 0.5);
+  state.counters["ratio_median"] = quantile(ratio, 0.5);
+  state.counters["ratio_q1"] = quantile(ratio, 0.25);
+  state.counters["ratio_q3"] = quantile(ratio, 0.75);
+  state.counters["ratio_min"] = quantile(ratio, 0.0);
+  state.counters["ratio_max"] = quantile(ratio, 1.0);
+  state.counters["pairs"] = static_cast<double>(ratio.size());
+}
+
+constexpr int kPairs = 24;
+
+void BM_OpenGroundPaired(benchmark::State& state) {
+  WorldConfig c;
+  c.robots.front().network = preset("C1");
+  run_paired(state, c);
+}
+BENCHMARK(BM_OpenGroundPaired)->Iterations(kPairs)->Unit(benchmark::kMillisecond);
+
+void BM_MazePaired(benchmark::State& state) {
+  WorldConfig c;
+  c.layout = load_maze(default_maze_path());
+  c.robots.front().network = preset("chaos-U4");
+  run_paired(state, c);
+}
+BENCHMARK(BM_MazePaired)->Iterations(kPairs)->Unit(benchmark::kMillisecond);
 
 void BM_OpenGroundReplay(benchmark::State& state) {
   WorldConfig c;
