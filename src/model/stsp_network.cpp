@@ -2,6 +2,7 @@
 
 #include <utility>
 
+#include <array>
 #include <cmath>
 #include <limits>
 #include <fmt/format.h>
@@ -98,26 +99,37 @@ void StspNetworkCore::targets(ConstVecRef state, VecRef xt) const {
 namespace {
 
 // Right-hand side of the whole network given each neuron's excitatory drive.
-// Inhibition is computed as (total - own) so the cost stays O(N). Left
-// general in N: unrolled for N = 3, as the linearisation is, it ran slower.
-template <class Drive>
-void network_rhs(const StspParameters& p, ConstVecRef s, VecRef f, Drive drive) {
-  const int n = p.n;
+// Inhibition is computed as (total - own) so the cost stays O(N). NN > 0
+// fixes N at compile time (the robot's N = 3, on arrays, see open_rk4_step),
+// NN = 0 takes p.n; the calls on Eigen vectors stay general in N: unrolled
+// for N = 3 there, as the linearisation is, it ran slower. `rates`, when
+// given, receives the firing rates y_j of s.
+template <int NN = 0, class S, class F, class Drive>
+void network_rhs(const StspParameters& p, const S& s, F& f, Drive drive,
+                 double* rates = nullptr) {
+  const int n = NN > 0 ? NN : p.n;
+  // Parameters in locals: f might alias p for all the compiler knows, which
+  // would make it reload them after every store.
+  const double a = p.a, gamma = p.gamma, z0 = p.z0, umax = p.umax, tu = p.tu, tphi = p.tphi;
+  const bool stat = p.static_synapses;
+  // The exp() calls first and alone: every register is the callee's to
+  // clobber, so the fewer values live across them, the fewer spills.
+  for (int j = 0; j < n; ++j) f[n + j] = firing_rate(a, s[j]);  // scratch: y_j
+  if (rates)
+    for (int j = 0; j < n; ++j) rates[j] = f[n + j];
   double total = 0.0;
   for (int j = 0; j < n; ++j) {
-    const double y = firing_rate(p.a, s[j]);
-    const double eff = p.static_synapses ? 1.0 : s[n + j] * s[2 * n + j];
-    f[j] = eff * y;  // scratch: presynaptic output, overwritten below
-    f[n + j] = y;    // scratch: firing rate, so exp() runs once per neuron
+    const double eff = stat ? 1.0 : s[n + j] * s[2 * n + j];
+    f[j] = eff * f[n + j];  // scratch: presynaptic output, overwritten below
     total += f[j];
   }
   for (int j = 0; j < n; ++j) {
     const double y = f[n + j];
     const double u = s[n + j], phi = s[2 * n + j];
     const double own = f[j];
-    f[j] = -p.gamma * s[j] + drive(j, y) - p.z0 * (total - own);
-    f[n + j] = (1.0 + (p.umax - 1.0) * y - u) / p.tu;
-    f[2 * n + j] = (1.0 - u * y / p.umax - phi) / p.tphi;
+    f[j] = -gamma * s[j] + drive(j, y) - z0 * (total - own);
+    f[n + j] = (1.0 + (umax - 1.0) * y - u) / tu;
+    f[2 * n + j] = (1.0 - u * y / umax - phi) / tphi;
   }
 }
 
@@ -524,6 +536,81 @@ Vec OpenNetwork::default_initial_state() const { return IsolatedNetwork(p_).defa
 void OpenNetwork::rhs(ConstVecRef state, ConstVecRef xa, VecRef f) const {
   const double g = input_gain(), pr = p_.p * p_.r;
   network_rhs(p_, state, f, [&](int j, double) { return g * (xa[j] + pr); });
+}
+
+void OpenNetwork::rhs(ConstVecRef state, ConstVecRef xa, VecRef f, VecRef rates) const {
+  const double g = input_gain(), pr = p_.p * p_.r;
+  auto drive = [&](int j, double) { return g * (xa[j] + pr); };
+  if (p_.n != 3) {
+    network_rhs(p_, state, f, drive, rates.data());
+    return;
+  }
+  // The robot's network, once per physics step: on local arrays, which
+  // nothing else can alias (cf. open_rk4_step).
+  std::array<double, 9> s, out;
+  std::array<double, 3> y;
+  for (int i = 0; i < 9; ++i) s[i] = state[i];
+  network_rhs<3>(p_, s, out, drive, y.data());
+  for (int i = 0; i < 9; ++i) f[i] = out[i];
+  for (int i = 0; i < 3; ++i) rates[i] = y[i];
+}
+
+namespace {
+
+// Work space of open_rk4_step: arrays on the stack for a fixed N, vectors
+// otherwise (left uninitialised: every element is written before it is read).
+template <int NN>
+struct StepBuffer {
+  using type = std::array<double, 3 * NN>;
+  static type make(int) {
+    type b;
+    return b;
+  }
+};
+template <>
+struct StepBuffer<0> {
+  using type = Vec;
+  static type make(int size) { return Vec(size); }
+};
+
+// The classical RK4 step with the input held, element by element in the
+// order of the Eigen expressions it replaced in the robot's world
+//   tmp = s + 0.5 h k1, k2 = f(tmp), ..., s += (h / 6) (k1 + 2 k2 + 2 k3 + k4),
+// so that the state comes out bit for bit the same. The drives
+// g (x^a_j + pR) are the same in every stage and computed once. The stages
+// run in a loop so that network_rhs has one call site here and is inlined
+// on the local arrays (no aliasing to rule out at run time).
+template <int NN>
+void open_rk4_step(const StspParameters& p, double g, VecRef state, ConstVecRef xa,
+                   ConstVecRef k1, double h) {
+  const int n = NN > 0 ? NN : p.n, dim = 3 * n;
+  using Buffer = StepBuffer<NN>;
+  auto s = Buffer::make(dim), tmp = Buffer::make(dim), drive = Buffer::make(dim);
+  std::array<typename Buffer::type, 4> k{Buffer::make(dim), Buffer::make(dim), Buffer::make(dim),
+                                         Buffer::make(dim)};
+  const double pr = p.p * p.r;
+  for (int j = 0; j < n; ++j) drive[j] = g * (xa[j] + pr);
+  auto held = [&drive](int j, double) { return drive[j]; };
+  for (int i = 0; i < dim; ++i) {
+    s[i] = state[i];
+    k[0][i] = k1[i];
+  }
+  const double half = 0.5 * h, step[3] = {half, half, h};
+  for (int stage = 1; stage < 4; ++stage) {
+    const auto& prev = k[static_cast<std::size_t>(stage - 1)];
+    for (int i = 0; i < dim; ++i) tmp[i] = s[i] + step[stage - 1] * prev[i];
+    network_rhs<NN>(p, tmp, k[static_cast<std::size_t>(stage)], held);
+  }
+  const double sixth = h / 6.0;
+  for (int i = 0; i < dim; ++i)
+    state[i] = s[i] + sixth * (k[0][i] + 2.0 * k[1][i] + 2.0 * k[2][i] + k[3][i]);
+}
+
+}  // namespace
+
+void OpenNetwork::rk4_step(VecRef state, ConstVecRef xa, ConstVecRef k1, double h) const {
+  if (p_.n == 3) open_rk4_step<3>(p_, input_gain(), state, xa, k1, h);
+  else open_rk4_step<0>(p_, input_gain(), state, xa, k1, h);
 }
 
 void OpenNetwork::jacobian(ConstVecRef state, MatRef J) const {

@@ -197,7 +197,7 @@ struct RobotBody {
   OpenNetwork net;
   Controller controller;
   std::array<double, 3> fixed_targets;
-  Vec s, k1, k2, k3, k4, tmp, xa_in;
+  Vec s, k1, rates, xa_in;  // rates: the firing rates of s, from the k1 stage
   std::shared_ptr<const std::vector<std::array<double, 3>>> replay;
   std::array<double, 3> forces{};  // of the last step
   std::array<double, 3> integral{};  // servo I term
@@ -213,7 +213,7 @@ struct RobotBody {
         controller(c.controller),
         fixed_targets(c.fixed_targets),
         s(c.initial_network.size() ? c.initial_network : net.default_initial_state()),
-        k1(9), k2(9), k3(9), k4(9), tmp(9), xa_in(3),
+        k1(9), rates(3), xa_in(3),
         replay(c.replay_forces),
         noise_sigma(c.noise_sigma),
         rng(seed, {index}) {}
@@ -429,43 +429,49 @@ struct World::Impl {
 
   void drive_sliders(RobotBody& r) {
     const auto& p = r.net.params();
-    // ODE computes a slider's position from both bodies' poses at every
-    // call: read once per step.
-    std::array<double, 3> xa_true{};
-    for (int i = 0; i < 3; ++i) {
-      dJointID j = r.sliders[static_cast<std::size_t>(i)].get();
+    // ODE computes a slider's position and rate from both bodies' poses at
+    // every call: read once per step, all before the first force is added.
+    std::array<double, 3> xa_true{}, va{};
+    for (std::size_t i = 0; i < 3; ++i) {
+      dJointID j = r.sliders[i].get();
       const double xa = dJointGetSliderPosition(j);
-      xa_true[static_cast<std::size_t>(i)] = xa;
-      r.xa_in[i] = r.noise_sigma > 0 ? xa * (1.0 + r.noise_sigma * r.rng.normal()) : xa;
+      xa_true[i] = xa;
+      va[i] = dJointGetSliderPositionRate(j);
+      r.xa_in[static_cast<int>(i)] =
+          r.noise_sigma > 0 ? xa * (1.0 + r.noise_sigma * r.rng.normal()) : xa;
     }
-    if (r.controller == Controller::Network) r.net.rhs(r.s, r.xa_in, r.k1);
-    for (int i = 0; i < 3; ++i) {
-      dJointID j = r.sliders[static_cast<std::size_t>(i)].get();
-      const double xa = xa_true[static_cast<std::size_t>(i)], va = dJointGetSliderPositionRate(j);
-      double xt = r.fixed_targets[static_cast<std::size_t>(i)], vt = 0.0;
-      if (r.controller == Controller::Network) {
-        // target(i)'s expression, with the firing rate computed once.
-        const double y = firing_rate(p.a, r.s[i]);
-        xt = p.p * p.r * (2.0 * y - 1.0);
-        vt = 2.0 * p.p * p.r * p.a * y * (1.0 - y) * r.k1[i];
+    const bool network = r.controller == Controller::Network;
+    if (network) r.net.rhs(r.s, r.xa_in, r.k1, r.rates);
+    // Locals: the ODE calls below could change members for all the compiler
+    // knows. The factors are the leading products of target(i)'s
+    // expressions and of its rate, evaluated left to right as there.
+    const double pr = p.p * p.r, rate_gain = 2.0 * p.p * p.r * p.a;
+    const double kp = k_spring, gamma = gamma_spring;
+    for (std::size_t i = 0; i < 3; ++i) {
+      const double xa = xa_true[i];
+      double xt = r.fixed_targets[i], vt = 0.0;
+      if (network) {
+        // The firing rate the k1 stage computed.
+        const double y = r.rates[static_cast<int>(i)];
+        xt = pr * (2.0 * y - 1.0);
+        vt = rate_gain * y * (1.0 - y) * r.k1[static_cast<int>(i)];
       }
       double f;
       if (cfg.actuator == Actuator::Spring) {
-        f = -k_spring * (xa - xt) - gamma_spring * (va - vt);
+        f = -kp * (xa - xt) - gamma * (va[i] - vt);
       } else {
-        const auto ii = static_cast<std::size_t>(i);
         const double e = xt - xa;
         // No derivative on the first step: there is no previous error yet.
-        const double de = r.servo_started ? (e - r.last_error[ii]) / cfg.dt : 0.0;
-        r.last_error[ii] = e;
-        r.integral[ii] += cfg.dt * e * cfg.servo.ki;
-        r.integral[ii] = std::clamp(r.integral[ii], -0.5, 0.5);
-        f = k_spring * (e + std::clamp(servo_kd * de, -0.9, 0.9) + r.integral[ii]);
-        f = std::clamp(f, -k_spring, k_spring);
+        const double de = r.servo_started ? (e - r.last_error[i]) / cfg.dt : 0.0;
+        r.last_error[i] = e;
+        r.integral[i] += cfg.dt * e * cfg.servo.ki;
+        r.integral[i] = std::clamp(r.integral[i], -0.5, 0.5);
+        f = kp * (e + std::clamp(servo_kd * de, -0.9, 0.9) + r.integral[i]);
+        f = std::clamp(f, -kp, kp);
       }
-      dJointAddSliderForce(j, f);
-      r.forces[static_cast<std::size_t>(i)] = f;
+      r.forces[i] = f;
     }
+    for (std::size_t i = 0; i < 3; ++i) dJointAddSliderForce(r.sliders[i].get(), r.forces[i]);
   }
 
   void advance_network(RobotBody& r) {
@@ -475,13 +481,7 @@ struct World::Impl {
       r.s += h * r.k1;
       return;
     }
-    r.tmp = r.s + 0.5 * h * r.k1;
-    r.net.rhs(r.tmp, r.xa_in, r.k2);
-    r.tmp = r.s + 0.5 * h * r.k2;
-    r.net.rhs(r.tmp, r.xa_in, r.k3);
-    r.tmp = r.s + h * r.k3;
-    r.net.rhs(r.tmp, r.xa_in, r.k4);
-    r.s += (h / 6.0) * (r.k1 + 2.0 * r.k2 + 2.0 * r.k3 + r.k4);
+    r.net.rk4_step(r.s, r.xa_in, r.k1, h);
   }
 
   void check(std::size_t i, const RobotBody& r) const {

@@ -212,6 +212,47 @@ TEST(Models, IsolatedNetworkEqualsOpenNetworkFedItsTargets) {
   }
 }
 
+// The robot's controller step takes the fast paths (rates from the k1
+// stage, rk4_step on arrays for N = 3): they must give the bits of the plain
+// composition, rhs() calls and Eigen vector sums, for the robot's N = 3 and
+// the general path (N = 5), with and without STSP.
+TEST(Models, OpenNetworkRk4StepIsTheComposedStepBitForBit) {
+  for (const int n : {3, 5}) {
+    for (const bool stat : {false, true}) {
+      StspParameters p;
+      p.n = n;
+      p.umax = 3;
+      p.static_synapses = stat;
+      IsolatedNetwork iso(p);
+      OpenNetwork open(p);
+      Random rng(11);
+      for (int trial = 0; trial < 20; ++trial) {
+        const Vec s = random_state(iso, rng);
+        Vec xa(n);
+        for (auto& v : xa) v = rng.uniform(-0.2, 0.2);
+        const double h = trial % 2 ? 1e-3 : 0.037;
+        Vec k1(3 * n), k1r(3 * n), rates(n), k2(3 * n), k3(3 * n), k4(3 * n);
+        open.rhs(s, xa, k1);
+        open.rhs(s, xa, k1r, rates);
+        ASSERT_EQ(k1, k1r) << "n " << n << " trial " << trial;
+        for (int i = 0; i < n; ++i) ASSERT_EQ(rates[i], firing_rate(p.a, s[i]));
+        Vec tmp = s + 0.5 * h * k1;
+        open.rhs(tmp, xa, k2);
+        tmp = s + 0.5 * h * k2;
+        open.rhs(tmp, xa, k3);
+        tmp = s + h * k3;
+        open.rhs(tmp, xa, k4);
+        Vec composed = s;
+        composed += (h / 6.0) * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
+        Vec stepped = s;
+        open.rk4_step(stepped, xa, k1, h);
+        ASSERT_EQ(stepped, composed) << "n " << n << " static " << stat << " trial " << trial;
+        ASSERT_NE(stepped, s);  // the step moved the state: the comparison is not vacuous
+      }
+    }
+  }
+}
+
 TEST(Models, StaticSynapsesIgnoreDepression) {
   StspParameters p;
   p.static_synapses = true;

@@ -88,6 +88,13 @@ class OpenNetwork final : public StspNetworkCore {
   Vec default_initial_state() const;
   // d state / dt given the sensed positions xa (size N).
   void rhs(ConstVecRef state, ConstVecRef xa, VecRef f) const;
+  // The same, and the firing rates y(x_i) of `state` (size N) on the way:
+  // the robot's targets are made of them.
+  void rhs(ConstVecRef state, ConstVecRef xa, VecRef f, VecRef rates) const;
+  // One classical RK4 step of length h with xa held over it, from
+  // k1 = rhs(state, xa): the robot's controller step. Bit for bit the
+  // step composed of rhs() calls and vector sums, at a fraction of the cost.
+  void rk4_step(VecRef state, ConstVecRef xa, ConstVecRef k1, double h) const;
   // d f / d state (3N x 3N); d f / d xa is diagonal in the x-rows with entry
   // w0 / (2pR), returned by input_gain().
   void jacobian(ConstVecRef state, MatRef J) const;
