@@ -58,11 +58,22 @@ def targets(results):
     add(15, "Lorenz Lyapunov spectrum, 1000 s: < 0.1 s", "lyapunov",
         "Lorenz spectrum", "Dopri5, tangents at 20x tol (default)",
         lambda r, s: (_ms(r["cpu_s"]), r["cpu_s"] < 0.1))
+    def loop_cost(r, s):
+        # The time figure is the median of the interleaved pairs' ratios; the
+        # instruction counts (callgrind, when valgrind is there) are shown
+        # beside it and must meet the target too.
+        t = r.get("loop_over_replay", {}).get("median", r["cpu_s"] / r["baseline_cpu_s"])
+        text, ok = f"loop / physics {t:.3f} in CPU time", t <= 1.05
+        ins = r.get("instructions")
+        if ins:
+            i = ins["loop"] / ins["replay"]
+            text += f", {i:.4f} in instructions"
+            ok = ok and i <= 1.05
+        return text, ok
+
     for world in ("open ground", "maze"):
         add(15, f"robot closed loop, {world}: within 5 % of its replayed physics", "robot",
-            f"robot, {world}", "closed loop",
-            lambda r, s: (f"loop / physics {r['cpu_s'] / r['baseline_cpu_s']:.3f}",
-                          abs(r["cpu_s"] / r["baseline_cpu_s"] - 1) <= 0.05))
+            f"robot, {world}", "closed loop", loop_cost)
     for work in ("simulate, BDF + Krylov", "3 leading Lyapunov", "orbit: one matrix-free Newton"):
         add(15, f"network of N neurons, {work}: cost linear in N (fitted exponent ≤ 1.2)",
             "network", f"network of N neurons: {work}", "",

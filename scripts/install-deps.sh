@@ -8,6 +8,7 @@ packages=(
   python3 python3-dev python3-numpy python3-scipy python3-matplotlib
   pybind11-dev python3-pybind11 python3-pytest python3-nbclient python3-ipykernel
   clang libclang-rt-dev
+  valgrind
 )
 missing=()
 for p in "${packages[@]}"; do
