@@ -8,10 +8,13 @@
 #include <algorithm>
 #include <cmath>
 #include <complex>
+#include <optional>
 
 #include "stsp/core/error.hpp"
 #include "stsp/integrate/variational_flow.hpp"
+#include "stsp/orbit/periodic_qr.hpp"
 #include "arclength.hpp"
+#include "roots.hpp"
 #include "second_variation.hpp"
 
 namespace stsp {
@@ -21,6 +24,7 @@ namespace {
 struct Flow {
   Vec phi;
   Mat M;  // empty when the tangents were not asked for
+  std::vector<Mat> factors;  // M's factors over the period (for the periodic QR)
 };
 
 Flow flow(const Model& base, const std::string& pn, const std::string& qn, ConstVecRef u,
@@ -31,8 +35,11 @@ Flow flow(const Model& base, const std::string& pn, const std::string& qn, Const
   m->set_parameter(qn, u[n + 2]);
   VariationalFlow fl(*m, VariationalFlowOptions(io));
   fl.reset(0.0, u.head(n), tangents ? Mat(Mat::Identity(n, n)) : Mat(n, 0));
-  fl.advance(u[n]);
-  return {fl.state(), tangents ? fl.tangents() : Mat()};
+  Flow out;
+  fl.advance(u[n], tangents ? &out.factors : nullptr);
+  out.phi = fl.state();
+  if (tangents) out.M = fl.tangents();
+  return out;
 }
 
 Vec rhs_at(const Model& base, const std::string& pn, const std::string& qn, ConstVecRef u,
@@ -72,6 +79,7 @@ struct Eval {
   Vec F;
   Mat M, A;
   Vec phi;
+  std::vector<Mat> factors;
 };
 
 Eval evaluate(const Model& m, const std::string& type, const std::string& pn,
@@ -89,12 +97,19 @@ Eval evaluate(const Model& m, const std::string& type, const std::string& pn,
   e.F[n + 1] = bordered_g(e.A, b, c);
   e.M = fl.M;
   e.phi = fl.phi;
+  e.factors = fl.factors;
   return e;
 }
 
 double fd_step(double v) { return 1e-6 * (1.0 + std::abs(v)); }
 
-struct Checks {
+// The multipliers of one point, from the periodic QR of the flow's factors,
+// with the critical ones (LPC: the two nearest 1; PD: the one nearest 1 and
+// the one nearest -1) told apart from the rest.
+struct Multipliers {
+  Eigen::VectorXcd mu;            // by decreasing modulus
+  Vec log_modulus, argument;
+  std::vector<int> rest;          // indices of the noncritical ones, in mu's order
   double trivial = 0, critical = 0, tolerance = 0;
 };
 
@@ -103,28 +118,73 @@ struct Checks {
 constexpr double kPdFloor = 1e-7, kPdFactor = 100.0;
 constexpr double kLpcFloor = 1e-4, kLpcFactor = 100.0;
 
-Checks multiplier_checks(const std::string& type, const Mat& M) {
-  const Eigen::VectorXcd mu = Eigen::EigenSolver<Mat>(M, false).eigenvalues();
-  std::vector<std::pair<double, std::complex<double>>> d1;
-  double dm1 = INFINITY;
-  for (Eigen::Index i = 0; i < mu.size(); ++i) {
-    d1.emplace_back(std::abs(mu[i] - 1.0), mu[i]);
-    dm1 = std::min(dm1, std::abs(mu[i] + 1.0));
-  }
-  std::sort(d1.begin(), d1.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
-  Checks ch;
+Multipliers multipliers_of(const std::string& type, const std::vector<Mat>& factors) {
+  const PeriodicEigenvalues pe = periodic_eigenvalues(factors);
+  Multipliers r;
+  r.mu = pe.values;
+  r.log_modulus = pe.log_modulus;
+  r.argument = pe.argument;
+  const auto N = static_cast<int>(r.mu.size());
+  std::vector<int> by1(static_cast<std::size_t>(N));
+  for (int i = 0; i < N; ++i) by1[static_cast<std::size_t>(i)] = i;
+  std::sort(by1.begin(), by1.end(), [&](int a, int b) {
+    return std::abs(r.mu[a] - 1.0) < std::abs(r.mu[b] - 1.0);
+  });
+  std::vector<int> critical;
   if (type == "PD") {
-    ch.trivial = d1[0].first;
-    ch.critical = dm1;
-    ch.tolerance = std::max(kPdFloor, kPdFactor * ch.trivial);
+    int m1 = -1;
+    for (int i = 0; i < N; ++i)
+      if (i != by1[0] && (m1 < 0 || std::abs(r.mu[i] + 1.0) < std::abs(r.mu[m1] + 1.0))) m1 = i;
+    r.trivial = std::abs(r.mu[by1[0]] - 1.0);
+    r.critical = std::abs(r.mu[m1] + 1.0);
+    r.tolerance = std::max(kPdFloor, kPdFactor * r.trivial);
+    critical = {by1[0], m1};
   } else {
     // At a fold the two multipliers at 1 form a Jordan block: an error e in
     // M splits them by about sqrt(e), while their mean stays accurate to e.
-    ch.trivial = std::abs(0.5 * (d1[0].second + d1[1].second) - 1.0);
-    ch.critical = 0.5 * std::abs(d1[0].second - d1[1].second);
-    ch.tolerance = std::max(kLpcFloor, kLpcFactor * std::sqrt(ch.trivial));
+    const auto a = r.mu[by1[0]], b = r.mu[by1[1]];
+    r.trivial = std::abs(0.5 * (a + b) - 1.0);
+    r.critical = 0.5 * std::abs(a - b);
+    r.tolerance = std::max(kLpcFloor, kLpcFactor * std::sqrt(r.trivial));
+    critical = {by1[0], by1[1]};
   }
-  return ch;
+  for (int i = 0; i < N; ++i)
+    if (std::find(critical.begin(), critical.end(), i) == critical.end()) r.rest.push_back(i);
+  return r;
+}
+
+// A codimension-two point on a cycle curve where one more multiplier
+// reaches c = +1 or -1, where `k - 1` critical multipliers sit already (LPC:
+// two at +1; PD: one at +1 and one at -1). The test function is the real
+// part of the mean of the k multipliers nearest c, minus c: the critical
+// ones are exact, so it is (mu - c) / k for the one arriving, and a mean
+// over a Jordan block is as accurate as the monodromy where the block's
+// eigenvalues split by the square root of that.
+struct Codim2Test {
+  const char* type;
+  double c;
+  int k;
+};
+
+double codim2_test(const Multipliers& mu, const Codim2Test& t) {
+  const auto N = static_cast<int>(mu.mu.size());
+  if (N < t.k) return NAN;
+  std::vector<int> idx(static_cast<std::size_t>(N));
+  for (int i = 0; i < N; ++i) idx[static_cast<std::size_t>(i)] = i;
+  std::sort(idx.begin(), idx.end(), [&](int a, int b) {
+    return std::abs(mu.mu[a] - t.c) < std::abs(mu.mu[b] - t.c);
+  });
+  std::complex<double> sum = 0;
+  for (int j = 0; j < t.k; ++j) sum += mu.mu[idx[static_cast<std::size_t>(j)]];
+  return (sum / static_cast<double>(t.k)).real() - t.c;
+}
+
+std::vector<Codim2Test> codim2_tests(const std::string& type) {
+  // Only the types the STSP network's curves meet, where a second method
+  // checks them (tests/continuation/test_cycle_curves.cpp); a third
+  // multiplier at +1 on an LPC curve (R1) is not among them.
+  if (type == "PD") return {{"LPPD", 1.0, 2}, {"R2", -1.0, 2}};
+  return {{"LPPD", -1.0, 1}};
 }
 
 void borders(const Mat& A, Vec& b, Vec& c) {
@@ -291,27 +351,92 @@ CycleCurve continue_cycle_curve(const Model& m, const CycleSpecialPoint& sp,
     }
     return t;
   };
-  auto record = [&](const Vec& w, const CycleCurveSystem& newton, const std::string& type) {
-    // Newton's last system is that of the iterate before its last step: the
-    // residual and the checks are those of the point written.
-    CycleCurveSystem sys = newton;
-    const Eval e = evaluate(m, opts.type, pn, qn, w, x_ref, b, c, io);
-    sys.F = e.F;
-    sys.J.topLeftCorner(n, n) = e.M - Mat::Identity(n, n);
+  struct Probe {
     CycleCurvePoint pt;
+    Multipliers mu;
+  };
+  auto probe_at = [&](const Vec& w, const std::string& type) {
+    const Eval e = evaluate(m, opts.type, pn, qn, w, x_ref, b, c, io);
+    Probe pr;
+    CycleCurvePoint& pt = pr.pt;
     pt.x0 = w.head(n);
     pt.period = w[n];
     pt.p = w[n + 1];
     pt.q = w[n + 2];
-    pt.residual = sys.F.head(n + 1).cwiseAbs().maxCoeff();
-    pt.g = sys.F[n + 1];
-    const Mat M = sys.J.topLeftCorner(n, n) + Mat::Identity(n, n);
-    const Checks ch = multiplier_checks(opts.type, M);
-    pt.trivial_distance = ch.trivial;
-    pt.critical_distance = ch.critical;
-    pt.tolerance = ch.tolerance;
+    pt.residual = e.F.head(n + 1).cwiseAbs().maxCoeff();
+    pt.g = e.F[n + 1];
+    pr.mu = multipliers_of(opts.type, e.factors);
+    pt.trivial_distance = pr.mu.trivial;
+    pt.critical_distance = pr.mu.critical;
+    pt.tolerance = pr.mu.tolerance;
+    pt.multipliers = pr.mu.mu;
     pt.type = type;
-    cv.points.push_back(pt);
+    return pr;
+  };
+  auto record = [&](const Vec& w, const CycleCurveSystem&, const std::string& type) {
+    cv.points.push_back(probe_at(w, type).pt);
+  };
+  // Codimension-two points between the accepted point u (multipliers mu_a)
+  // and the next one, ds along t from it (mu_b): a sign change of a test
+  // function located by the Illinois secant along the arclength (each value
+  // a corrected curve point), then reported only where the test function
+  // is within its tolerance of zero (not where the nearest multipliers
+  // changed places). Returns the rows with their arclength.
+  auto detect = [&](const Vec& ua, const Multipliers& mu_a, const Vec& ta, double s_b,
+                    const Multipliers& mu_b) {
+    std::vector<std::pair<double, CycleCurvePoint>> rows;
+    for (const Codim2Test& test : codim2_tests(opts.type)) {
+      const double ga = codim2_test(mu_a, test), gb = codim2_test(mu_b, test);
+      if (!std::isfinite(ga) || !std::isfinite(gb) || (ga > 0) == (gb > 0)) continue;
+      std::optional<Probe> last;
+      Vec w_last;
+      auto g = [&](double s) -> std::optional<double> {
+        Vec w = ua + s * ta;
+        const Vec w_pred = w;
+        CycleCurveSystem sy;
+        int its = 0;
+        try {
+          if (!correct(w, ta, w_pred, std::nullopt, sy, its)) return std::nullopt;
+          last = probe_at(w, test.type);
+        } catch (const NumericalError&) {
+          return std::nullopt;
+        } catch (const InputError&) {
+          return std::nullopt;
+        }
+        w_last = w;
+        return codim2_test(last->mu, test);
+      };
+      const auto root = detail::illinois(g, 0.0, ga, s_b, gb, 1e-11 * std::max(1.0, s_b), 0.0);
+      std::optional<double> groot;
+      if (root) groot = g(*root);
+      if (!root || !groot) {
+        cv.notes.push_back(fmt::format("a {} between {} = {:.10g} and {:.10g} could not be located",
+                                       test.type, qn, ua[n + 2], ua[n + 2] + s_b * ta[n + 2]));
+        continue;
+      }
+      CycleCurvePoint pt = last->pt;
+      pt.check_name = test.c > 0 ? "mu - 1" : "mu + 1";
+      pt.check = test.k * *groot;  // the arriving multiplier's distance from c
+      // The monodromy's accuracy from the trivial multiplier where it is
+      // simple: at the point itself it may sit in a Jordan block at 1.
+      const double e = std::min({mu_a.trivial, mu_b.trivial, last->mu.trivial});
+      pt.check_tolerance = std::max(kPdFloor, kPdFactor * e);
+      // Where the arriving multiplier meets the critical one (R2: both at
+      // -1), the critical one is half of a Jordan block: its own distance is
+      // held to the bound of such a block, as on LPC curves.
+      if (opts.type == "PD" && test.c < 0)
+        pt.tolerance = std::max(kLpcFloor, kLpcFactor * std::sqrt(e));
+      if (!(std::abs(pt.check) <= pt.check_tolerance)) {
+        cv.notes.push_back(fmt::format(
+            "{} candidate near ({}, {}) = ({:.10g}, {:.10g}) not reported: |{}| = {:.2e} exceeds "
+            "{:.1e}",
+            test.type, pn, qn, pt.p, pt.q, pt.check_name, std::abs(pt.check), pt.check_tolerance));
+        continue;
+      }
+      rows.emplace_back(*root, std::move(pt));
+    }
+    std::sort(rows.begin(), rows.end(), [](const auto& x, const auto& y) { return x.first < y.first; });
+    return rows;
   };
 
   try {
@@ -322,7 +447,12 @@ CycleCurve continue_cycle_curve(const Model& m, const CycleSpecialPoint& sp,
       cv.status = "the start did not converge on the shooting system";
       return cv;
     }
-    record(u, sys, "EP");
+    Multipliers mu_prev;
+    {
+      Probe p0 = probe_at(u, "EP");
+      mu_prev = p0.mu;
+      cv.points.push_back(std::move(p0.pt));
+    }
     x_ref = u.head(n);
     sys = cycle_curve_system(m, opts.type, pn, qn, u, x_ref, b, c, io, false);
     Vec t = tangent_of(sys.J, nullptr);
@@ -358,23 +488,32 @@ CycleCurve continue_cycle_curve(const Model& m, const CycleSpecialPoint& sp,
         }
         continue;
       }
-      // Requested values and the target crossed on this step.
+      // Codimension-two points, requested values and the target crossed on
+      // this step, written in the order of the second parameter.
+      const int step_iters = iters;
+      Probe pb = probe_at(w, "");
       const double qa = u[n + 2], qb = w[n + 2];
       auto crossed = [&](double v) { return (qa - v) * (qb - v) < 0 || qb == v; };
-      std::sort(marks.begin(), marks.end(), [&](double x, double y) {
-        return std::abs(x - qa) < std::abs(y - qa);
-      });
+      const bool last = crossed(opts.target);
+      auto beyond = [&](double q) { return last && std::abs(q - qa) > std::abs(opts.target - qa); };
+      std::vector<CycleCurvePoint> rows;
+      for (auto& [s_root, pt] : detect(u, mu_prev, t, ds, pb.mu))
+        if (!beyond(pt.q)) rows.push_back(std::move(pt));
       for (auto it = marks.begin(); it != marks.end();) {
-        if (!crossed(*it) || (crossed(opts.target) && std::abs(*it - qa) > std::abs(opts.target - qa))) {
+        if (!crossed(*it) || beyond(*it)) {
           ++it;
           continue;
         }
         Vec wu = u + (w - u) * ((*it - qa) / (qb - qa));
         CycleCurveSystem su;
-        if (correct(wu, t, wu, *it, su, iters)) record(wu, su, "UZ");
+        if (correct(wu, t, wu, *it, su, iters)) rows.push_back(probe_at(wu, "UZ").pt);
         it = marks.erase(it);
       }
-      if (crossed(opts.target)) {
+      std::stable_sort(rows.begin(), rows.end(), [&](const auto& x, const auto& y) {
+        return std::abs(x.q - qa) < std::abs(y.q - qa);
+      });
+      for (auto& r : rows) cv.points.push_back(std::move(r));
+      if (last) {
         Vec we = u + (w - u) * ((opts.target - qa) / (qb - qa));
         CycleCurveSystem se;
         if (!correct(we, t, we, opts.target, se, iters)) {
@@ -388,9 +527,11 @@ CycleCurve continue_cycle_curve(const Model& m, const CycleSpecialPoint& sp,
         cv.status = fmt::format("{} reached {}", qn, opts.target);
         return cv;
       }
+      iters = step_iters;
       u = w;
       t = t2;
-      record(u, s2, "");
+      mu_prev = pb.mu;
+      cv.points.push_back(std::move(pb.pt));
       share.at(u[n + 2]);
       x_ref = u.head(n);
       borders(critical_matrix(opts.type, s2.J.topLeftCorner(n, n) + Mat::Identity(n, n),

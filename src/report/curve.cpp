@@ -73,6 +73,10 @@ std::vector<Record> cycle_curve_records(const Model& m, const CycleCurve& cv, bo
         .set("mu_trivial_err", pt.trivial_distance)
         .set("distance", pt.critical_distance)
         .set("tolerance", pt.tolerance);
+    const bool codim2 = !pt.check_name.empty();
+    r.set("check", codim2 ? Cell(pt.check_name) : Cell())
+        .set("check_distance", codim2 ? Cell(std::abs(pt.check)) : Cell())
+        .set("check_tolerance", codim2 ? Cell(pt.check_tolerance) : Cell());
     for (Eigen::Index i = 0; i < pt.x0.size(); ++i)
       r.set_var("{state}", names[static_cast<std::size_t>(i)], pt.x0[i]);
     rows.push_back(std::move(r));
@@ -89,6 +93,11 @@ std::string cycle_curve_summary(const CycleCurve& cv) {
     if (p.type == "UZ")
       s += fmt::format("  UZ at ({}, {}) = ({:.12g}, {:.12g}), period {:.10g}\n", cv.parameter,
                        cv.vary, p.p, p.q, p.period);
+    else if (!p.check_name.empty())
+      s += fmt::format("  {} at ({}, {}) = ({:.12g}, {:.12g}), period {:.10g} (|{}| = {:.2e} <= "
+                       "{:.1e})\n",
+                       p.type, cv.parameter, cv.vary, p.p, p.q, p.period, p.check_name,
+                       std::abs(p.check), p.check_tolerance);
     if (p.tolerance > 0 && p.critical_distance / p.tolerance >= worst) {
       worst = p.critical_distance / p.tolerance;
       at = &p;
@@ -98,6 +107,7 @@ std::string cycle_curve_summary(const CycleCurve& cv) {
     s += fmt::format("  largest distance from the {} condition: {:.2e} (bound {:.1e}) at {} = {:.10g}{}\n",
                      cv.type, at->critical_distance, at->tolerance, cv.vary, at->q,
                      worst > 1 ? " -- beyond its bound" : "");
+  for (const auto& n : cv.notes) s += "  note: " + n + "\n";
   return s;
 }
 

@@ -153,8 +153,14 @@ const std::vector<ColumnInfo>& vocabulary() {
        "curve"},
       {"fold_a", "1", "quadratic normal-form coefficient a = <p, B(q,q)> / 2 of a fold (0: cusp)",
        "curve"},
-      {"check", "", "what a codimension-two point's distance measures (lambda_2, l1, ...)",
+      {"check", "", "what a codimension-two point's distance measures (lambda_2, l1, ...; cycle "
+       "curves: mu + 1 or mu - 1 of the multiplier arriving at -1 or +1)",
        "curve"},
+      {"check_distance", "1",
+       "on a cycle curve, the absolute value of check at a codimension-two point (LPPD, R2): the "
+       "arriving multiplier's distance from -1 or +1, from the mean of the multipliers there",
+       "curve"},
+      {"check_tolerance", "1", "the bound check_distance met (cycle curves)", "curve"},
       {"state_norm", "", "Euclidean norm of the state", "continue"},
       {"local_error", "1",
        "largest estimated local error of the collocation polynomials on the mesh (cycle branch)",

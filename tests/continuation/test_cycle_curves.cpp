@@ -1,7 +1,10 @@
 // Curves of folds of cycles (LPC) by shooting, on the C1 rotating wave.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <complex>
+#include <vector>
 #include <iomanip>
 #include <iostream>
 
@@ -107,9 +110,10 @@ TEST(CycleCurve, LpcCurveInW0EndsOnTheZ0BranchFoldAtW0Of250) {
   for (const auto& pt : cv.points) {
     EXPECT_LT(pt.residual, 1e-8) << pt.q;
     EXPECT_LE(pt.critical_distance, pt.tolerance) << pt.q;
-    // The eigenvalues of the formed monodromy: the pair's mean strays from
-    // 1 by up to ~1e-5 near w0 = 206.5 (the tolerance grows with it).
-    EXPECT_LT(pt.trivial_distance, 1e-4) << pt.q;
+    // From the periodic QR the pair's mean stays within 3e-9 of 1 (the
+    // eigenvalues of the formed monodromy strayed by up to ~1e-5 near
+    // w0 = 206.5).
+    EXPECT_LT(pt.trivial_distance, 1e-8) << pt.q;
   }
   const auto& end = cv.points.back();
   ASSERT_EQ(end.type, "EP");
@@ -124,6 +128,116 @@ TEST(CycleCurve, LpcCurveInW0EndsOnTheZ0BranchFoldAtW0Of250) {
             << ", T = " << sp250->point.period << "; " << cv.points.size() << " curve points\n";
   EXPECT_NEAR(end.p, sp250->point.p, 1e-6 * sp250->point.p);
   EXPECT_NEAR(end.period, sp250->point.period, 1e-6 * sp250->point.period);
+}
+
+inline const CycleCurvePoint* point_of_type(const CycleCurve& cv, const std::string& type) {
+  for (const auto& pt : cv.points)
+    if (pt.type == type) return &pt;
+  return nullptr;
+}
+
+// The fold-flip (LPPD) where the LPC and the second PD of the z0 branch
+// below C1 (z0 = 188.21 and 188.72 at w0 = 190) meet as w0 falls: located
+// on the LPC curve (a multiplier through -1) and on the PD curve (a second
+// multiplier through +1), the same point from both; and the one-parameter
+// z0 branch at that w0 has its fold there with a multiplier at -1.
+TEST(CycleCurve, FoldFlipOnTheLpcAndThePdCurveAgreeWithTheZ0BranchThere) {
+  IsolatedNetwork m(preset("C1"));
+  const auto br = c1_branch(m, "z0", 150.0);
+  const auto lpc = of_type(br, "LPC"), pd = of_type(br, "PD");
+  ASSERT_EQ(lpc.size(), 1u) << br.status;
+  ASSERT_EQ(pd.size(), 2u) << br.status;
+  CurveOptions o = lpc_options(185.0);
+  const auto lc = continue_cycle_curve(m, *lpc[0], o);
+  o.type = "PD";
+  const auto pc = continue_cycle_curve(m, *pd[1], o);
+  ASSERT_TRUE(lc.completed) << lc.status;
+  ASSERT_TRUE(pc.completed) << pc.status;
+  const auto* a = point_of_type(lc, "LPPD");
+  const auto* b = point_of_type(pc, "LPPD");
+  ASSERT_NE(a, nullptr);
+  ASSERT_NE(b, nullptr);
+  for (const auto* x : {a, b}) {
+    EXPECT_LE(std::abs(x->check), x->check_tolerance);
+    EXPECT_LT(std::abs(x->check), 1e-9);
+    EXPECT_LT(x->residual, 1e-8);
+    EXPECT_LE(x->critical_distance, x->tolerance);
+  }
+  EXPECT_EQ(a->check_name, "mu + 1");
+  EXPECT_EQ(b->check_name, "mu - 1");
+  std::cout << std::setprecision(12) << "LPPD on the LPC curve: (w0, z0) = (" << a->q << ", "
+            << a->p << "), on the PD curve: (" << b->q << ", " << b->p << "); differences "
+            << a->q - b->q << ", " << a->p - b->p << "\n";
+  EXPECT_NEAR(a->q, b->q, 1e-6);
+  EXPECT_NEAR(a->p, b->p, 1e-6);
+  EXPECT_NEAR(a->period, b->period, 1e-6);
+  // No other codimension-two point on either piece, and the fold-flip once.
+  for (const auto* cv : {&lc, &pc}) {
+    int lppd = 0;
+    for (const auto& pt : cv->points) {
+      EXPECT_TRUE(pt.type.empty() || pt.type == "EP" || pt.type == "LPPD") << pt.type;
+      lppd += pt.type == "LPPD";
+    }
+    EXPECT_EQ(lppd, 1);
+  }
+
+  IsolatedNetwork mq(preset("C1"));
+  mq.set_parameter("w0", a->q);
+  const auto bq = c1_branch(mq, "z0", 150.0);
+  const auto lq = of_type(bq, "LPC"), pq = of_type(bq, "PD");
+  ASSERT_FALSE(lq.empty()) << bq.status;
+  double nearest = INFINITY;  // the fold's multiplier nearest -1
+  for (Eigen::Index k = 0; k < lq[0]->point.floquet.multipliers.size(); ++k)
+    nearest = std::min(nearest, std::abs(lq[0]->point.floquet.multipliers[k] + 1.0));
+  std::cout << "z0 branch at that w0: LPC at z0 = " << lq[0]->point.p << " (" << lq[0]->point.p - a->p
+            << " from the curve's, |mu + 1| = " << nearest << ")";
+  for (const auto* s : pq) std::cout << ", PD at z0 = " << s->point.p;
+  std::cout << "\n";
+  EXPECT_NEAR(lq[0]->point.p, a->p, 1e-6);
+  EXPECT_LT(nearest, 1e-5);
+}
+
+// The same PD curve past the fold-flip: it turns in w0 near 182.86 and a
+// second multiplier passes through -1 (R2, 1:2 resonance) before the curve
+// turns up through the z0 branch's first period doubling. The one-parameter
+// z0 branch at the R2's w0 passes through it, with both multipliers at -1
+// at once (their mean, which a Jordan block keeps accurate).
+TEST(CycleCurve, PdCurveMeetsAStrongResonanceSeenOnTheZ0BranchThere) {
+  IsolatedNetwork m(preset("C1"));
+  const auto br = c1_branch(m, "z0", 150.0);
+  const auto pd = of_type(br, "PD");
+  ASSERT_EQ(pd.size(), 2u) << br.status;
+  CurveOptions o = lpc_options(170.0);  // not reached: the curve turns back up
+  o.type = "PD";
+  o.max_points = 30;
+  const auto pc = continue_cycle_curve(m, *pd[1], o);
+  ASSERT_FALSE(pc.failed) << pc.status;
+  const auto* r2 = point_of_type(pc, "R2");
+  ASSERT_NE(r2, nullptr);
+  EXPECT_EQ(r2->check_name, "mu + 1");
+  EXPECT_LE(std::abs(r2->check), r2->check_tolerance);
+  EXPECT_LT(std::abs(r2->check), 1e-9);
+  EXPECT_LE(r2->critical_distance, r2->tolerance);
+
+  IsolatedNetwork mq(preset("C1"));
+  mq.set_parameter("w0", r2->q);
+  const auto bq = c1_branch(mq, "z0", 150.0);
+  // The branch passes through the R2 itself, so its special point there
+  // (whatever the label: the pair at -1 reads as PD or NS) is the one nearest.
+  const CycleSpecialPoint* near = nullptr;
+  for (const auto& s : bq.special)
+    if (!near || std::abs(s.point.p - r2->p) < std::abs(near->point.p - r2->p)) near = &s;
+  // The two multipliers nearest -1.
+  const auto& mu = near->point.floquet.multipliers;
+  std::vector<std::complex<double>> v(mu.data(), mu.data() + mu.size());
+  std::sort(v.begin(), v.end(), [](auto x, auto y) { return std::abs(x + 1.0) < std::abs(y + 1.0); });
+  const double mean = std::abs(0.5 * (v[0] + v[1]) + 1.0);
+  std::cout << std::setprecision(12) << "R2 on the PD curve: (w0, z0) = (" << r2->q << ", " << r2->p
+            << "); z0 branch there: " << near->type << " at z0 = " << near->point.p
+            << ", multipliers " << v[0]
+            << ", " << v[1] << " (" << near->point.p - r2->p << " from the curve's)\n";
+  EXPECT_NEAR(near->point.p, r2->p, 1e-6);
+  EXPECT_LT(mean, 1e-6);
 }
 
 TEST(CycleCurve, StartOfTheWrongTypeIsRefused) {

@@ -28,7 +28,7 @@ TEST(CycleCurve, LpcCurveInW0To300PassesThroughTheZ0BranchFoldAtW0Of250) {
   for (const auto& pt : cv.points) {
     EXPECT_LT(pt.residual, 1e-8) << pt.q;
     EXPECT_LE(pt.critical_distance, pt.tolerance) << pt.q;
-    EXPECT_LT(pt.trivial_distance, 1e-4) << pt.q;  // as in the default test
+    EXPECT_LT(pt.trivial_distance, 1e-8) << pt.q;  // as in the default test (3.1e-9 measured)
     if (pt.type == "UZ") uz = &pt;
   }
   EXPECT_EQ(cv.points.back().q, 300.0);

@@ -563,3 +563,34 @@ TEST(CliCurve, PeriodDoublingCurveOfTheRotatingWaveInW0) {
   EXPECT_EQ(rows[1]["w0"].get<double>(), 191.0);
   EXPECT_TRUE(rows[1].contains("period_s") && rows[1].contains("test_g"));
 }
+
+// The PD curve through the z0 branch's second period doubling meets a
+// fold-flip and a 1:2 resonance: with --special-only they are rows of their
+// own between the ends, each with the quantity that vanishes and its bound,
+// in JSON and in CSV alike; the summary names them.
+TEST(CliCurve, CodimensionTwoPointsOfAPeriodDoublingCurveAreRowsOfTheirOwn) {
+  const std::string cmd =
+      "curve --preset C1 --type PD --index 2 --start z0 --start-to 150 --vary w0 --to 170 "
+      "--max-points 30 --special-only";
+  const auto j = run(cmd + " --format json");
+  ASSERT_EQ(j.status, 0) << j.err;
+  const auto rows = nlohmann::json::parse(j.out)["rows"];
+  ASSERT_EQ(rows.size(), 3u) << j.out;  // EP, LPPD, R2 (the curve stops at --max-points)
+  EXPECT_EQ(rows[0]["type"], "EP");
+  EXPECT_EQ(rows[1]["type"], "LPPD");
+  EXPECT_EQ(rows[2]["type"], "R2");
+  EXPECT_NEAR(rows[1]["w0"].get<double>(), 186.4552974, 1e-6);
+  EXPECT_NEAR(rows[2]["w0"].get<double>(), 183.0278673, 1e-6);
+  EXPECT_EQ(rows[1]["check"], "mu - 1");
+  EXPECT_EQ(rows[2]["check"], "mu + 1");
+  for (std::size_t k = 1; k < 3; ++k)
+    EXPECT_LE(rows[k]["check_distance"].get<double>(), rows[k]["check_tolerance"].get<double>());
+  EXPECT_NE(j.err.find("LPPD at (z0, w0) = (184.7797"), std::string::npos) << j.err;
+  const auto c = run(cmd + " --format csv");
+  ASSERT_EQ(c.status, 0) << c.err;
+  const auto t = text_columns(c.out);
+  ASSERT_EQ(t.at("type").size(), 3u);
+  EXPECT_EQ(t.at("type")[1], "LPPD");
+  EXPECT_EQ(t.at("check")[2], "mu + 1");
+  EXPECT_EQ(t.at("check")[0], "");
+}

@@ -18,6 +18,17 @@
 // adjoint bordered solution and A' from the second variation of the flow in
 // the direction of v (src/continuation/second_variation.hpp), where D²f comes
 // from central differences of the analytic Jacobian and of df/dp.
+//
+// The multipliers of every point come from a periodic QR of the flow's
+// factors over the period (as `stsp orbit --multipliers`), never from the
+// eigenvalues of the formed monodromy. Codimension-two points are rows of
+// their own where one more multiplier arrives at +1 or -1: on LPC curves
+// "LPPD" (fold-flip, a multiplier at -1); on PD curves "LPPD" (a second one
+// at +1) and "R2" (1:2 resonance, a second one at -1). The test function,
+// Re of the mean of the multipliers nearest +-1 minus +-1, changes sign
+// between points; its root is refined by the Illinois secant along the
+// arclength and reported only where |check| <= check_tolerance.
+#include <cmath>
 #include <string>
 #include <vector>
 
@@ -41,12 +52,21 @@ struct CycleCurvePoint {
   // monodromy (shown by trivial_distance) allows for a simple multiplier at
   // -1 (PD) or for the split of a Jordan block at 1 (LPC).
   double tolerance = 0;
-  std::string type;               // "", "EP" end, "UZ"
+  // The Floquet multipliers from a periodic QR of the monodromy's factors
+  // over the period (the orbit code's method), by decreasing modulus; the
+  // checks above are taken from them.
+  Eigen::VectorXcd multipliers;
+  // A codimension-two point: what vanishes there (check_name), its value
+  // and the bound it met. NaN on other rows.
+  std::string check_name;
+  double check = NAN, check_tolerance = NAN;
+  std::string type;               // "", "EP" end, "UZ", or a codimension-two label
 };
 
 struct CycleCurve {
   std::string type, parameter, vary;
   std::vector<CycleCurvePoint> points;
+  std::vector<std::string> notes;  // codimension-two candidates rejected by their check
   bool completed = false, failed = false;
   std::string status;
 };
@@ -54,7 +74,8 @@ struct CycleCurve {
 // Follows the curve of opts.type ("LPC" or "PD") through sp, a special point
 // of that type on a cycle branch in opts.parameter of m (whose value of
 // opts.vary is the start's), until opts.vary reaches opts.target; points
-// exactly at opts.at ("UZ"). Never throws for numerical trouble.
+// exactly at opts.at ("UZ") and the codimension-two points above, in the
+// order of the curve. Never throws for numerical trouble.
 CycleCurve continue_cycle_curve(const Model& m, const CycleSpecialPoint& sp,
                                 const CurveOptions& opts,
                                 const IntegratorOptions& integrator =
