@@ -113,6 +113,10 @@ struct Multipliers {
   double trivial = 0, critical = 0, tolerance = 0;
 };
 
+// The largest corrector step, in the scaled unknowns, relative to the
+// arclength step (as the equilibrium curves take it).
+constexpr double kMaxCorrection = 0.3;
+
 // The check bounds: a simple multiplier is as accurate as the trivial one;
 // a Jordan block splits by the square root of the monodromy's error.
 constexpr double kPdFloor = 1e-7, kPdFactor = 100.0;
@@ -472,6 +476,13 @@ CycleCurve continue_cycle_curve(const Model& m, const CycleSpecialPoint& sp,
         ok = false;
       }
       Vec t2;
+      // A corrector that lands far from its predictor has found another
+      // curve: where a multiplier reaches 1e6 the shooting system is
+      // ill-conditioned enough for Newton to jump (the lower LPC's curve from
+      // C1 in w0 jumped at w0 = 216.9 onto another fold of cycles 5 apart in
+      // both parameters). Within the turn allowed, a true step's correction
+      // is at most about ds * max_turn / 2.
+      if (ok) ok = (D.array() * (w - w_pred).array()).matrix().norm() <= kMaxCorrection * ds;
       if (ok) {
         t2 = tangent_of(s2.J, &t);
         const double cosang = (D.array() * t.array() * D.array() * t2.array()).sum() /
