@@ -392,8 +392,7 @@ CycleCurve continue_cycle_curve(const Model& m, const CycleSpecialPoint& sp,
     for (const Codim2Test& test : codim2_tests(opts.type)) {
       const double ga = codim2_test(mu_a, test), gb = codim2_test(mu_b, test);
       if (!std::isfinite(ga) || !std::isfinite(gb) || (ga > 0) == (gb > 0)) continue;
-      std::optional<Probe> last;
-      Vec w_last;
+      std::optional<Probe> last;  // the probe of the latest value
       auto g = [&](double s) -> std::optional<double> {
         Vec w = ua + s * ta;
         const Vec w_pred = w;
@@ -407,7 +406,6 @@ CycleCurve continue_cycle_curve(const Model& m, const CycleSpecialPoint& sp,
         } catch (const InputError&) {
           return std::nullopt;
         }
-        w_last = w;
         return codim2_test(last->mu, test);
       };
       const auto root = detail::illinois(g, 0.0, ga, s_b, gb, 1e-11 * std::max(1.0, s_b), 0.0);
