@@ -46,6 +46,7 @@ add_library(stsp SHARED
   continuation/cycle_engine.cpp
   continuation/cycle_branch.cpp
   continuation/curve.cpp
+  continuation/curve_system.cpp
   continuation/cycle_curve.cpp
   continuation/second_variation.cpp
   continuation/curve_normal_form.cpp

@@ -8,6 +8,7 @@
 
 #include "arclength.hpp"
 #include "curve_derivatives.hpp"
+#include "curve_system.hpp"
 #include "roots.hpp"
 #include "stsp/core/error.hpp"
 
@@ -38,165 +39,11 @@ double radius_of(const Spectrum& s) {
   return std::max(1.0, s.eigenvalues.cwiseAbs().maxCoeff());
 }
 
-// The extended system of an LP or H curve on a private copy of the model.
-// Unknowns: (x, v, q1, q2) or (x, a, b, ω, q1, q2), q = p / scale.
-class CurveSystem {
- public:
-  CurveSystem(const Model& m, const CurveOptions& o, double scale)
-      : m_(m.clone()), p1_(o.parameter), p2_(o.vary), n_(m.dim()), hopf_(o.type == "H"),
-        scale_(scale) {}
-  int n() const { return n_; }
-  bool hopf() const { return hopf_; }
-  int size() const { return hopf_ ? 3 * n_ + 3 : 2 * n_ + 2; }
-  int i1() const { return size() - 2; }
-  int i2() const { return size() - 1; }
-  double scale() const { return scale_; }
-  double p1(const Vec& y) const { return y[i1()] * scale_; }
-  double p2(const Vec& y) const { return y[i2()] * scale_; }
-  const Vec& c() const { return c_; }
-  void set_c(Vec c) { c_ = std::move(c); }
-  const Model& model() const { return *m_; }
+using detail::CurveSystem;
 
-  bool set(double a, double b) {
-    try {
-      m_->set_parameter(p1_, a);
-      m_->set_parameter(p2_, b);
-      return true;
-    } catch (const InputError&) {
-      return false;
-    }
-  }
-  bool set(const Vec& y) { return set(p1(y), p2(y)); }
-
-  // dJ/dp for one parameter, by central differences (one-sided at the edge
-  // of the valid range); the model is left at (a, b).
-  Mat jacobian_p(const std::string& name, ConstVecRef x, double a, double b) {
-    const double p0 = name == p1_ ? a : b;
-    const double h = 1e-6 * std::max(1.0, std::abs(p0));
-    Mat Jp(n_, n_), Jm(n_, n_);
-    double width = 0;
-    auto at = [&](double p, Mat& J) {
-      try {
-        m_->set_parameter(name, p);
-      } catch (const InputError&) {
-        return false;
-      }
-      m_->jacobian(0.0, x, J);
-      return true;
-    };
-    const bool up = at(p0 + h, Jp);
-    const bool down = at(p0 - h, Jm);
-    if (!up) at(p0, Jp);
-    if (!down) at(p0, Jm);
-    width = (up ? h : 0) + (down ? h : 0);
-    m_->set_parameter(name, p0);
-    if (width == 0) return Mat::Zero(n_, n_);
-    return (Jp - Jm) / width;
-  }
-
-  bool eval(const Vec& y, Vec& F, Mat* A) {
-    if (!set(y)) return false;
-    const int n = n_;
-    const double a1 = p1(y), a2 = p2(y);
-    const Vec x = y.head(n);
-    Vec f(n);
-    m_->rhs(0.0, x, f);
-    const detail::Multilinear ml(*m_, x);
-    const Mat& J = ml.jacobian();
-    F.resize(size() - 1);
-    F.head(n) = f;
-    if (!hopf_) {
-      const Vec v = y.segment(n, n);
-      F.segment(n, n) = J * v;
-      F[2 * n] = c_.dot(v) - 1.0;
-    } else {
-      const Vec a = y.segment(n, n), b = y.segment(2 * n, n);
-      const double w = y[3 * n];
-      F.segment(n, n) = J * a + w * b;
-      F.segment(2 * n, n) = J * b - w * a;
-      F[3 * n] = c_.dot(a) - 1.0;
-      F[3 * n + 1] = c_.dot(b);
-    }
-    if (A) {
-      A->setZero(size() - 1, size());
-      Vec fp1(n), fp2(n);
-      m_->parameter_derivative(p1_, 0.0, x, fp1);
-      m_->parameter_derivative(p2_, 0.0, x, fp2);
-      const Mat J1 = jacobian_p(p1_, x, a1, a2), J2 = jacobian_p(p2_, x, a1, a2);
-      A->block(0, 0, n, n) = J;
-      A->block(0, i1(), n, 1) = scale_ * fp1;
-      A->block(0, i2(), n, 1) = scale_ * fp2;
-      if (!hopf_) {
-        const Vec v = y.segment(n, n);
-        A->block(n, 0, n, n) = ml.dJ(v);
-        A->block(n, n, n, n) = J;
-        A->block(n, i1(), n, 1) = scale_ * J1 * v;
-        A->block(n, i2(), n, 1) = scale_ * J2 * v;
-        A->block(2 * n, n, 1, n) = c_.transpose();
-      } else {
-        const Vec a = y.segment(n, n), b = y.segment(2 * n, n);
-        const double w = y[3 * n];
-        const Mat I = Mat::Identity(n, n);
-        A->block(n, 0, n, n) = ml.dJ(a);
-        A->block(n, n, n, n) = J;
-        A->block(n, 2 * n, n, n) = w * I;
-        A->block(n, 3 * n, n, 1) = b;
-        A->block(n, i1(), n, 1) = scale_ * J1 * a;
-        A->block(n, i2(), n, 1) = scale_ * J2 * a;
-        A->block(2 * n, 0, n, n) = ml.dJ(b);
-        A->block(2 * n, n, n, n) = -w * I;
-        A->block(2 * n, 2 * n, n, n) = J;
-        A->block(2 * n, 3 * n, n, 1) = -a;
-        A->block(2 * n, i1(), n, 1) = scale_ * J1 * b;
-        A->block(2 * n, i2(), n, 1) = scale_ * J2 * b;
-        A->block(3 * n, n, 1, n) = c_.transpose();
-        A->block(3 * n + 1, 2 * n, 1, n) = c_.transpose();
-      }
-    }
-    return F.allFinite() && (!A || A->allFinite());
-  }
-
-  detail::ArcEval evaluator() {
-    return [this](const Vec& y, Vec& F, Mat* A) { return eval(y, F, A); };
-  }
-
-  // A new normalisation at the accepted point y (which is changed for H: the
-  // eigenvector's phase is turned so that a ⟂ b), so that the conditions on
-  // c stay well away from degenerate however far the eigenvector turns.
-  // The same turn applied to the tangent t.
-  void renormalise(Vec& y, Vec& t) {
-    const int n = n_;
-    if (!hopf_) {
-      const Vec v = y.segment(n, n);
-      c_ = v / v.squaredNorm();
-      return;
-    }
-    auto turn = [n](Vec& z, double th) {
-      const Vec a = z.segment(n, n), b = z.segment(2 * n, n);
-      z.segment(n, n) = std::cos(th) * a - std::sin(th) * b;
-      z.segment(2 * n, n) = std::sin(th) * a + std::cos(th) * b;
-    };
-    const Vec a = y.segment(n, n), b = y.segment(2 * n, n);
-    const double th = 0.5 * std::atan2(-2 * a.dot(b), a.squaredNorm() - b.squaredNorm());
-    turn(y, th);
-    turn(t, th);
-    const Vec a2 = y.segment(n, n);
-    const double s = 1.0 / a2.norm();
-    // Unit |a| keeps the eigenvector's part of the arclength of order one.
-    y.segment(n, 2 * n) *= s;
-    t.segment(n, 2 * n) *= s;
-    t.normalize();
-    c_ = y.segment(n, n) / y.segment(n, n).squaredNorm();
-  }
-
- private:
-  std::unique_ptr<Model> m_;
-  std::string p1_, p2_;
-  int n_;
-  bool hopf_;
-  double scale_;
-  Vec c_;
-};
+detail::ArcEval evaluator(CurveSystem& sys) {
+  return [&sys](const Vec& y, Vec& F, Mat* A) { return sys.eval(y, F, A); };
+}
 
 // What the test functions need at one point.
 struct Probe {
@@ -249,32 +96,44 @@ class Evaluator {
     const double radius = radius_of(pt.spectrum);
     std::vector<bool> critical(static_cast<std::size_t>(ev.size()), false);
     if (sys_.hopf()) {
-      pt.omega = y[3 * n];
-      Eigen::Index best = -1;
-      for (Eigen::Index k = 0; k < ev.size(); ++k)
-        if (ev[k].imag() > 0 &&
-            (best < 0 || std::abs(ev[k] - std::complex<double>(0, std::abs(pt.omega))) <
-                             std::abs(ev[best] - std::complex<double>(0, std::abs(pt.omega)))))
+      // The two eigenvalues with λ^2 closest to -κ: the pair ±iω of a Hopf
+      // point, ±μ of a neutral saddle, the double zero at Bogdanov-Takens.
+      const double kappa = sys_.kappa(y);
+      pt.kappa = kappa;
+      pt.neutral_saddle = kappa <= 0;
+      pt.omega = kappa > 0 ? std::sqrt(kappa) : 0.0;
+      auto miss = [&](Eigen::Index k) { return std::abs(ev[k] * ev[k] + kappa); };
+      Eigen::Index best = -1, second = -1;
+      for (Eigen::Index k = 0; k < ev.size(); ++k) {
+        if (best < 0 || miss(k) < miss(best)) {
+          second = best;
           best = k;
-      if (best < 0) return std::nullopt;
-      pt.critical_re = ev[best].real();
+        } else if (second < 0 || miss(k) < miss(second)) {
+          second = k;
+        }
+      }
+      if (second < 0) return std::nullopt;
+      // Half their sum: the pair's real part, or how far ±μ are from
+      // opposite; zero on the curve either way.
+      pt.critical_re = 0.5 * (ev[best] + ev[second]).real();
       critical[static_cast<std::size_t>(best)] = true;
-      // Its conjugate.
-      Eigen::Index conj = -1;
-      for (Eigen::Index k = 0; k < ev.size(); ++k)
-        if (k != best && (conj < 0 || std::abs(ev[k] - std::conj(ev[best])) <
-                                          std::abs(ev[conj] - std::conj(ev[best]))))
-          conj = k;
-      critical[static_cast<std::size_t>(conj)] = true;
-      if (auto l1 = first_lyapunov_coefficient(m, pt.x, std::abs(pt.omega))) {
-        pt.coefficient = *l1;
-        pr.scalar = *l1;
+      critical[static_cast<std::size_t>(second)] = true;
+      if (kappa > 0) {
+        if (auto l1 = first_lyapunov_coefficient(m, pt.x, pt.omega)) {
+          pt.coefficient = *l1;
+          pr.scalar = *l1;
+        }
       }
     } else {
       Eigen::Index best = -1;
+      // Near a Bogdanov-Takens point the Jordan block's two eigenvalues
+      // split like the square root of rounding, often into a complex pair:
+      // within that split they count as real.
+      auto real = [&](Eigen::Index k) {
+        return std::abs(ev[k].imag()) <= 1e-9 * radius || std::abs(ev[k]) <= 1e-6 * radius;
+      };
       for (Eigen::Index k = 0; k < ev.size(); ++k)
-        if (std::abs(ev[k].imag()) <= 1e-9 * radius &&
-            (best < 0 || std::abs(ev[k].real()) < std::abs(ev[best].real())))
+        if (real(k) && (best < 0 || std::abs(ev[k].real()) < std::abs(ev[best].real())))
           best = k;
       if (best < 0) return std::nullopt;
       pt.critical_re = ev[best].real();
@@ -309,9 +168,9 @@ struct Segment {
   double tol;
   int max_it;
   std::optional<Probe> at(double s) {
-    auto c = detail::arclength_correct(sys.evaluator(), base, t, s, tol, max_it);
+    auto c = detail::arclength_correct(evaluator(sys), base, t, s, tol, max_it);
     if (!c) return std::nullopt;
-    auto tau = detail::arclength_tangent(sys.evaluator(), c->y, t);
+    auto tau = detail::arclength_tangent(evaluator(sys), c->y, t);
     if (!tau) return std::nullopt;
     return ev.probe(c->y, c->residual, *tau, w_ref);
   }
@@ -321,9 +180,9 @@ struct Segment {
     guess[sys.i2()] = q;
     Vec e = Vec::Zero(sys.size());
     e[sys.i2()] = 1.0;
-    auto c = detail::arclength_correct(sys.evaluator(), guess, e, 0.0, tol, max_it);
+    auto c = detail::arclength_correct(evaluator(sys), guess, e, 0.0, tol, max_it);
     if (!c) return std::nullopt;
-    auto tau = detail::arclength_tangent(sys.evaluator(), c->y, t);
+    auto tau = detail::arclength_tangent(evaluator(sys), c->y, t);
     if (!tau) return std::nullopt;
     return ev.probe(c->y, c->residual, *tau, w_ref);
   }
@@ -416,92 +275,117 @@ void detect(CurveSystem& sys, Evaluator& ev, const CurveOptions& o, const Probe&
     found.emplace_back(s, std::move(cp));
   };
 
-  // Eigenvalues other than the critical ones through the imaginary axis.
-  const double ra_radius = radius_of(a.pt.spectrum), rb_radius = radius_of(b.pt.spectrum);
-  const int ra = right_count(a.rest, ra_radius), rb = right_count(b.rest, rb_radius);
-  const bool flip = det_sign(a.rest, ra_radius) != det_sign(b.rest, rb_radius);
-  if (ra != rb || flip) {
-    const int delta = std::abs(ra - rb);
-    const bool real = delta == 1 && flip;
-    const bool pair = delta == 2 && !flip;
-    if (!real && !pair) {
-      notes.push_back(fmt::format("eigenvalue crossings near ({}, {}) = ({:.10g}, {:.10g}) could "
-                                  "not be separated",
+  if (hopf && (a.pt.kappa > 0) != (b.pt.kappa > 0)) {
+    // Bogdanov-Takens: κ = ω^2 passes zero and the Hopf points go over into
+    // neutral saddles; κ is an unknown of a system regular there, so the
+    // secant on it converges like anywhere else.
+    auto g = [&](double s) -> std::optional<double> {
+      auto pr = seg.at(s);
+      if (!pr) return std::nullopt;
+      return pr->pt.kappa;
+    };
+    auto root = detail::illinois(g, 0.0, a.pt.kappa, s_b, b.pt.kappa, xtol, 0.0);
+    std::optional<Probe> pr;
+    if (root) pr = seg.at(*root);
+    if (!pr) {
+      notes.push_back(fmt::format("a BT near ({}, {}) = ({:.10g}, {:.10g}) could not be located",
                                   o.parameter, o.vary, b.pt.p, b.pt.q));
     } else {
-      const auto r = static_cast<std::size_t>(std::min(ra, rb));
+      const double radius = radius_of(pr->pt.spectrum);
+      emit("BT", *root, *pr, "kappa", pr->pt.kappa, 1e-10 * radius * radius);
+    }
+  }
+  // The tests of the Hopf points (ZH, HH, GH) only where both ends are Hopf
+  // points; the neutral saddles' real pair would make false ones.
+  if (!hopf || (a.pt.kappa > 0 && b.pt.kappa > 0)) {
+    // Eigenvalues other than the critical ones through the imaginary axis.
+    const double ra_radius = radius_of(a.pt.spectrum), rb_radius = radius_of(b.pt.spectrum);
+    const int ra = right_count(a.rest, ra_radius), rb = right_count(b.rest, rb_radius);
+    const bool flip = det_sign(a.rest, ra_radius) != det_sign(b.rest, rb_radius);
+    if (ra != rb || flip) {
+      const int delta = std::abs(ra - rb);
+      const bool real = delta == 1 && flip;
+      const bool pair = delta == 2 && !flip;
+      if (!real && !pair) {
+        notes.push_back(fmt::format("eigenvalue crossings near ({}, {}) = ({:.10g}, {:.10g}) could "
+                                    "not be separated",
+                                    o.parameter, o.vary, b.pt.p, b.pt.q));
+      } else {
+        const auto r = static_cast<std::size_t>(std::min(ra, rb));
+        auto g = [&](double s) -> std::optional<double> {
+          auto pr = seg.at(s);
+          if (!pr || pr->rest.size() <= r) return std::nullopt;
+          return pr->rest[r].real();
+        };
+        auto root = detail::illinois(g, 0.0, a.rest[r].real(), s_b, b.rest[r].real(), xtol, 0.0);
+        std::optional<Probe> pr;
+        if (root) pr = seg.at(*root);
+        if (!pr || pr->rest.size() <= r) {
+          auto value = [r](const Probe& q) { return q.rest.size() > r ? q.rest[r].real() : NAN; };
+          if (auto sing = bisect_singular(seg, sys, ev, value, a, b, s_b, xtol, 1e3 * o.newton_tol)) {
+            root = sing->first;
+            pr = std::move(sing->second);
+          }
+        }
+        if (!pr || pr->rest.size() <= r) {
+          notes.push_back(fmt::format("an eigenvalue crossing near ({}, {}) = ({:.10g}, {:.10g}) "
+                                      "could not be located",
+                                      o.parameter, o.vary, b.pt.p, b.pt.q));
+        } else {
+          const double radius = radius_of(pr->pt.spectrum);
+          const double re = pr->rest[r].real();
+          if (real && !hopf) {
+            // Bogdanov-Takens: the eigenvalues of a Jordan block split like
+            // the square root of rounding, hence the wider tolerance.
+            emit("BT", *root, *pr, "lambda_2", std::max(std::abs(re), std::abs(pr->pt.critical_re)),
+                 1e-6 * radius);
+          } else if (real) {
+            emit("ZH", *root, *pr, "Re lambda_0", re, 1e-8 * radius);
+          } else {
+            emit(hopf ? "HH" : "ZH", *root, *pr, hopf ? "Re of the second pair" : "Re of the pair",
+                 re, 1e-8 * radius);
+          }
+        }
+      }
+    }
+
+    // Sign changes of the normal-form test function.
+    if (std::isfinite(a.scalar) && std::isfinite(b.scalar) && (a.scalar > 0) != (b.scalar > 0)) {
       auto g = [&](double s) -> std::optional<double> {
         auto pr = seg.at(s);
-        if (!pr || pr->rest.size() <= r) return std::nullopt;
-        return pr->rest[r].real();
+        if (!pr || !std::isfinite(pr->scalar)) return std::nullopt;
+        return pr->scalar;
       };
-      auto root = detail::illinois(g, 0.0, a.rest[r].real(), s_b, b.rest[r].real(), xtol, 0.0);
+      auto root = detail::illinois(g, 0.0, a.scalar, s_b, b.scalar, xtol, 0.0);
       std::optional<Probe> pr;
       if (root) pr = seg.at(*root);
-      if (!pr || pr->rest.size() <= r) {
-        auto value = [r](const Probe& q) { return q.rest.size() > r ? q.rest[r].real() : NAN; };
+      if (!pr || !std::isfinite(pr->scalar)) {
+        auto value = [](const Probe& q) { return q.scalar; };
         if (auto sing = bisect_singular(seg, sys, ev, value, a, b, s_b, xtol, 1e3 * o.newton_tol)) {
           root = sing->first;
           pr = std::move(sing->second);
         }
       }
-      if (!pr || pr->rest.size() <= r) {
-        notes.push_back(fmt::format("an eigenvalue crossing near ({}, {}) = ({:.10g}, {:.10g}) "
-                                    "could not be located",
-                                    o.parameter, o.vary, b.pt.p, b.pt.q));
+      const char* type = hopf ? "GH" : "CP";
+      if (!pr || !std::isfinite(pr->scalar)) {
+        notes.push_back(fmt::format("a {} near ({}, {}) = ({:.10g}, {:.10g}) could not be located",
+                                    type, o.parameter, o.vary, b.pt.p, b.pt.q));
+      } else if (double second = second_zero(*pr); !hopf && second <= 1e-5 * radius_of(pr->pt.spectrum)) {
+        // Where the fold meets a branch point (a symmetric state's double
+        // eigenvalue) the kernel is two-dimensional and the test function's
+        // null vectors are any mix of the two: its sign change there is not a
+        // cusp.
+        notes.push_back(fmt::format("CP candidate near ({}, {}) = ({:.10g}, {:.10g}) not reported: a "
+                                    "second real eigenvalue is at zero too ({:.2e})",
+                                    o.parameter, o.vary, pr->pt.p, pr->pt.q, second));
       } else {
-        const double radius = radius_of(pr->pt.spectrum);
-        const double re = pr->rest[r].real();
-        if (real && !hopf) {
-          // Bogdanov-Takens: the eigenvalues of a Jordan block split like
-          // the square root of rounding, hence the wider tolerance.
-          emit("BT", *root, *pr, "lambda_2", std::max(std::abs(re), std::abs(pr->pt.critical_re)),
-               1e-6 * radius);
-        } else if (real) {
-          emit("ZH", *root, *pr, "Re lambda_0", re, 1e-8 * radius);
-        } else {
-          emit(hopf ? "HH" : "ZH", *root, *pr, hopf ? "Re of the second pair" : "Re of the pair",
-               re, 1e-8 * radius);
-        }
+        // The differences behind the test function carry a relative error
+        // near 1e-8 of its terms, which cancel where it vanishes.
+        emit(type, *root, *pr, hopf ? "l1" : "<w, B(v,v)>", pr->scalar,
+             1e-5 * std::max(std::abs(a.scalar), std::abs(b.scalar)));
       }
     }
-  }
 
-  // Sign changes of the normal-form test function.
-  if (std::isfinite(a.scalar) && std::isfinite(b.scalar) && (a.scalar > 0) != (b.scalar > 0)) {
-    auto g = [&](double s) -> std::optional<double> {
-      auto pr = seg.at(s);
-      if (!pr || !std::isfinite(pr->scalar)) return std::nullopt;
-      return pr->scalar;
-    };
-    auto root = detail::illinois(g, 0.0, a.scalar, s_b, b.scalar, xtol, 0.0);
-    std::optional<Probe> pr;
-    if (root) pr = seg.at(*root);
-    if (!pr || !std::isfinite(pr->scalar)) {
-      auto value = [](const Probe& q) { return q.scalar; };
-      if (auto sing = bisect_singular(seg, sys, ev, value, a, b, s_b, xtol, 1e3 * o.newton_tol)) {
-        root = sing->first;
-        pr = std::move(sing->second);
-      }
-    }
-    const char* type = hopf ? "GH" : "CP";
-    if (!pr || !std::isfinite(pr->scalar)) {
-      notes.push_back(fmt::format("a {} near ({}, {}) = ({:.10g}, {:.10g}) could not be located",
-                                  type, o.parameter, o.vary, b.pt.p, b.pt.q));
-    } else if (double second = second_zero(*pr); !hopf && second <= 1e-5 * radius_of(pr->pt.spectrum)) {
-      // Where the fold meets a branch point (a symmetric state's double
-      // eigenvalue) the kernel is two-dimensional and the test function's
-      // null vectors are any mix of the two: its sign change there is not a
-      // cusp.
-      notes.push_back(fmt::format("CP candidate near ({}, {}) = ({:.10g}, {:.10g}) not reported: a "
-                                  "second real eigenvalue is at zero too ({:.2e})",
-                                  o.parameter, o.vary, pr->pt.p, pr->pt.q, second));
-    } else {
-      // The differences behind the test function carry a relative error
-      // near 1e-8 of its terms, which cancel where it vanishes.
-      emit(type, *root, *pr, hopf ? "l1" : "<w, B(v,v)>", pr->scalar,
-           1e-5 * std::max(std::abs(a.scalar), std::abs(b.scalar)));
-    }
   }
 
   for (double v : o.at) {
@@ -543,7 +427,9 @@ BifurcationCurve continue_curve(const Model& m, const SpecialPoint& start, const
   cv.type = o.type;
   cv.parameter = o.parameter;
   cv.vary = o.vary;
-  CurveSystem sys(m, o, span / kRangeArclength);
+  // κ̂ = κ / ω0 is ω0 at the start, the old unknown's size there.
+  const double kappa_scale = o.type == "H" && start.omega > 0 ? start.omega : 1.0;
+  CurveSystem sys(m, o.parameter, o.vary, o.type == "H", span / kRangeArclength, kappa_scale);
   Evaluator evl(sys);
   const int n = m.dim();
   const int N = sys.size();
@@ -563,24 +449,26 @@ BifurcationCurve continue_curve(const Model& m, const SpecialPoint& start, const
     Eigen::JacobiSVD<Mat> svd(J, Eigen::ComputeFullV);
     const Vec v = svd.matrixV().col(n - 1);
     y.segment(n, n) = v;
-    sys.set_c(v);
+    sys.set_normalisation(v);
   } else {
     using CMat = Eigen::MatrixXcd;
     const CMat M = J.cast<std::complex<double>>() -
                    std::complex<double>(0, start.omega) * CMat::Identity(n, n);
     Eigen::JacobiSVD<CMat> svd(M, Eigen::ComputeFullV);
     const Eigen::VectorXcd q = svd.matrixV().col(n - 1);
-    y.segment(n, n) = q.real();
-    y.segment(2 * n, n) = q.imag();
-    y[3 * n] = start.omega;
+    // The vector of the pair's real plane: Re q at the phase where it is
+    // longest (Re q ⟂ Im q), far from any degenerate normalisation.
+    const Vec a = q.real(), b = q.imag();
+    const double th = 0.5 * std::atan2(-2 * a.dot(b), a.squaredNorm() - b.squaredNorm());
+    y.segment(n, n) = std::cos(th) * a - std::sin(th) * b;
+    y[sys.ikappa()] = start.omega * start.omega / kappa_scale;
     Vec dummy = Vec::Ones(N);
-    sys.set_c(Vec::Zero(n));
     sys.renormalise(y, dummy);
   }
   // Newton at the fixed second parameter tightens the start.
   Vec e2 = Vec::Zero(N);
   e2[sys.i2()] = 1.0;
-  auto c0 = detail::arclength_correct(sys.evaluator(), y, e2, 0.0, o.newton_tol,
+  auto c0 = detail::arclength_correct(evaluator(sys), y, e2, 0.0, o.newton_tol,
                                       o.newton_max_iterations + 5);
   if (!c0) {
     cv.failed = true;
@@ -589,7 +477,7 @@ BifurcationCurve continue_curve(const Model& m, const SpecialPoint& start, const
   }
   y = c0->y;
   const double dir = o.target > q0 ? 1.0 : -1.0;
-  auto t0 = detail::arclength_tangent(sys.evaluator(), y, dir * e2);
+  auto t0 = detail::arclength_tangent(evaluator(sys), y, dir * e2);
   if (!t0) {
     cv.failed = true;
     cv.status = "no tangent at the start point (the extended system is singular there)";
@@ -635,7 +523,7 @@ BifurcationCurve continue_curve(const Model& m, const SpecialPoint& start, const
     cv.points.push_back(next.pt);
     sys.renormalise(next.y, next.tangent);
     // The tangent of the renormalised system.
-    if (auto tn = detail::arclength_tangent(sys.evaluator(), next.y, next.tangent))
+    if (auto tn = detail::arclength_tangent(evaluator(sys), next.y, next.tangent))
       next.tangent = *tn;
     prev = std::move(next);
   };
@@ -644,10 +532,6 @@ BifurcationCurve continue_curve(const Model& m, const SpecialPoint& start, const
       cv.failed = true;
       cv.status = fmt::format("step size fell below {:.3g} at ({}, {}) = ({:.10g}, {:.10g})",
                               ds_min, o.parameter, o.vary, prev.pt.p, prev.pt.q);
-      if (sys.hopf() && std::abs(prev.pt.omega) < 1e-3 * radius_of(prev.pt.spectrum))
-        cv.status += fmt::format(" with omega = {:.3g}: near a Bogdanov-Takens point, where the "
-                                 "Hopf curve ends",
-                                 prev.pt.omega);
       return cv;
     }
     const double qy = prev.y[sys.i2()] * sys.scale();
@@ -663,11 +547,11 @@ BifurcationCurve continue_curve(const Model& m, const SpecialPoint& start, const
       const double s_end = (q_target - yp[sys.i2()]) / tp[sys.i2()];
       Vec guess = yp + s_end * tp;
       guess[sys.i2()] = q_target;
-      auto c = detail::arclength_correct(sys.evaluator(), guess, e2, 0.0, o.newton_tol,
+      auto c = detail::arclength_correct(evaluator(sys), guess, e2, 0.0, o.newton_tol,
                                          o.newton_max_iterations);
       std::optional<Vec> te;
       if (c && (c->y - (yp + s_end * tp)).norm() <= kMaxCorrection * s_end)
-        te = detail::arclength_tangent(sys.evaluator(), c->y, tp);
+        te = detail::arclength_tangent(evaluator(sys), c->y, tp);
       std::optional<Probe> pr;
       if (te && te->dot(tp) >= cos_turn) pr = evl.probe(c->y, c->residual, *te, prev.w);
       if (!pr) {
@@ -680,11 +564,11 @@ BifurcationCurve continue_curve(const Model& m, const SpecialPoint& start, const
       cv.status = "reached target";
       return cv;
     }
-    auto c = detail::arclength_correct(sys.evaluator(), yp, tp, ds, o.newton_tol,
+    auto c = detail::arclength_correct(evaluator(sys), yp, tp, ds, o.newton_tol,
                                        o.newton_max_iterations);
     std::optional<Vec> tn;
     if (c && (c->y - (yp + ds * tp)).norm() <= kMaxCorrection * ds)
-      tn = detail::arclength_tangent(sys.evaluator(), c->y, tp);
+      tn = detail::arclength_tangent(evaluator(sys), c->y, tp);
     std::optional<Probe> pr;
     if (tn && tn->dot(tp) >= cos_turn) pr = evl.probe(c->y, c->residual, *tn, prev.w);
     if (!pr) {

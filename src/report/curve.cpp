@@ -26,7 +26,11 @@ std::vector<Record> curve_records(const Model& m, const BifurcationCurve& cv, bo
         .set("unstable", std::int64_t{pt.spectrum.unstable})
         .set("residual", pt.residual)
         .set("critical_re", pt.critical_re);
-    if (hopf) r.set("hopf_omega", pt.omega).num("l1", pt.coefficient);
+    if (hopf)
+      r.set("h_kind", pt.neutral_saddle ? "neutral_saddle" : "hopf")
+          .set("kappa", pt.kappa)
+          .set("hopf_omega", pt.neutral_saddle ? Cell() : Cell(pt.omega))
+          .num("l1", pt.coefficient);
     else r.num("fold_a", pt.coefficient);
     r.set("check", s && s->type != "UZ" ? Cell(s->check_name) : Cell())
         .set("distance", s && s->type != "UZ" ? Cell(std::abs(s->check)) : Cell())
@@ -50,8 +54,16 @@ std::string curve_summary(const BifurcationCurve& cv) {
     s += fmt::format("  {} at ({}, {}) = ({:.12g}, {:.12g}) (|{}| = {:.2e} <= {:.1e}{})\n", p.type,
                      cv.parameter, cv.vary, p.point.p, p.point.q, p.check_name, std::abs(p.check),
                      p.tolerance,
-                     cv.type == "H" ? fmt::format(", omega = {:.10g}", p.point.omega) : "");
+                     cv.type == "H" && !p.point.neutral_saddle && p.type != "BT"
+                         ? fmt::format(", omega = {:.10g}", p.point.omega)
+                         : "");
   }
+  std::size_t saddles = 0;
+  for (const auto& pt : cv.points) saddles += pt.neutral_saddle ? 1 : 0;
+  if (saddles > 0)
+    s += fmt::format("  {} of the points are neutral saddles (kappa <= 0: real eigenvalues "
+                     "+-sqrt(-kappa)), not Hopf points\n",
+                     saddles);
   for (const auto& n : cv.notes) s += "  note: " + n + "\n";
   return s;
 }

@@ -143,6 +143,14 @@ const std::vector<ColumnInfo>& vocabulary() {
       {"eig{k}_im", "1/s", "imaginary part of eigenvalue k", "equilibria"},
       {"hopf_omega", "rad/s", "angular frequency of the critical pair at a Hopf point",
        "continue, curve"},
+      {"h_kind", "",
+       "on a Hopf curve: hopf, or neutral_saddle where kappa <= 0 (real eigenvalues "
+       "+-sqrt(-kappa), past a Bogdanov-Takens point)",
+       "curve"},
+      {"kappa", "1/s^2",
+       "on a Hopf curve: the unknown kappa of (J^2 + kappa I) v = 0, omega^2 at a Hopf point, "
+       "-mu^2 at a neutral saddle, 0 at Bogdanov-Takens",
+       "curve"},
       {"critical_re", "1/s",
        "on a curve: Re of the critical pair (H) or the real eigenvalue closest to zero (LP), the "
        "defining condition's residual",

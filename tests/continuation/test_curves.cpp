@@ -7,6 +7,7 @@
 #include <cmath>
 #include <functional>
 
+#include "curve_system.hpp"
 #include "stsp/continuation/curve.hpp"
 #include "stsp/continuation/equilibrium_branch.hpp"
 #include "stsp/core/error.hpp"
@@ -269,6 +270,140 @@ TEST(Curve, HopfCurveOfBogdanovTakensNormalFormIsTheParabola) {
     EXPECT_NEAR(pt.p, -pt.q * pt.q, 1e-9);
     EXPECT_NEAR(pt.omega, std::sqrt(2 * pt.q), 1e-8);
     EXPECT_LE(std::abs(pt.critical_re), 1e-9);
+  }
+}
+
+// Past b = 0 the same curve goes on through the Bogdanov-Takens point: with
+// κ = ω^2 as the unknown the defining system stays regular there, and for
+// b < 0 the points are neutral saddles (eigenvalues ±sqrt(2|b|)), κ = 2 b on
+// a = -b^2 throughout. The BT is where κ changes sign, at a = b = 0, and the
+// fold curve's BT (a second eigenvalue at zero) is the same point.
+TEST(Curve, HopfCurveOfBogdanovTakensNormalFormPassesBTIntoNeutralSaddles) {
+  Poly m = bt_system(-1.0, 1.0);
+  const auto br = continue_equilibrium(m, Vec(Eigen::Vector2d(-1.0, 0.0)), towards("a", -0.5));
+  const auto cv = continue_curve(m, first_of(br, "H"), curve_options("H", "a", "b", -1.0));
+  ASSERT_TRUE(cv.completed) << cv.status;
+  int saddles = 0;
+  for (const auto& pt : cv.points) {
+    EXPECT_NEAR(pt.p, -pt.q * pt.q, 1e-9) << "at b = " << pt.q;
+    EXPECT_NEAR(pt.kappa, 2 * pt.q, 1e-8) << "at b = " << pt.q;
+    if (std::abs(pt.q) > 1e-6) {
+      EXPECT_EQ(pt.neutral_saddle, pt.q < 0) << "at b = " << pt.q;
+    }
+    saddles += pt.neutral_saddle ? 1 : 0;
+    // The eigenvalues of a neutral saddle are opposite reals.
+    if (pt.q < -1e-3) {
+      EXPECT_LE(std::abs(pt.critical_re), 1e-9) << "at b = " << pt.q;
+    }
+  }
+  EXPECT_GT(saddles, 3);
+  EXPECT_NEAR(cv.points.back().q, -1.0, 1e-12);
+  const auto bts = of_type(cv, "BT");
+  ASSERT_EQ(bts.size(), 1u);
+  EXPECT_EQ(bts[0]->check_name, "kappa");
+  EXPECT_LE(std::abs(bts[0]->check), bts[0]->tolerance);
+  EXPECT_NEAR(bts[0]->point.p, 0.0, 1e-9);
+  EXPECT_NEAR(bts[0]->point.q, 0.0, 1e-8);
+  // No Hopf test function fires on the neutral saddles.
+  EXPECT_TRUE(of_type(cv, "GH").empty());
+  EXPECT_TRUE(of_type(cv, "ZH").empty());
+  EXPECT_TRUE(of_type(cv, "HH").empty());
+}
+
+namespace {
+
+// A three-dimensional system with a Bogdanov-Takens point off the origin of
+// the parameter plane and off the coordinate axes, whose position is not
+// known in closed form: the BT normal form with a stable third coordinate
+// fed by x1^2 and fed back, and the state shifted. Its H and LP curves
+// compute the BT independently.
+Poly bt3_system(double a0, double b0) {
+  return Poly(
+      3,
+      [](const Vec& x, double a, double b, Vec& f) {
+        const double X = x[0] - 0.3, Y = x[1], Z = x[2];
+        f[0] = Y + 0.2 * Z;
+        f[1] = (a - 0.2 + 0.1 * b) + (b - 0.3) * Y + X * X + X * Y + 0.5 * Z;
+        f[2] = -2 * Z + X * X + 0.3 * a * X;
+      },
+      [](const Vec& x, double a, double b, Mat& J) {
+        const double X = x[0] - 0.3, Y = x[1];
+        J << 0, 1, 0.2, 2 * X + Y, b - 0.3 + X, 0.5, 2 * X + 0.3 * a, 0, -2;
+      },
+      a0, b0);
+}
+
+}  // namespace
+
+TEST(Curve, BogdanovTakensOnTheHopfCurveAgreesWithTheFoldCurvesTo1e7) {
+  // At (a, b) = (-2, 1) the equilibrium near x1 = -1.1 is stable; as a
+  // grows it loses stability at a Hopf point, and there is a fold further on.
+  Poly m = bt3_system(-2.0, 1.0);
+  const auto eq = newton_equilibrium(m, Vec(Eigen::Vector3d(-1.1, 0.0, 0.9)), {});
+  ASSERT_TRUE(eq.converged);
+  const auto br = continue_equilibrium(m, eq.x, towards("a", 1.0));
+  const auto hc = continue_curve(m, first_of(br, "H"), curve_options("H", "a", "b", -0.5));
+  ASSERT_TRUE(hc.completed) << hc.status;
+  const auto hbt = of_type(hc, "BT");
+  ASSERT_EQ(hbt.size(), 1u) << hc.status;
+  EXPECT_LE(std::abs(hbt[0]->check), hbt[0]->tolerance);
+  const auto lc = continue_curve(m, first_of(br, "LP"), curve_options("LP", "a", "b", -0.5));
+  ASSERT_TRUE(lc.completed) << lc.status;
+  const auto lbt = of_type(lc, "BT");
+  ASSERT_EQ(lbt.size(), 1u) << lc.status;
+  EXPECT_NEAR(hbt[0]->point.p, lbt[0]->point.p, 1e-7);
+  EXPECT_NEAR(hbt[0]->point.q, lbt[0]->point.q, 1e-7);
+  // The BT is not at a trivial place, and both eigenvalues are at zero.
+  EXPECT_GT(std::abs(hbt[0]->point.q), 1e-2);
+  for (Eigen::Index k = 0; k < 3; ++k) {
+    const double l = std::abs(hbt[0]->point.spectrum.eigenvalues[k]);
+    if (l < 0.1) {
+      EXPECT_LE(l, 1e-6);
+    }
+  }
+  // Past it, neutral saddles: opposite real eigenvalues ±sqrt(-κ).
+  for (const auto& pt : hc.points) {
+    if (!pt.neutral_saddle || pt.kappa > -1e-3) continue;
+    const double mu = std::sqrt(-pt.kappa);
+    int found = 0;
+    for (Eigen::Index k = 0; k < 3; ++k) {
+      const auto l = pt.spectrum.eigenvalues[k];
+      if (std::abs(l.imag()) < 1e-12 && std::abs(std::abs(l.real()) - mu) < 1e-8) ++found;
+    }
+    EXPECT_EQ(found, 2) << "at b = " << pt.q;
+  }
+}
+
+// The analytic Jacobians of the extended systems (H with κ, and LP) against
+// central differences of the systems themselves, at a point off the curve
+// with normalisation vectors in general position.
+TEST(Curve, ExtendedSystemJacobiansMatchFiniteDifferences) {
+  Poly m = bt3_system(-0.4, 0.7);
+  for (const bool hopf : {true, false}) {
+    detail::CurveSystem sys(m, "a", "b", hopf, 0.8, 1.7);
+    const int n = 3, N = sys.size();
+    Vec y(N);
+    for (int i = 0; i < N; ++i) y[i] = 0.3 + 0.17 * i - 0.05 * i * i;
+    sys.set_normalisation(Vec(Eigen::Vector3d(0.4, -1.1, 0.7)),
+                          hopf ? Vec(Eigen::Vector3d(-0.2, 0.5, 0.9)) : Vec());
+    Vec F;
+    Mat A;
+    ASSERT_TRUE(sys.eval(y, F, &A));
+    ASSERT_EQ(A.rows(), N - 1);
+    ASSERT_EQ(A.cols(), N);
+    Mat D(N - 1, N);
+    for (int j = 0; j < N; ++j) {
+      const double h = 1e-5;
+      Vec yp = y, ym = y, Fp, Fm;
+      yp[j] += h;
+      ym[j] -= h;
+      ASSERT_TRUE(sys.eval(yp, Fp, nullptr));
+      ASSERT_TRUE(sys.eval(ym, Fm, nullptr));
+      D.col(j) = (Fp - Fm) / (2 * h);
+    }
+    EXPECT_LE((A - D).lpNorm<Eigen::Infinity>(), 1e-6 * std::max(1.0, D.lpNorm<Eigen::Infinity>()))
+        << (hopf ? "H" : "LP") << "\nanalytic\n" << A << "\ndifferences\n" << D;
+    (void)n;
   }
 }
 

@@ -7,8 +7,11 @@
 // The curves solve the standard extended systems by Newton and
 // pseudo-arclength steps:
 //   LP: f(x; p) = 0, J v = 0, c·v = 1                     (2n + 1 equations)
-//   H:  f(x; p) = 0, J a = -ω b, J b = ω a, c·a = 1, c·b = 0 (3n + 2)
-// in the unknowns (x, v) or (x, a, b, ω) and both parameters. Their Jacobians
+//   H:  f(x; p) = 0, (J^2 + κ I) v = 0, c·v = 1, d·v = 0   (2n + 2)
+// in the unknowns (x, v) or (x, v, κ) and both parameters. κ = ω^2 at a Hopf
+// point; the H system stays regular where κ passes zero, a Bogdanov-Takens
+// point, and goes on along neutral saddles (real eigenvalues ±sqrt(-κ)), which
+// the curve's points mark (`neutral_saddle`). Their Jacobians
 // need the second derivatives of f; these are central differences of the
 // model's analytic Jacobian (d/dε J(x + ε a) is the matrix of B(a, ·)).
 #include <cmath>
@@ -47,11 +50,15 @@ struct CurvePoint {
   double p = 0;       // the first parameter
   double q = 0;       // the second (`vary`)
   Vec x;
-  double omega = 0;   // H: the critical pair's frequency; LP: 0
+  double omega = 0;   // H: the critical pair's frequency sqrt(κ); LP and neutral saddles: 0
+  double kappa = NAN; // H: the unknown κ (ω^2, or -μ^2 at a neutral saddle); LP: NaN
+  bool neutral_saddle = false;  // H with κ <= 0: real eigenvalues ±sqrt(-κ), not a Hopf point
   // Max-norm of the extended system at the corrected point.
   double residual = 0;
-  // The defining condition checked on the spectrum: H, Re of the pair
-  // closest to ±iω; LP, the real eigenvalue closest to zero.
+  // The defining condition checked on the spectrum: H, half the sum of the
+  // two eigenvalues with λ^2 closest to -κ (the real part of the pair ±iω,
+  // or how far a neutral saddle's ±μ are from opposite); LP, the real
+  // eigenvalue closest to zero.
   double critical_re = 0;
   // H: first Lyapunov coefficient l1 (Kuznetsov's normalisation, <q,q> = 1);
   // LP: the fold's normal-form coefficient a = <p, B(q,q)> / 2 (<p,q> = 1,
@@ -63,8 +70,10 @@ struct CurvePoint {
 
 // A codimension-two point located on a curve. Types: on LP curves "BT"
 // (a second real eigenvalue at zero), "ZH" (a pair on the imaginary axis)
-// and "CP" (cusp, a = 0); on H curves "ZH" (a real eigenvalue at zero), "HH"
-// (a second pair on the imaginary axis) and "GH" (generalised Hopf, l1 = 0).
+// and "CP" (cusp, a = 0); on H curves "BT" (κ = 0, where the Hopf points go
+// over into neutral saddles), and between Hopf points (κ > 0) "ZH" (a real
+// eigenvalue at zero), "HH" (a second pair on the imaginary axis) and "GH"
+// (generalised Hopf, l1 = 0).
 // Located by the Illinois secant on the test function along the arclength
 // and reported only where |check| <= tolerance.
 struct Codim2Point {
