@@ -335,10 +335,28 @@ void detect(CurveSystem& sys, Evaluator& ev, const CurveOptions& o, const Probe&
           const double radius = radius_of(pr->pt.spectrum);
           const double re = pr->rest[r].real();
           if (real && !hopf) {
-            // Bogdanov-Takens: the eigenvalues of a Jordan block split like
-            // the square root of rounding, hence the wider tolerance.
-            emit("BT", *root, *pr, "lambda_2", std::max(std::abs(re), std::abs(pr->pt.critical_re)),
-                 1e-6 * radius);
+            // Two zero eigenvalues are a Bogdanov-Takens point only as a
+            // Jordan block (J of rank n - 1). Where a symmetry-breaking
+            // eigenvalue reaches zero on a fold of a symmetric state the
+            // kernel is two-dimensional instead: a fold meeting a branch
+            // point, with no Hopf curve through it.
+            const int n = sys.n();
+            Mat J(n, n);
+            sys.set(pr->y);
+            sys.model().jacobian(0.0, pr->pt.x, J);
+            const Vec sv = Eigen::JacobiSVD<Mat>(J).singularValues();
+            if (n >= 2 && sv[n - 2] <= 1e-6 * radius) {
+              notes.push_back(fmt::format(
+                  "BT candidate near ({}, {}) = ({:.10g}, {:.10g}) not reported: the double zero "
+                  "eigenvalue has a two-dimensional kernel (second smallest singular value of J "
+                  "{:.2e} <= {:.1e}), a fold meeting a branch point",
+                  o.parameter, o.vary, pr->pt.p, pr->pt.q, sv[n - 2], 1e-6 * radius));
+            } else {
+              // The eigenvalues of a Jordan block split like the square
+              // root of rounding, hence the wider tolerance.
+              emit("BT", *root, *pr, "lambda_2",
+                   std::max(std::abs(re), std::abs(pr->pt.critical_re)), 1e-6 * radius);
+            }
           } else if (real) {
             emit("ZH", *root, *pr, "Re lambda_0", re, 1e-8 * radius);
           } else {

@@ -598,3 +598,25 @@ TEST(Curve, NetworkZeroHopfPointHasAZeroEigenvalueAndThePair) {
       zero_newton = std::min(zero_newton, std::abs(sp.eigenvalues[k].real()));
   EXPECT_LE(zero_newton, 1e-7);
 }
+
+// The third fold of the branch down from the least unstable equilibrium
+// lies on states with x1 = x3; followed in w0 it meets, at w0 = 200 where
+// -Γ + w0 a / 4 = 0 at x1 = x3 = 0, a second zero eigenvalue that breaks the
+// x1 = x3 symmetry. The kernel there is two-dimensional (no Jordan block):
+// not a Bogdanov-Takens point, and the curve says so in a note.
+TEST(Curve, NetworkFoldMeetingABranchPointIsNotBogdanovTakens) {
+  IsolatedNetwork m = c1_network();
+  const auto br = continue_equilibrium(m, least_unstable(m), towards("z0", 0.0));
+  std::vector<const SpecialPoint*> lps;
+  for (const auto& s : br.special)
+    if (s.type == "LP") lps.push_back(&s);
+  ASSERT_GE(lps.size(), 3u) << br.status;
+  EXPECT_NEAR(lps[2]->point.p, 324.5021, 1e-3);
+  const auto cv = continue_curve(m, *lps[2], curve_options("LP", "z0", "w0", 300.0));
+  ASSERT_TRUE(cv.completed) << cv.status;
+  EXPECT_TRUE(of_type(cv, "BT").empty());
+  int kernel_notes = 0;
+  for (const auto& n : cv.notes)
+    if (n.find("two-dimensional kernel") != std::string::npos) ++kernel_notes;
+  EXPECT_EQ(kernel_notes, 1);
+}
