@@ -28,6 +28,7 @@
 
 #include "stsp/continuation/curve.hpp"
 #include "stsp/continuation/cycle_branch.hpp"
+#include "stsp/continuation/cycle_curve.hpp"
 #include "stsp/continuation/equilibrium_branch.hpp"
 #include "stsp/core/data.hpp"
 #include "stsp/core/error.hpp"
@@ -392,9 +393,10 @@ stsp::IntegratorOptions integrator(const std::string& method, double rtol, doubl
 constexpr const char* kModelDoc = R"(
 The system (keyword arguments, as on the command line):
   preset         a paper parameter set: T1, T2, C1, S1, S2, S3, chaos-U1a, chaos-U1b, chaos-U4
-  model          stsp (default), stuart-landau, van-der-pol, lorenz, bautin
+  model          stsp (default), stuart-landau, van-der-pol, lorenz, bautin,
+                 bogdanov-takens
   set            {name: value} for any model parameter (w0, z0, umax, gamma, a, tu, tphi, p,
-                 r for stsp; mu; lambda, omega; sigma, rho, beta)
+                 r for stsp; mu; lambda, omega; sigma, rho, beta; beta1, beta2)
   w0, z0, umax   shorthands of set for the stsp model
   neurons        number of STSP neurons (default 3)
   static_synapses  u phi = 1 (no STSP)
@@ -594,7 +596,8 @@ py::dict continuation(STSP_MODEL_PARAMS, std::string param, double to, std::stri
 
 py::dict curve(STSP_MODEL_PARAMS, std::string type, std::string start_param, std::string vary,
                double to, double start_to, int index, std::vector<double> at,
-               std::optional<std::vector<double>> x0, double ds, double ds_max, int max_points) {
+               std::optional<std::vector<double>> x0, double ds, double ds_max, int max_points,
+               bool partial) {
   const ModelCase c = STSP_MODEL_CASE;
   const stsp::Model& m = *c.model;
   stsp::CurveOptions co;
@@ -613,23 +616,63 @@ py::dict curve(STSP_MODEL_PARAMS, std::string type, std::string start_param, std
   bo.target = start_to;
   bo.validate();
   bo.check_range(m);
-  const auto cv = without_gil([&](Interrupt&) {
-    const stsp::Vec x = x0 ? state(*x0, m, "x0") : least_unstable_equilibrium(m);
-    const auto br = stsp::continue_equilibrium(m, x, bo);
-    int seen = 0;
-    for (const auto& s : br.special)
-      if (s.type == type && ++seen == index) return stsp::continue_curve(m, s, co);
-    throw NumericalError(fmt::format("{} point {} is not on the {} branch to {} = {} (it has {})",
-                                     type, index, start_param, start_param, start_to, seen));
-  });
-  if (cv.points.empty()) throw NumericalError(cv.status);
-  if (cv.failed) throw NumericalError("curve incomplete: " + cv.status);
+  std::vector<Record> points, special;
+  std::string status, summary;
+  bool completed = false, failed = false, empty = false;
+  if (type == "LPC" || type == "PD") {
+    // As `stsp curve --branch cycle`: the cycle branch from the attractor
+    // the start (default: the model's default start) runs onto.
+    const stsp::Vec x = start(x0, m);
+    const auto cv = without_gil([&](Interrupt&) {
+      const auto a = stsp::find_attractor(m, x, stsp::OrbitOptions{});
+      if (a.kind != stsp::AttractorKind::Cycle)
+        throw NumericalError(fmt::format(
+            "the start does not reach a periodic orbit ({}: {}); give another x0",
+            stsp::attractor_kind_name(a.kind), a.message));
+      stsp::CycleContinuationOptions cc;
+      cc.base = bo;
+      const auto br = stsp::continue_cycle(m, a.orbit.x0(), a.orbit.period, cc);
+      int seen = 0;
+      for (const auto& s : br.special)
+        if (s.type == type && ++seen == index) return stsp::continue_cycle_curve(m, s, co);
+      throw NumericalError(fmt::format("{} point {} is not on the cycle branch in {} to {} (it "
+                                       "has {})",
+                                       type, index, start_param, start_to, seen));
+    });
+    points = stsp::report::cycle_curve_records(m, cv, false);
+    special = stsp::report::cycle_curve_records(m, cv, true);
+    summary = stsp::report::cycle_curve_summary(cv);
+    status = cv.status;
+    completed = cv.completed;
+    failed = cv.failed;
+    empty = cv.points.empty();
+  } else {
+    const auto cv = without_gil([&](Interrupt&) {
+      const stsp::Vec x = x0 ? state(*x0, m, "x0") : least_unstable_equilibrium(m);
+      const auto br = stsp::continue_equilibrium(m, x, bo);
+      int seen = 0;
+      for (const auto& s : br.special)
+        if (s.type == type && ++seen == index) return stsp::continue_curve(m, s, co);
+      throw NumericalError(fmt::format("{} point {} is not on the {} branch to {} = {} (it has {})",
+                                       type, index, start_param, start_param, start_to, seen));
+    });
+    points = stsp::report::curve_records(m, cv, false);
+    special = stsp::report::curve_records(m, cv, true);
+    summary = stsp::report::curve_summary(cv);
+    status = cv.status;
+    completed = cv.completed;
+    failed = cv.failed;
+    empty = cv.points.empty();
+  }
+  if (empty) throw NumericalError(status);
+  if (failed && !partial) throw NumericalError("curve incomplete: " + status);
   py::dict d;
-  d["points"] = table(stsp::report::curve_records(m, cv, false));
-  d["special"] = record_list(stsp::report::curve_records(m, cv, true));
-  d["status"] = cv.status;
-  d["completed"] = cv.completed;
-  d["summary"] = stsp::report::curve_summary(cv);
+  d["points"] = table(points);
+  d["special"] = record_list(special);
+  d["status"] = status;
+  d["completed"] = completed;
+  d["failed"] = failed;
+  d["summary"] = summary;
   return d;
 }
 
@@ -1021,16 +1064,19 @@ that did not deliver, status 3), with the CLI's one-line message.
   m.def("curve", &curve,
         doc("A Hopf point (type='H') or fold (type='LP') of the equilibrium branch in "
             "`start_param` (to `start_to`; default start: the least unstable equilibrium found), "
+            "or a fold (type='LPC') or period doubling (type='PD') of the cycle branch from the "
+            "attractor that x0 (default: the model's default start) runs onto, "
             "the `index`-th of its type, followed in (`start_param`, `vary`) until `vary` "
             "reaches `to`, as `stsp curve`; `at`: values of `vary` at which to write a point. "
-            "Returns {'points': {column: array} (the curve, codimension-two points in 'type'), "
-            "'special': [end and codimension-two points as dicts], 'status', 'completed', "
-            "'summary'}. A curve that stops on a numerical failure raises NumericalError.")
+            "Returns {'points': {column: array} (the curve, special points in 'type'), "
+            "'special': [end and special points as dicts], 'status', 'completed', 'failed', "
+            "'summary'}. A curve that stops on a numerical failure raises NumericalError, "
+            "unless partial=True: then it is returned as far as it got, with 'failed' True.")
             .c_str(),
         py::kw_only(), STSP_MODEL_ARGS, py::arg("type"), py::arg("start"), py::arg("vary"),
         py::arg("to"), py::arg("start_to") = 0.0, py::arg("index") = 1,
         py::arg("at") = std::vector<double>{}, py::arg("x0") = py::none(), py::arg("ds") = 0.0,
-        py::arg("ds_max") = 0.0, py::arg("max_points") = 2000);
+        py::arg("ds_max") = 0.0, py::arg("max_points") = 2000, py::arg("partial") = false);
   m.def("scan", &scan,
         R"(The phase diagram of the isolated network on a (w0, z0) grid, as `stsp scan`:
 {column: array} with one entry per grid point in grid order (index, w0, z0, kind,

@@ -19,7 +19,7 @@ void ModelOptions::add_to(CLI::App& app, bool allow_many) {
                             : "paper parameter set: T1, T2, C1, S1, S2, S3, chaos-U1a, chaos-U1b, "
                               "chaos-U4")
       ->check(non_empty());
-  app.add_option("--model", model, "system: stsp, stuart-landau, van-der-pol, lorenz, bautin")
+  app.add_option("--model", model, "system: stsp, stuart-landau, van-der-pol, lorenz, bautin, bogdanov-takens")
       ->capture_default_str();
   app.add_option("--presets-file", presets_file,
                  "preset table (default: presets.csv in $STSP_DATA_DIR, else in the "
@@ -33,7 +33,7 @@ void ModelOptions::add_to(CLI::App& app, bool allow_many) {
   app.add_option("--set", set,
                  "name=value for any model parameter, repeatable: w0, z0, umax, gamma [1/s], a, "
                  "tu [s], tphi [s], p, r [m] for stsp; mu for van-der-pol; lambda, omega; "
-                 "sigma, rho, beta");
+                 "sigma, rho, beta; beta1, beta2");
 }
 
 std::vector<ModelCase> ModelOptions::resolve(bool allow_many) const {

@@ -196,4 +196,45 @@ void Bautin::parameter_derivative(const std::string& name, double, ConstVecRef s
   else unknown(*this, name);
 }
 
+BogdanovTakens::BogdanovTakens(double beta1, double beta2) : beta1_(beta1), beta2_(beta2) {
+  require_finite("beta1", beta1);
+  require_finite("beta2", beta2);
+}
+
+Vec BogdanovTakens::default_initial_state() const { return (Vec(2) << -1.0, 0.0).finished(); }
+
+void BogdanovTakens::rhs(double, ConstVecRef s, VecRef f) const {
+  const double x = s[0], y = s[1];
+  f[0] = y;
+  f[1] = beta1_ + beta2_ * y + x * x + x * y;
+}
+
+void BogdanovTakens::jacobian(double, ConstVecRef s, MatRef J) const {
+  const double x = s[0], y = s[1];
+  J(0, 0) = 0.0;
+  J(0, 1) = 1.0;
+  J(1, 0) = 2.0 * x + y;
+  J(1, 1) = beta2_ + x;
+}
+
+double BogdanovTakens::parameter(const std::string& name) const {
+  if (name == "beta1") return beta1_;
+  if (name == "beta2") return beta2_;
+  unknown(*this, name);
+}
+
+void BogdanovTakens::set_parameter(const std::string& name, double value) {
+  require_finite(name, value);
+  if (name == "beta1") beta1_ = value;
+  else if (name == "beta2") beta2_ = value;
+  else unknown(*this, name);
+}
+
+void BogdanovTakens::parameter_derivative(const std::string& name, double, ConstVecRef s,
+                                          VecRef d) const {
+  if (name == "beta1") d << 0.0, 1.0;
+  else if (name == "beta2") d << 0.0, s[1];
+  else unknown(*this, name);
+}
+
 }  // namespace stsp

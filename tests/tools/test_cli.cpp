@@ -535,6 +535,42 @@ TEST(CliCurve, HopfCurveOfTheFocusInW0) {
   EXPECT_EQ(lines(d.err), 2) << d.err;  // the start announcement and the refusal
 }
 
+// On the Bogdanov-Takens normal form the Hopf curve runs through the BT
+// point into neutral saddles, and the fold curve of the same branch meets it
+// at the same place: both BT rows at (beta1, beta2) = (0, 0) to 1e-7, the
+// H row's check kappa within its tolerance, the rows past it neutral saddles
+// without a frequency.
+TEST(CliCurve, HopfCurveOfTheBogdanovTakensNormalFormPassesBT) {
+  const auto h = run("curve --model bogdanov-takens --type H --start beta1 --vary beta2 --to -1 "
+                     "--format csv --precision 17");
+  ASSERT_EQ(h.status, 0) << h.err;
+  EXPECT_NE(h.err.find("BT at (beta1, beta2)"), std::string::npos) << h.err;
+  EXPECT_NE(h.err.find("are neutral saddles"), std::string::npos) << h.err;
+  const auto t = text_columns(h.out);
+  const auto& type = t.at("type");
+  const auto it = std::find(type.begin(), type.end(), "BT");
+  ASSERT_NE(it, type.end());
+  const auto k = static_cast<std::size_t>(it - type.begin());
+  EXPECT_EQ(t.at("check")[k], "kappa");
+  EXPECT_LE(std::stod(t.at("distance")[k]), std::stod(t.at("tolerance")[k]));
+  const double hb1 = std::stod(t.at("beta1")[k]), hb2 = std::stod(t.at("beta2")[k]);
+  EXPECT_NEAR(hb1, 0.0, 1e-7);
+  EXPECT_NEAR(hb2, 0.0, 1e-7);
+  EXPECT_EQ(t.at("h_kind").front(), "hopf");
+  EXPECT_EQ(t.at("h_kind").back(), "neutral_saddle");
+  EXPECT_EQ(t.at("hopf_omega").back(), "");
+  EXPECT_NEAR(std::stod(t.at("kappa").back()), -2.0, 1e-8);  // kappa = 2 beta2 at beta2 = -1
+  const auto l = run("curve --model bogdanov-takens --type LP --start beta1 --start-to 1 "
+                     "--vary beta2 --to -1 --special-only --format csv --precision 17");
+  ASSERT_EQ(l.status, 0) << l.err;
+  const auto lt = text_columns(l.out);
+  const auto lk = std::find(lt.at("type").begin(), lt.at("type").end(), "BT");
+  ASSERT_NE(lk, lt.at("type").end()) << l.err;
+  const auto j = static_cast<std::size_t>(lk - lt.at("type").begin());
+  EXPECT_NEAR(std::stod(lt.at("beta1")[j]), hb1, 1e-7);
+  EXPECT_NEAR(std::stod(lt.at("beta2")[j]), hb2, 1e-7);
+}
+
 // `stsp curve --type PD` starts from the first period doubling of the cycle
 // branch of C1's rotating wave in z0 and follows it in w0: the first row is
 // the branch's PD, the last the target, every row within the bound printed

@@ -8,7 +8,8 @@
 
 namespace stsp {
 
-// Names accepted by --model: "stsp", "stuart-landau", "van-der-pol", "lorenz", "bautin".
+// Names accepted by --model: "stsp", "stuart-landau", "van-der-pol", "lorenz", "bautin",
+// "bogdanov-takens".
 std::vector<std::string> model_names();
 // The STSP network takes `p`; reference systems start from their defaults.
 // Throws InputError for an unknown name.

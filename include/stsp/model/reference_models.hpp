@@ -100,4 +100,30 @@ class Bautin final : public Model {
   double lambda_, omega_;
 };
 
+// The Bogdanov-Takens normal form x' = y, y' = β1 + β2 y + x^2 + x y
+// (Guckenheimer & Holmes, sect. 7.3): folds on β1 = 0 (x = 0), Hopf points
+// on β1 = -β2^2 for β2 > 0 (x = -β2, ω^2 = 2 β2), neutral saddles on the same
+// parabola for β2 < 0, and the Bogdanov-Takens point at β1 = β2 = 0. The
+// default (-2, 1) has a stable focus at x = -sqrt 2 whose branch in β1 meets
+// the Hopf point at β1 = -1 and the fold at 0.
+class BogdanovTakens final : public Model {
+ public:
+  BogdanovTakens(double beta1 = -2.0, double beta2 = 1.0);
+  std::string name() const override { return "bogdanov-takens"; }
+  int dim() const override { return 2; }
+  std::vector<std::string> state_names() const override { return {"x", "y"}; }
+  Vec default_initial_state() const override;
+  void rhs(double t, ConstVecRef x, VecRef f) const override;
+  void jacobian(double t, ConstVecRef x, MatRef J) const override;
+  std::vector<std::string> parameter_names() const override { return {"beta1", "beta2"}; }
+  double parameter(const std::string& name) const override;
+  void set_parameter(const std::string& name, double value) override;
+  void parameter_derivative(const std::string& name, double t, ConstVecRef x,
+                            VecRef dfdp) const override;
+  std::unique_ptr<Model> clone() const override { return std::make_unique<BogdanovTakens>(*this); }
+
+ private:
+  double beta1_, beta2_;
+};
+
 }  // namespace stsp
