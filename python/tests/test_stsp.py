@@ -209,6 +209,40 @@ def test_curve_equals_the_cli_curve():
     assert list(points["type"]) == [r["type"] for r in rows]
     assert "GH" in list(points["type"])
 
+def test_cycle_curve_equals_the_cli_curve():
+    # A PD point of the rotating wave's z0 branch from C1, followed in w0 as `stsp curve --type PD`.
+    kw = dict(preset="C1", type="PD", start="z0", start_to=150, vary="w0", to=192, at=[191])
+    d = stsp.curve(**kw)
+    args = ("curve", "--preset", "C1", "--type", "PD", "--start", "z0", "--start-to", "150",
+            "--vary", "w0", "--to", "192", "--at", "191")
+    rows = cli_rows(*args)
+    assert cli(*args)[2].endswith(d["summary"])
+    points = d["points"]
+    assert list(points) == list(rows[0]) and len(points["index"]) == len(rows)
+    for k in ("z0", "w0", "period_s", "x1"):
+        assert points[k] == pytest.approx([float(r[k]) for r in rows], rel=1e-12, abs=1e-300)
+    assert d["completed"] and not d["failed"]
+    uz = [s for s in d["special"] if s["type"] == "UZ"]
+    assert len(uz) == 1 and uz[0]["w0"] == pytest.approx(191, abs=1e-9)
+    # Every point's own check: the multiplier at -1 within the tolerance printed beside it.
+    assert np.all(points["distance"] <= points["tolerance"])
+
+
+def test_cycle_curve_that_stops_raises_unless_partial():
+    # The fold of cycles met going down from C1 stops short of w0 = 150 (its step size collapses).
+    kw = dict(preset="C1", type="LPC", start="z0", start_to=150, vary="w0", to=150)
+    with pytest.raises(stsp.NumericalError, match="curve incomplete"):
+        stsp.curve(**kw)
+    d = stsp.curve(**kw, partial=True)
+    assert d["failed"] and not d["completed"]
+    w0 = d["points"]["w0"]
+    assert "step size" in d["status"] and d["summary"].startswith("LPC curve of cycles")
+    assert len(w0) > 5 and w0[0] == pytest.approx(190) and 150 < w0[-1] < 180
+    assert np.all(d["points"]["distance"] <= d["points"]["tolerance"])
+    with pytest.raises(stsp.InputError, match="NS"):
+        stsp.curve(preset="C1", type="NS", start="z0", vary="w0", to=150)
+
+
 def test_scan_rows_equal_the_cli_row_file(tmp_path):
     grid = dict(w0="180:200:2", z0="560:600:3", lyapunov_duration=0, threads=2)
     d = stsp.scan(**grid)
