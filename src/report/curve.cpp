@@ -27,7 +27,9 @@ std::vector<Record> curve_records(const Model& m, const BifurcationCurve& cv, bo
         .set("residual", pt.residual)
         .set("critical_re", pt.critical_re);
     if (hopf)
-      r.set("h_kind", pt.neutral_saddle ? "neutral_saddle" : "hopf")
+      r.set("h_kind", pt.type == "BT"         ? "bogdanov_takens"
+                      : pt.neutral_saddle ? "neutral_saddle"
+                                          : "hopf")
           .set("kappa", pt.kappa)
           .set("hopf_omega", pt.neutral_saddle ? Cell() : Cell(pt.omega))
           .num("l1", pt.coefficient);

@@ -144,8 +144,8 @@ const std::vector<ColumnInfo>& vocabulary() {
       {"hopf_omega", "rad/s", "angular frequency of the critical pair at a Hopf point",
        "continue, curve"},
       {"h_kind", "",
-       "on a Hopf curve: hopf, or neutral_saddle where kappa <= 0 (real eigenvalues "
-       "+-sqrt(-kappa), past a Bogdanov-Takens point)",
+       "on a Hopf curve: hopf, neutral_saddle where kappa <= 0 (real eigenvalues "
+       "+-sqrt(-kappa), past a Bogdanov-Takens point), bogdanov_takens at the BT row",
        "curve"},
       {"kappa", "1/s^2",
        "on a Hopf curve: the unknown kappa of (J^2 + kappa I) v = 0, omega^2 at a Hopf point, "

@@ -552,6 +552,7 @@ TEST(CliCurve, HopfCurveOfTheBogdanovTakensNormalFormPassesBT) {
   ASSERT_NE(it, type.end());
   const auto k = static_cast<std::size_t>(it - type.begin());
   EXPECT_EQ(t.at("check")[k], "kappa");
+  EXPECT_EQ(t.at("h_kind")[k], "bogdanov_takens");
   EXPECT_LE(std::stod(t.at("distance")[k]), std::stod(t.at("tolerance")[k]));
   const double hb1 = std::stod(t.at("beta1")[k]), hb2 = std::stod(t.at("beta2")[k]);
   EXPECT_NEAR(hb1, 0.0, 1e-7);
