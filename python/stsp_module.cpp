@@ -526,6 +526,29 @@ stsp::Vec least_unstable_equilibrium(const stsp::Model& m) {
   return best->x;
 }
 
+// The rows, special rows and outcome of one branch or curve, as `continue_`
+// and `curve` hand them to Python.
+struct Followed {
+  std::vector<Record> points, special;
+  std::string status, summary;
+  bool completed = false, failed = false, empty = false;
+};
+
+template <class Result>
+Followed followed(const stsp::Model& m, const Result& r,
+                  std::vector<Record> (*records)(const stsp::Model&, const Result&, bool),
+                  std::string (*summary)(const Result&)) {
+  Followed f;
+  f.points = records(m, r, false);
+  f.special = records(m, r, true);
+  f.summary = summary(r);
+  f.status = r.status;
+  f.completed = r.completed;
+  f.failed = r.failed;
+  f.empty = r.points.empty();
+  return f;
+}
+
 py::dict continuation(STSP_MODEL_PARAMS, std::string param, double to, std::string branch,
                       int intervals, double max_period, std::vector<double> at,
                       std::optional<std::vector<double>> x0, double ds, double ds_max,
@@ -541,9 +564,7 @@ py::dict continuation(STSP_MODEL_PARAMS, std::string param, double to, std::stri
   co.max_points = max_points;
   co.at = at;
   co.validate();
-  std::vector<Record> points, special;
-  std::string status, summary;
-  bool completed = false, failed = false, empty = false;
+  Followed out;
   if (branch == "cycle") {
     const stsp::Vec x = start(x0, m);
     const auto br = without_gil([&](Interrupt&) {
@@ -561,36 +582,26 @@ py::dict continuation(STSP_MODEL_PARAMS, std::string param, double to, std::stri
       cc.at = at;
       return stsp::continue_cycle(m, a.orbit.x0(), a.orbit.period, cc);
     });
-    points = stsp::report::cycle_branch_records(m, br, false);
-    special = stsp::report::cycle_branch_records(m, br, true);
-    summary = stsp::report::cycle_branch_summary(br);
-    status = br.status;
-    completed = br.completed;
-    failed = br.failed;
-    empty = br.points.empty();
+    out = followed(m, br, &stsp::report::cycle_branch_records,
+                   &stsp::report::cycle_branch_summary);
   } else if (branch == "equilibrium") {
     const auto br = without_gil([&](Interrupt&) {
       const stsp::Vec x = x0 ? state(*x0, m, "x0") : least_unstable_equilibrium(m);
       return stsp::continue_equilibrium(m, x, co);
     });
-    points = stsp::report::equilibrium_branch_records(m, br, false);
-    special = stsp::report::equilibrium_branch_records(m, br, true);
-    summary = stsp::report::equilibrium_branch_summary(br);
-    status = br.status;
-    completed = br.completed;
-    failed = br.failed;
-    empty = br.points.empty();
+    out = followed(m, br, &stsp::report::equilibrium_branch_records,
+                   &stsp::report::equilibrium_branch_summary);
   } else {
     throw InputError(fmt::format("branch '{}' is not one of: cycle, equilibrium", branch));
   }
-  if (empty) throw NumericalError(status);
-  if (failed) throw NumericalError("branch incomplete: " + status);
+  if (out.empty) throw NumericalError(out.status);
+  if (out.failed) throw NumericalError("branch incomplete: " + out.status);
   py::dict d;
-  d["points"] = table(points);
-  d["special"] = record_list(special);
-  d["status"] = status;
-  d["completed"] = completed;
-  d["summary"] = summary;
+  d["points"] = table(out.points);
+  d["special"] = record_list(out.special);
+  d["status"] = out.status;
+  d["completed"] = out.completed;
+  d["summary"] = out.summary;
   return d;
 }
 
@@ -616,9 +627,7 @@ py::dict curve(STSP_MODEL_PARAMS, std::string type, std::string start_param, std
   bo.target = start_to;
   bo.validate();
   bo.check_range(m);
-  std::vector<Record> points, special;
-  std::string status, summary;
-  bool completed = false, failed = false, empty = false;
+  Followed out;
   if (type == "LPC" || type == "PD") {
     // As `stsp curve --branch cycle`: the cycle branch from the attractor
     // the start (default: the model's default start) runs onto.
@@ -639,13 +648,8 @@ py::dict curve(STSP_MODEL_PARAMS, std::string type, std::string start_param, std
                                        "has {})",
                                        type, index, start_param, start_to, seen));
     });
-    points = stsp::report::cycle_curve_records(m, cv, false);
-    special = stsp::report::cycle_curve_records(m, cv, true);
-    summary = stsp::report::cycle_curve_summary(cv);
-    status = cv.status;
-    completed = cv.completed;
-    failed = cv.failed;
-    empty = cv.points.empty();
+    out = followed(m, cv, &stsp::report::cycle_curve_records,
+                   &stsp::report::cycle_curve_summary);
   } else {
     const auto cv = without_gil([&](Interrupt&) {
       const stsp::Vec x = x0 ? state(*x0, m, "x0") : least_unstable_equilibrium(m);
@@ -656,23 +660,18 @@ py::dict curve(STSP_MODEL_PARAMS, std::string type, std::string start_param, std
       throw NumericalError(fmt::format("{} point {} is not on the {} branch to {} = {} (it has {})",
                                        type, index, start_param, start_param, start_to, seen));
     });
-    points = stsp::report::curve_records(m, cv, false);
-    special = stsp::report::curve_records(m, cv, true);
-    summary = stsp::report::curve_summary(cv);
-    status = cv.status;
-    completed = cv.completed;
-    failed = cv.failed;
-    empty = cv.points.empty();
+    out = followed(m, cv, &stsp::report::curve_records,
+                   &stsp::report::curve_summary);
   }
-  if (empty) throw NumericalError(status);
-  if (failed && !partial) throw NumericalError("curve incomplete: " + status);
+  if (out.empty) throw NumericalError(out.status);
+  if (out.failed && !partial) throw NumericalError("curve incomplete: " + out.status);
   py::dict d;
-  d["points"] = table(points);
-  d["special"] = record_list(special);
-  d["status"] = status;
-  d["completed"] = completed;
-  d["failed"] = failed;
-  d["summary"] = summary;
+  d["points"] = table(out.points);
+  d["special"] = record_list(out.special);
+  d["status"] = out.status;
+  d["completed"] = out.completed;
+  d["failed"] = out.failed;
+  d["summary"] = out.summary;
   return d;
 }
 
