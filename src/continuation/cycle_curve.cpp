@@ -9,6 +9,8 @@
 #include <cmath>
 #include <complex>
 #include <optional>
+#include <utility>
+#include <vector>
 
 #include "stsp/core/error.hpp"
 #include "stsp/integrate/variational_flow.hpp"
@@ -86,7 +88,7 @@ Eval evaluate(const Model& m, const std::string& type, const std::string& pn,
               const std::string& qn, ConstVecRef u, ConstVecRef x_ref, ConstVecRef b,
               ConstVecRef c, const IntegratorOptions& io) {
   const int n = m.dim();
-  const Flow fl = flow(m, pn, qn, u, io, true);
+  Flow fl = flow(m, pn, qn, u, io, true);
   const Vec fref = rhs_at(m, pn, qn, u, x_ref);
   const Vec fphi = rhs_at(m, pn, qn, u, fl.phi);
   Eval e;
@@ -95,9 +97,9 @@ Eval evaluate(const Model& m, const std::string& type, const std::string& pn,
   e.F[n] = fref.dot(u.head(n) - x_ref);
   e.A = critical_matrix(type, fl.M, fphi, fref);
   e.F[n + 1] = bordered_g(e.A, b, c);
-  e.M = fl.M;
-  e.phi = fl.phi;
-  e.factors = fl.factors;
+  e.M = std::move(fl.M);
+  e.phi = std::move(fl.phi);
+  e.factors = std::move(fl.factors);
   return e;
 }
 
@@ -122,6 +124,15 @@ constexpr double kMaxCorrection = 0.3;
 constexpr double kPdFloor = 1e-7, kPdFactor = 100.0;
 constexpr double kLpcFloor = 1e-4, kLpcFactor = 100.0;
 
+// Indices of mu by increasing distance from c.
+std::vector<int> nearest_to(const Eigen::VectorXcd& mu, double c) {
+  std::vector<int> idx(static_cast<std::size_t>(mu.size()));
+  for (std::size_t i = 0; i < idx.size(); ++i) idx[i] = static_cast<int>(i);
+  std::sort(idx.begin(), idx.end(),
+            [&](int a, int b) { return std::abs(mu[a] - c) < std::abs(mu[b] - c); });
+  return idx;
+}
+
 Multipliers multipliers_of(const std::string& type, const std::vector<Mat>& factors) {
   const PeriodicEigenvalues pe = periodic_eigenvalues(factors);
   Multipliers r;
@@ -129,11 +140,7 @@ Multipliers multipliers_of(const std::string& type, const std::vector<Mat>& fact
   r.log_modulus = pe.log_modulus;
   r.argument = pe.argument;
   const auto N = static_cast<int>(r.mu.size());
-  std::vector<int> by1(static_cast<std::size_t>(N));
-  for (int i = 0; i < N; ++i) by1[static_cast<std::size_t>(i)] = i;
-  std::sort(by1.begin(), by1.end(), [&](int a, int b) {
-    return std::abs(r.mu[a] - 1.0) < std::abs(r.mu[b] - 1.0);
-  });
+  const std::vector<int> by1 = nearest_to(r.mu, 1.0);
   std::vector<int> critical;
   if (type == "PD") {
     int m1 = -1;
@@ -173,11 +180,7 @@ struct Codim2Test {
 double codim2_test(const Multipliers& mu, const Codim2Test& t) {
   const auto N = static_cast<int>(mu.mu.size());
   if (N < t.k) return NAN;
-  std::vector<int> idx(static_cast<std::size_t>(N));
-  for (int i = 0; i < N; ++i) idx[static_cast<std::size_t>(i)] = i;
-  std::sort(idx.begin(), idx.end(), [&](int a, int b) {
-    return std::abs(mu.mu[a] - t.c) < std::abs(mu.mu[b] - t.c);
-  });
+  const std::vector<int> idx = nearest_to(mu.mu, t.c);
   std::complex<double> sum = 0;
   for (int j = 0; j < t.k; ++j) sum += mu.mu[idx[static_cast<std::size_t>(j)]];
   return (sum / static_cast<double>(t.k)).real() - t.c;
@@ -377,9 +380,6 @@ CycleCurve continue_cycle_curve(const Model& m, const CycleSpecialPoint& sp,
     pt.type = type;
     return pr;
   };
-  auto record = [&](const Vec& w, const CycleCurveSystem&, const std::string& type) {
-    cv.points.push_back(probe_at(w, type).pt);
-  };
   // Codimension-two points between the accepted point u (multipliers mu_a)
   // and the next one, ds along t from it (mu_b): a sign change of a test
   // function located by the Illinois secant along the arclength (each value
@@ -530,7 +530,7 @@ CycleCurve continue_cycle_curve(const Model& m, const CycleSpecialPoint& sp,
           cv.status = "the point at the target did not converge";
           return cv;
         }
-        record(we, se, "EP");
+        cv.points.push_back(probe_at(we, "EP").pt);
         share.at(opts.target);
         cv.completed = true;
         cv.status = fmt::format("{} reached {}", qn, opts.target);
