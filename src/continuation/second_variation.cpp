@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <boost/numeric/odeint.hpp>
 #include <cmath>
+#include <utility>
 #include <vector>
 
 #include "stsp/core/error.hpp"
@@ -43,28 +44,30 @@ using State = std::vector<double>;
 using Stepper = odeint::controlled_runge_kutta<odeint::runge_kutta_dopri5<State>, StateOnlyError,
                                                odeint::default_step_adjuster<double, double>>;
 
-// Layout of the augmented state: x | Φ | s | y | η (column-major blocks),
-// so that [Φ, s, y, η] is one n x (2n + 5) block. Every product with J goes
-// through the model's tangent product (for the network O(N) per column,
-// where forming J and multiplying densely was half the run).
+// Layout of the augmented state: x | Φ | s | Y | η_1 .. η_k (column-major
+// blocks), so that [Φ, s, Y, η_1, ..] is one n x ((k + 1)(n + 2) + k) block.
+// Every product with J goes through the model's tangent product (for the
+// network O(N) per column, where forming J and multiplying densely was half
+// the run).
 class Rhs {
  public:
-  Rhs(const Model& m, std::string p, std::string q)
-      : m_(m), p_(std::move(p)), q_(std::move(q)), n_(m.dim()), Bp_(n_, n_ + 2),
+  Rhs(const Model& m, std::string p, std::string q, int k)
+      : m_(m), p_(std::move(p)), q_(std::move(q)), n_(m.dim()), k_(k), Bp_(n_, n_ + 2),
         Bm_(n_, n_ + 2), fp_(n_), fq_(n_), a_(n_), b_(n_), xs_(n_), fs_(n_) {}
-  int size() const { return n_ + n_ * n_ + 2 * n_ + n_ + n_ * (n_ + 2); }
+  int columns() const { return (k_ + 1) * (n_ + 2) + k_; }
+  int size() const { return n_ + n_ * columns(); }
+  int y_offset() const { return n_ + n_ * (n_ + 2); }
+  int eta_offset(int j) const { return y_offset() + n_ * k_ + j * n_ * (n_ + 2); }
 
   void operator()(const State& zs, State& dzs, double t) {
     const int n = n_;
     const double* z = zs.data();
     double* dz = dzs.data();
     Eigen::Map<const Vec> x(z, n);
-    Eigen::Map<const Mat> all(z + n, n, 2 * n + 5);  // [Φ, s, y, η]
+    Eigen::Map<const Mat> all(z + n, n, columns());  // [Φ, s, Y, η..]
     Eigen::Map<const Mat> Xi(z + n, n, n + 2);       // [Φ, s]
-    Eigen::Map<const Vec> y(z + n + n * (n + 2), n);
     Eigen::Map<Vec> dx(dz, n);
-    Eigen::Map<Mat> dall(dz + n, n, 2 * n + 5);
-    Eigen::Map<Mat> deta(dz + 2 * n + n * (n + 2), n, n + 2);
+    Eigen::Map<Mat> dall(dz + n, n, columns());
 
     m_.rhs_tangent(t, x, all, dx, dall);
     if (!dx.allFinite())
@@ -74,41 +77,46 @@ class Rhs {
     dall.col(n) += fp_;
     dall.col(n + 1) += fq_;
 
-    // Central differences in the direction of y, at the step that is
-    // rounding-optimal for a first difference, scaled by the state.
-    const double ny = y.lpNorm<Eigen::Infinity>();
-    if (ny == 0) return;
-    const double h = 6e-6 * std::max(1.0, x.lpNorm<Eigen::Infinity>());
-    const double scale = ny / (2 * h);
-    xs_ = x + (h / ny) * y;
-    m_.rhs_tangent(t, xs_, Xi, fs_, Bp_);
-    m_.parameter_derivative(p_, t, xs_, a_);
-    m_.parameter_derivative(q_, t, xs_, b_);
-    xs_ = x - (h / ny) * y;
-    m_.rhs_tangent(t, xs_, Xi, fs_, Bm_);
-    m_.parameter_derivative(p_, t, xs_, fp_);
-    m_.parameter_derivative(q_, t, xs_, fq_);
-    deta += scale * (Bp_ - Bm_);  // B(y) [Φ, s]
-    deta.col(n) += scale * (a_ - fp_);
-    deta.col(n + 1) += scale * (b_ - fq_);
+    for (int j = 0; j < k_; ++j) {
+      Eigen::Map<const Vec> y(z + y_offset() + j * n, n);
+      Eigen::Map<Mat> deta(dz + eta_offset(j), n, n + 2);
+      // Central differences in the direction of y, at the step that is
+      // rounding-optimal for a first difference, scaled by the state.
+      const double ny = y.lpNorm<Eigen::Infinity>();
+      if (ny == 0) continue;
+      const double h = 6e-6 * std::max(1.0, x.lpNorm<Eigen::Infinity>());
+      const double scale = ny / (2 * h);
+      xs_ = x + (h / ny) * y;
+      m_.rhs_tangent(t, xs_, Xi, fs_, Bp_);
+      m_.parameter_derivative(p_, t, xs_, a_);
+      m_.parameter_derivative(q_, t, xs_, b_);
+      xs_ = x - (h / ny) * y;
+      m_.rhs_tangent(t, xs_, Xi, fs_, Bm_);
+      m_.parameter_derivative(p_, t, xs_, fp_);
+      m_.parameter_derivative(q_, t, xs_, fq_);
+      deta += scale * (Bp_ - Bm_);  // B(y) [Φ, s]
+      deta.col(n) += scale * (a_ - fp_);
+      deta.col(n + 1) += scale * (b_ - fq_);
+    }
   }
 
  private:
   const Model& m_;
   std::string p_, q_;
-  int n_;
+  int n_, k_;
   Mat Bp_, Bm_;
   Vec fp_, fq_, a_, b_, xs_, fs_;
 };
 
-SecondVariation integrate(const Model& m, const std::string& p, const std::string& q,
-                          ConstVecRef x0, double T, ConstVecRef v, const IntegratorOptions& io) {
+SecondVariations integrate(const Model& m, const std::string& p, const std::string& q,
+                           ConstVecRef x0, double T, const Mat& V, const IntegratorOptions& io) {
   const int n = m.dim();
-  Rhs rhs(m, p, q);
+  const int k = static_cast<int>(V.cols());
+  Rhs rhs(m, p, q, k);
   State z(static_cast<std::size_t>(rhs.size()), 0.0);
   Eigen::Map<Vec>(z.data(), n) = x0;
   Eigen::Map<Mat>(z.data() + n, n, n).setIdentity();
-  Eigen::Map<Vec>(z.data() + n + n * (n + 2), n) = v;
+  Eigen::Map<Mat>(z.data() + rhs.y_offset(), n, k) = V;
 
   Stepper stepper(StateOnlyError(io.atol, io.rtol, static_cast<std::size_t>(n)),
                   odeint::default_step_adjuster<double, double>(io.max_step));
@@ -138,13 +146,13 @@ SecondVariation integrate(const Model& m, const std::string& p, const std::strin
       throw NumericalError(
           fmt::format("second variation: step size collapsed to {:.3g} at t = {:.10g}", dt, t));
   }
-  SecondVariation sv;
+  SecondVariations sv;
   const double* zz = z.data();
   sv.phi = Eigen::Map<const Vec>(zz, n);
   sv.M = Eigen::Map<const Mat>(zz + n, n, n);
   sv.S = Eigen::Map<const Mat>(zz + n + n * n, n, 2);
-  sv.y = Eigen::Map<const Vec>(zz + n + n * (n + 2), n);
-  sv.H = Eigen::Map<const Mat>(zz + 2 * n + n * (n + 2), n, n + 2);
+  sv.Y = Eigen::Map<const Mat>(zz + rhs.y_offset(), n, k);
+  for (int j = 0; j < k; ++j) sv.H.emplace_back(Eigen::Map<const Mat>(zz + rhs.eta_offset(j), n, n + 2));
   return sv;
 }
 
@@ -153,7 +161,20 @@ SecondVariation integrate(const Model& m, const std::string& p, const std::strin
 SecondVariation second_variation(const Model& m, const std::string& p, const std::string& q,
                                  ConstVecRef x0, double T, ConstVecRef v,
                                  const IntegratorOptions& io) {
-  return integrate(m, p, q, x0, T, v, io);
+  SecondVariations all = integrate(m, p, q, x0, T, Mat(v), io);
+  SecondVariation sv;
+  sv.phi = std::move(all.phi);
+  sv.M = std::move(all.M);
+  sv.S = std::move(all.S);
+  sv.y = all.Y.col(0);
+  sv.H = std::move(all.H[0]);
+  return sv;
+}
+
+SecondVariations second_variations(const Model& m, const std::string& p, const std::string& q,
+                                   ConstVecRef x0, double T, const Mat& V,
+                                   const IntegratorOptions& io) {
+  return integrate(m, p, q, x0, T, V, io);
 }
 
 }  // namespace stsp::detail

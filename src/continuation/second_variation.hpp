@@ -13,8 +13,10 @@
 // derivative is symmetric, so it is also D²f(·, y)), and ∂_x f_p y =
 // d/dε f_p(x + ε y): central differences of the analytic Jacobian and of the
 // analytic df/dp, as the equilibrium curves take their second derivatives.
-// η(T) = ∂(M v)/∂(x0, p, q), n x (n + 2).
+// η(T) = ∂(M v)/∂(x0, p, q), n x (n + 2). Several directions v_1..v_k ride
+// along on the same steps (y_j, η_j for each), since the NS curves need four.
 #include <string>
+#include <vector>
 
 #include "stsp/integrate/integrator.hpp"
 #include "stsp/model/model.hpp"
@@ -29,6 +31,13 @@ struct SecondVariation {
   Mat H;    // n x (n + 2): ∂(M v)/∂(x0, p, q)
 };
 
+struct SecondVariations {
+  Vec phi;
+  Mat M, S;
+  Mat Y;               // n x k: M v_j
+  std::vector<Mat> H;  // k of n x (n + 2): ∂(M v_j)/∂(x0, p, q)
+};
+
 // m carries the parameter values; p and q are the names of the two columns.
 // Only io.rtol, io.atol, io.max_step and io.max_steps are used (the method is
 // always Dormand-Prince). Throws NumericalError on a step-size collapse, too
@@ -36,5 +45,11 @@ struct SecondVariation {
 SecondVariation second_variation(const Model& m, const std::string& p, const std::string& q,
                                  ConstVecRef x0, double T, ConstVecRef v,
                                  const IntegratorOptions& io);
+
+// The same for the columns of V (n x k), on one integration; for k = 1 it
+// is second_variation's arithmetic exactly.
+SecondVariations second_variations(const Model& m, const std::string& p, const std::string& q,
+                                   ConstVecRef x0, double T, const Mat& V,
+                                   const IntegratorOptions& io);
 
 }  // namespace stsp::detail
