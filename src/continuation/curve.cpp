@@ -18,8 +18,8 @@ void CurveOptions::validate() const {
   auto bad = [](const char* what, double v) {
     throw InputError(fmt::format("curve option {} = {} is invalid", what, v));
   };
-  if (type != "H" && type != "LP" && type != "LPC" && type != "PD")
-    throw InputError(fmt::format("curve type '{}' is not one of: H, LP, LPC, PD", type));
+  if (type != "H" && type != "LP" && type != "LPC" && type != "PD" && type != "NS")
+    throw InputError(fmt::format("curve type '{}' is not one of: H, LP, LPC, PD, NS", type));
   if (parameter.empty() || vary.empty()) throw InputError("a curve needs two parameter names");
   if (parameter == vary)
     throw InputError(fmt::format("a curve needs two different parameters, not {} twice", vary));

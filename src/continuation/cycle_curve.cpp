@@ -55,10 +55,14 @@ Vec rhs_at(const Model& base, const std::string& pn, const std::string& qn, Cons
   return f;
 }
 
-// The matrix whose singularity is the bifurcation.
-Mat critical_matrix(const std::string& type, const Mat& M, const Vec& fphi, const Vec& fref) {
+// The matrix whose singularity is the bifurcation; for NS, of rank n - 2
+// where M has the pair kappa +- i sqrt(1 - kappa^2) (its kernel the pair's
+// real invariant plane).
+Mat critical_matrix(const std::string& type, const Mat& M, const Vec& fphi, const Vec& fref,
+                    double kappa) {
   const Eigen::Index n = M.rows();
   if (type == "PD") return M + Mat::Identity(n, n);
+  if (type == "NS") return M * M - 2.0 * kappa * M + Mat::Identity(n, n);
   Mat A = Mat::Zero(n + 1, n + 1);
   A.topLeftCorner(n, n) = M - Mat::Identity(n, n);
   A.topRightCorner(n, 1) = fphi;
@@ -66,16 +70,32 @@ Mat critical_matrix(const std::string& type, const Mat& M, const Vec& fphi, cons
   return A;
 }
 
-double bordered_g(const Mat& A, ConstVecRef b, ConstVecRef c) {
-  const Eigen::Index N = A.rows();
-  Mat B = Mat::Zero(N + 1, N + 1);
+// [[A, b], [cᵀ, 0]] with k border columns (1; NS: 2).
+Mat bordered(const Mat& A, const Mat& b, const Mat& c) {
+  const Eigen::Index N = A.rows(), k = b.cols();
+  Mat B = Mat::Zero(N + k, N + k);
   B.topLeftCorner(N, N) = A;
-  B.topRightCorner(N, 1) = b;
-  B.bottomLeftCorner(1, N) = c.transpose();
-  Vec r = Vec::Zero(N + 1);
-  r[N] = 1.0;
-  return Eigen::PartialPivLU<Mat>(B).solve(r)[N];
+  B.topRightCorner(N, k) = b;
+  B.bottomLeftCorner(k, N) = c.transpose();
+  return B;
 }
+
+Mat unit_rhs(Eigen::Index N, Eigen::Index k) {
+  Mat r = Mat::Zero(N + k, k);
+  r.bottomRows(k).setIdentity();
+  return r;
+}
+
+// The k x k block G of the bordered solution, column-major.
+Vec bordered_g(const Mat& A, const Mat& b, const Mat& c) {
+  const Eigen::Index N = A.rows(), k = b.cols();
+  const Mat G = Eigen::PartialPivLU<Mat>(bordered(A, b, c)).solve(unit_rhs(N, k)).bottomRows(k);
+  return Eigen::Map<const Vec>(G.data(), k * k);
+}
+
+// The unknowns (x0, T, p, q), and kappa for NS.
+int unknowns(const std::string& type, int n) { return type == "NS" ? n + 4 : n + 3; }
+int border_columns(const std::string& type) { return type == "NS" ? 2 : 1; }
 
 struct Eval {
   Vec F;
@@ -85,18 +105,19 @@ struct Eval {
 };
 
 Eval evaluate(const Model& m, const std::string& type, const std::string& pn,
-              const std::string& qn, ConstVecRef u, ConstVecRef x_ref, ConstVecRef b,
-              ConstVecRef c, const IntegratorOptions& io) {
+              const std::string& qn, ConstVecRef u, ConstVecRef x_ref, const Mat& b,
+              const Mat& c, const IntegratorOptions& io) {
   const int n = m.dim();
   Flow fl = flow(m, pn, qn, u, io, true);
   const Vec fref = rhs_at(m, pn, qn, u, x_ref);
   const Vec fphi = rhs_at(m, pn, qn, u, fl.phi);
   Eval e;
-  e.F.resize(n + 2);
+  const Eigen::Index k = b.cols();
+  e.F.resize(n + 1 + k * k);
   e.F.head(n) = fl.phi - u.head(n);
   e.F[n] = fref.dot(u.head(n) - x_ref);
-  e.A = critical_matrix(type, fl.M, fphi, fref);
-  e.F[n + 1] = bordered_g(e.A, b, c);
+  e.A = critical_matrix(type, fl.M, fphi, fref, type == "NS" ? u[n + 3] : 0.0);
+  e.F.tail(k * k) = bordered_g(e.A, b, c);
   e.M = std::move(fl.M);
   e.phi = std::move(fl.phi);
   e.factors = std::move(fl.factors);
@@ -133,7 +154,8 @@ std::vector<int> nearest_to(const Eigen::VectorXcd& mu, double c) {
   return idx;
 }
 
-Multipliers multipliers_of(const std::string& type, const std::vector<Mat>& factors) {
+Multipliers multipliers_of(const std::string& type, const std::vector<Mat>& factors,
+                          double kappa) {
   const PeriodicEigenvalues pe = periodic_eigenvalues(factors);
   Multipliers r;
   r.mu = pe.values;
@@ -150,6 +172,26 @@ Multipliers multipliers_of(const std::string& type, const std::vector<Mat>& fact
     r.critical = std::abs(r.mu[m1] + 1.0);
     r.tolerance = std::max(kPdFloor, kPdFactor * r.trivial);
     critical = {by1[0], m1};
+  } else if (type == "NS") {
+    // The pair nearest the roots kappa +- i sqrt(1 - kappa^2) of the
+    // defining matrix; simple multipliers, as accurate as the trivial one.
+    // Where |kappa| > 1 the roots are real (a neutral saddle of the
+    // Poincaré map) and the pair's distance from the circle shows it.
+    const double im = std::sqrt(std::max(0.0, 1.0 - kappa * kappa));
+    const double re = std::abs(kappa) > 1 ? std::sqrt(kappa * kappa - 1.0) : 0.0;
+    const std::complex<double> r1(kappa + re, im), r2(kappa - re, -im);
+    int i1 = -1, i2 = -1;
+    for (int i = 0; i < N; ++i)
+      if (i != by1[0] && (i1 < 0 || std::abs(r.mu[i] - r1) < std::abs(r.mu[i1] - r1))) i1 = i;
+    for (int i = 0; i < N; ++i)
+      if (i != by1[0] && i != i1 && (i2 < 0 || std::abs(r.mu[i] - r2) < std::abs(r.mu[i2] - r2)))
+        i2 = i;
+    r.trivial = std::abs(r.mu[by1[0]] - 1.0);
+    r.critical = std::abs(kappa) <= 1 ? std::max(std::abs(std::abs(r.mu[i1]) - 1.0),
+                                                 std::abs(std::abs(r.mu[i2]) - 1.0))
+                                      : std::abs(r.mu[i1] * r.mu[i2] - 1.0);
+    r.tolerance = std::max(kPdFloor, kPdFactor * r.trivial);
+    critical = {by1[0], i1, i2};
   } else {
     // At a fold the two multipliers at 1 form a Jordan block: an error e in
     // M splits them by about sqrt(e), while their mean stays accurate to e.
@@ -187,6 +229,13 @@ double codim2_test(const Multipliers& mu, const Codim2Test& t) {
 }
 
 std::vector<Codim2Test> codim2_tests(const std::string& type) {
+  // On NS curves the pair arriving at -1 together (kappa = -1): past it the
+  // curve goes on as a neutral saddle of the Poincaré map (mu, 1/mu < 0),
+  // as an H curve past a Bogdanov-Takens point. Its twin at +1 (R1, three
+  // multipliers at 1) and the points where a third multiplier reaches +-1
+  // are not met on the curves of the network followed (tests/continuation/
+  // test_cycle_curves.cpp), so there is nothing to check them against.
+  if (type == "NS") return {{"R2", -1.0, 2}};
   // Only the types the STSP network's curves meet, where a second method
   // checks them (tests/continuation/test_cycle_curves.cpp); a third
   // multiplier at +1 on an LPC curve (R1) is not among them.
@@ -194,25 +243,38 @@ std::vector<Codim2Test> codim2_tests(const std::string& type) {
   return {{"LPPD", -1.0, 1}};
 }
 
-void borders(const Mat& A, Vec& b, Vec& c) {
+// The singular vectors of A's k smallest singular values. For k = 2 the
+// plane's basis is rotated to the previous one's (the orthogonal Procrustes
+// factor): the two small singular values are nearly equal on an NS curve,
+// so the SVD's basis of their plane is arbitrary from one point to the
+// next, and so would be which entries of G make good equations.
+void borders(const Mat& A, Mat& b, Mat& c) {
   Eigen::JacobiSVD<Mat> svd(A, Eigen::ComputeFullU | Eigen::ComputeFullV);
-  b = svd.matrixU().col(A.rows() - 1);
-  c = svd.matrixV().col(A.cols() - 1);
+  const Eigen::Index k = b.cols();
+  auto aligned = [k](Mat fresh, const Mat& old) {
+    if (k < 2 || old.isZero(0.0)) return fresh;
+    Eigen::JacobiSVD<Mat> p(fresh.transpose() * old, Eigen::ComputeFullU | Eigen::ComputeFullV);
+    return Mat(fresh * p.matrixU() * p.matrixV().transpose());
+  };
+  b = aligned(svd.matrixU().rightCols(k), b);
+  c = aligned(svd.matrixV().rightCols(k), c);
 }
 
 }  // namespace
 
 CycleCurveSystem cycle_curve_system(const Model& m, const std::string& type,
                                     const std::string& pn, const std::string& qn, ConstVecRef u,
-                                    ConstVecRef x_ref, ConstVecRef b, ConstVecRef c,
+                                    ConstVecRef x_ref, const Mat& b, const Mat& c,
                                     const IntegratorOptions& io, bool finite_differences) {
   const int n = m.dim();
+  const int nu = unknowns(type, n);
+  const Eigen::Index k = b.cols();
   const Eval e = evaluate(m, type, pn, qn, u, x_ref, b, c, io);
   CycleCurveSystem s;
   s.F = e.F;
-  s.J = Mat::Zero(n + 2, n + 3);
+  s.J = Mat::Zero(e.F.size(), nu);
   if (finite_differences) {
-    for (int i = 0; i < n + 3; ++i) {
+    for (int i = 0; i < nu; ++i) {
       Vec up = u, um = u;
       const double h = fd_step(u[i]);
       up[i] += h;
@@ -222,39 +284,60 @@ CycleCurveSystem cycle_curve_system(const Model& m, const std::string& type,
     }
     return s;
   }
-  // The bordered system and its adjoint: g' = -w·A' v (Govaerts), with
-  // A' from the second variation of the flow in the direction of v's first
-  // n components.
+  // The bordered system and its adjoint: G' = -Wᵀ A' V (Govaerts), with
+  // A' from the second variation of the flow in the directions it needs.
   const Eigen::Index N = e.A.rows();
-  Mat B = Mat::Zero(N + 1, N + 1);
-  B.topLeftCorner(N, N) = e.A;
-  B.topRightCorner(N, 1) = b;
-  B.bottomLeftCorner(1, N) = c.transpose();
-  Vec r = Vec::Zero(N + 1);
-  r[N] = 1.0;
-  const Eigen::PartialPivLU<Mat> lu(B);
-  const Vec v = lu.solve(r).head(N);
-  const Vec w = Eigen::PartialPivLU<Mat>(B.transpose()).solve(r).head(N);
+  const Mat B = bordered(e.A, b, c);
+  const Mat R = unit_rhs(N, k);
+  const Mat V = Eigen::PartialPivLU<Mat>(B).solve(R).topRows(N);
+  const Mat W = Eigen::PartialPivLU<Mat>(B.transpose()).solve(R).topRows(N);
   auto mp = m.clone();
   mp->set_parameter(pn, u[n + 1]);
   mp->set_parameter(qn, u[n + 2]);
-  const detail::SecondVariation sv =
-      detail::second_variation(*mp, pn, qn, u.head(n), u[n], v.head(n), io);
   Vec fphi(n), fref(n);
   mp->rhs(0.0, e.phi, fphi);
   mp->rhs(0.0, x_ref, fref);
   Mat Jphi(n, n);
   mp->jacobian(0.0, e.phi, Jphi);
   Vec fp(n);
-
-  s.J.topLeftCorner(n, n) = e.M - Mat::Identity(n, n);
-  s.J.block(0, n, n, 1) = fphi;
-  s.J.block(0, n + 1, n, 2) = sv.S;
-  s.J.block(n, 0, 1, n) = fref.transpose();
-  for (int k = 0; k < 2; ++k) {
-    mp->parameter_derivative(k == 0 ? pn : qn, 0.0, x_ref, fp);
-    s.J(n, n + 1 + k) = fp.dot(u.head(n) - x_ref);
+  auto periodicity_and_phase = [&](const Mat& S) {
+    s.J.topLeftCorner(n, n) = e.M - Mat::Identity(n, n);
+    s.J.block(0, n, n, 1) = fphi;
+    s.J.block(0, n + 1, n, 2) = S;
+    s.J.block(n, 0, 1, n) = fref.transpose();
+    for (int j = 0; j < 2; ++j) {
+      mp->parameter_derivative(j == 0 ? pn : qn, 0.0, x_ref, fp);
+      s.J(n, n + 1 + j) = fp.dot(u.head(n) - x_ref);
+    }
+  };
+  if (type == "NS") {
+    // A = M² - 2κM + I: wᵀA'v = wᵀM'(Mv) + (Mᵀw - 2κw)ᵀM'v - 2κ' wᵀMv, so
+    // M' is needed in the directions v_j and M v_j; ∂(M z)/∂T = J(φ) M z.
+    const double kappa = u[n + 3];
+    Mat Z(n, 4);
+    Z << V, e.M * V;
+    const detail::SecondVariations sv =
+        detail::second_variations(*mp, pn, qn, u.head(n), u[n], Z, io);
+    periodicity_and_phase(sv.S);
+    for (int j = 0; j < 2; ++j)
+      for (int i = 0; i < 2; ++i) {
+        const Vec wi = W.col(i);
+        const Vec ai = e.M.transpose() * wi - 2.0 * kappa * wi;
+        const Eigen::Index row = n + 1 + i + 2 * j;  // G(i, j), column-major
+        const Eigen::RowVectorXd d = -(wi.transpose() * sv.H[static_cast<std::size_t>(2 + j)] +
+                                       ai.transpose() * sv.H[static_cast<std::size_t>(j)]);
+        s.J.block(row, 0, 1, n) = d.head(n);
+        s.J(row, n) = -(wi.dot(Jphi * sv.Y.col(2 + j)) + ai.dot(Jphi * sv.Y.col(j)));
+        s.J(row, n + 1) = d[n];
+        s.J(row, n + 2) = d[n + 1];
+        s.J(row, n + 3) = 2.0 * wi.dot(sv.Y.col(j));
+      }
+    return s;
   }
+  const Vec v = V.col(0), w = W.col(0);
+  const detail::SecondVariation sv =
+      detail::second_variation(*mp, pn, qn, u.head(n), u[n], v.head(n), io);
+  periodicity_and_phase(sv.S);
   const Vec w1 = w.head(n);
   const Vec JMv = Jphi * sv.y;  // ∂(M v)/∂T
   s.J.block(n + 1, 0, 1, n) = -(w1.transpose() * sv.H.leftCols(n));
@@ -268,12 +351,12 @@ CycleCurveSystem cycle_curve_system(const Model& m, const std::string& type,
     const Vec v1 = v.head(n);
     s.J.block(n + 1, 0, 1, n) -= v2 * (w1.transpose() * Jphi * e.M);
     s.J(n + 1, n) -= v2 * w1.dot(Jphi * fphi);
-    for (int k = 0; k < 2; ++k) {
-      const std::string& name = k == 0 ? pn : qn;
+    for (int j = 0; j < 2; ++j) {
+      const std::string& name = j == 0 ? pn : qn;
       mp->parameter_derivative(name, 0.0, e.phi, fp);
-      s.J(n + 1, n + 1 + k) -= v2 * w1.dot(Jphi * sv.S.col(k) + fp);
+      s.J(n + 1, n + 1 + j) -= v2 * w1.dot(Jphi * sv.S.col(j) + fp);
       mp->parameter_derivative(name, 0.0, x_ref, fp);
-      s.J(n + 1, n + 1 + k) -= w2 * fp.dot(v1);
+      s.J(n + 1, n + 1 + j) -= w2 * fp.dot(v1);
     }
   }
   return s;
@@ -281,11 +364,14 @@ CycleCurveSystem cycle_curve_system(const Model& m, const std::string& type,
 
 CycleCurve continue_cycle_curve(const Model& m, const CycleSpecialPoint& sp,
                                 const CurveOptions& opts, const IntegratorOptions& io) {
-  if (opts.type != "LPC" && opts.type != "PD")
-    throw InputError(fmt::format("cycle curve type '{}' is not one of: LPC, PD", opts.type));
+  if (opts.type != "LPC" && opts.type != "PD" && opts.type != "NS")
+    throw InputError(fmt::format("cycle curve type '{}' is not one of: LPC, PD, NS", opts.type));
   if (sp.type != opts.type)
     throw InputError(fmt::format("the start is a {} point, not {}", sp.type, opts.type));
   const int n = m.dim();
+  const int nu = unknowns(opts.type, n);
+  const Eigen::Index k = border_columns(opts.type);
+  const bool ns = opts.type == "NS";
   const std::string &pn = opts.parameter, &qn = opts.vary;
   CycleCurve cv;
   cv.type = opts.type;
@@ -293,7 +379,7 @@ CycleCurve continue_cycle_curve(const Model& m, const CycleSpecialPoint& sp,
   cv.vary = qn;
   const double q0 = m.parameter(qn);
   const double sigma = std::max(std::abs(opts.target - q0) / 10.0, 1e-12);
-  Vec D = Vec::Ones(n + 3);
+  Vec D = Vec::Ones(nu);
   D[n + 1] = D[n + 2] = 1.0 / sigma;
   // Along an LPC curve the first parameter moves several times as far as
   // the second: steps of 0.5 in the scaled arclength took 330 points from
@@ -303,15 +389,54 @@ CycleCurve continue_cycle_curve(const Model& m, const CycleSpecialPoint& sp,
   double ds = opts.ds > 0 ? opts.ds : 0.05;
 
   detail::ProgressShare share(q0, opts.target, opts.progress);
-  Vec u(n + 3);
-  u << sp.point.x0, sp.point.period, sp.point.p, q0;
+  Vec u(nu);
+  u.head(n + 3) << sp.point.x0, sp.point.period, sp.point.p, q0;
+  // NS: κ = cos of the pair's angle, on the unit circle at the start.
+  if (ns) u[n + 3] = std::cos(std::arg(sp.critical));
   Vec x_ref = sp.point.x0;
-  Vec b, c;
+  const Eigen::Index nb = opts.type == "PD" || ns ? n : n + 1;
+  Mat b = Mat::Zero(nb, k), c = Mat::Zero(nb, k);
+  // The entries of G (column-major) that are the equations: all of it for
+  // k = 1; for NS two of the four, where G is nearly a rotation-scaling of
+  // the pair's distance from the roots, whose diagonal pair would make a
+  // singular system: the pair whose rows leave the scaled Jacobian best
+  // conditioned, chosen again at every accepted point.
+  std::vector<Eigen::Index> g_rows;
+  for (Eigen::Index i = 0; i < k * k; ++i) g_rows.push_back(i);
+  auto select = [&](CycleCurveSystem full) {
+    if (k == 1) return full;
+    CycleCurveSystem s;
+    s.F.resize(n + 1 + static_cast<Eigen::Index>(g_rows.size()));
+    s.J.resize(s.F.size(), nu);
+    s.F.head(n + 1) = full.F.head(n + 1);
+    s.J.topRows(n + 1) = full.J.topRows(n + 1);
+    for (std::size_t i = 0; i < g_rows.size(); ++i) {
+      s.F[n + 1 + static_cast<Eigen::Index>(i)] = full.F[n + 1 + g_rows[i]];
+      s.J.row(n + 1 + static_cast<Eigen::Index>(i)) = full.J.row(n + 1 + g_rows[i]);
+    }
+    return s;
+  };
+  auto choose_rows = [&](const CycleCurveSystem& full) {
+    if (k == 1) return;
+    double best = -1;
+    std::vector<Eigen::Index> pick;
+    for (Eigen::Index a = 0; a < 4; ++a)
+      for (Eigen::Index e = a + 1; e < 4; ++e) {
+        g_rows = {a, e};
+        const Mat Js = select(full).J * D.cwiseInverse().asDiagonal();
+        const double smin = Eigen::JacobiSVD<Mat>(Js).singularValues()[Js.rows() - 1];
+        if (smin > best) {
+          best = smin;
+          pick = g_rows;
+        }
+      }
+    g_rows = pick;
+  };
+  CycleCurveSystem last_full;  // of the latest corrector iterate, all rows
   try {
-    const Eval e0 = evaluate(m, opts.type, pn, qn, u, x_ref,
-                             Vec::Zero(opts.type == "PD" ? n : n + 1),
-                             Vec::Zero(opts.type == "PD" ? n : n + 1), io);
+    const Eval e0 = evaluate(m, opts.type, pn, qn, u, x_ref, b, c, io);
     borders(e0.A, b, c);
+    if (ns) choose_rows(cycle_curve_system(m, opts.type, pn, qn, u, x_ref, b, c, io, false));
   } catch (const NumericalError& e) {
     cv.failed = true;
     cv.status = std::string("start: ") + e.what();
@@ -323,18 +448,19 @@ CycleCurve continue_cycle_curve(const Model& m, const CycleSpecialPoint& sp,
   auto correct = [&](Vec& w, const Vec& t, const Vec& w_pred, std::optional<double> fixed,
                      CycleCurveSystem& sys, int& iters) -> bool {
     for (iters = 1; iters <= opts.newton_max_iterations; ++iters) {
-      sys = cycle_curve_system(m, opts.type, pn, qn, w, x_ref, b, c, io, false);
-      Mat H(n + 3, n + 3);
-      Vec r(n + 3);
-      H.topRows(n + 2) = sys.J;
-      r.head(n + 2) = sys.F;
+      last_full = cycle_curve_system(m, opts.type, pn, qn, w, x_ref, b, c, io, false);
+      sys = select(last_full);
+      Mat H(nu, nu);
+      Vec r(nu);
+      H.topRows(nu - 1) = sys.J;
+      r.head(nu - 1) = sys.F;
       if (fixed) {
-        H.row(n + 2).setZero();
-        H(n + 2, n + 2) = 1.0;
-        r[n + 2] = w[n + 2] - *fixed;
+        H.row(nu - 1).setZero();
+        H(nu - 1, n + 2) = 1.0;
+        r[nu - 1] = w[n + 2] - *fixed;
       } else {
-        H.row(n + 2) = (t.array() * D.array()).matrix().transpose();
-        r[n + 2] = t.dot((D.array() * (w - w_pred).array()).matrix());
+        H.row(nu - 1) = (t.array() * D.array()).matrix().transpose();
+        r[nu - 1] = t.dot((D.array() * (w - w_pred).array()).matrix());
       }
       const Vec dw = Eigen::PartialPivLU<Mat>(H).solve(-r);
       if (!dw.allFinite()) return false;
@@ -349,7 +475,7 @@ CycleCurve continue_cycle_curve(const Model& m, const CycleSpecialPoint& sp,
     // In the scaled unknowns D u, a unit vector of the kernel of J D^-1.
     Mat Js = J * D.cwiseInverse().asDiagonal();
     Eigen::JacobiSVD<Mat> svd(Js, Eigen::ComputeFullV);
-    Vec ts = svd.matrixV().col(n + 2);
+    Vec ts = svd.matrixV().col(nu - 1);
     Vec t = (D.cwiseInverse().array() * ts.array()).matrix();  // du/ds
     if (prev) {
       if ((D.array() * t.array() * D.array() * prev->array()).sum() < 0) t = -t;
@@ -371,8 +497,11 @@ CycleCurve continue_cycle_curve(const Model& m, const CycleSpecialPoint& sp,
     pt.p = w[n + 1];
     pt.q = w[n + 2];
     pt.residual = e.F.head(n + 1).cwiseAbs().maxCoeff();
-    pt.g = e.F[n + 1];
-    pr.mu = multipliers_of(opts.type, e.factors);
+    pt.g = e.F[n + 1 + g_rows[0]];
+    for (const Eigen::Index i : g_rows)
+      if (std::abs(e.F[n + 1 + i]) > std::abs(pt.g)) pt.g = e.F[n + 1 + i];
+    if (ns) pt.kappa = w[n + 3];
+    pr.mu = multipliers_of(opts.type, e.factors, ns ? w[n + 3] : 0.0);
     pt.trivial_distance = pr.mu.trivial;
     pt.critical_distance = pr.mu.critical;
     pt.tolerance = pr.mu.tolerance;
@@ -426,7 +555,7 @@ CycleCurve continue_cycle_curve(const Model& m, const CycleSpecialPoint& sp,
       // Where the arriving multiplier meets the critical one (R2: both at
       // -1), the critical one is half of a Jordan block: its own distance is
       // held to the bound of such a block, as on LPC curves.
-      if (opts.type == "PD" && test.c < 0)
+      if ((opts.type == "PD" && test.c < 0) || ns)
         pt.tolerance = std::max(kLpcFloor, kLpcFactor * std::sqrt(e));
       if (!(std::abs(pt.check) <= pt.check_tolerance)) {
         cv.notes.push_back(fmt::format(
@@ -444,7 +573,7 @@ CycleCurve continue_cycle_curve(const Model& m, const CycleSpecialPoint& sp,
   try {
     CycleCurveSystem sys;
     int iters = 0;
-    if (!correct(u, Vec::Zero(n + 3), u, q0, sys, iters)) {
+    if (!correct(u, Vec::Zero(nu), u, q0, sys, iters)) {
       cv.failed = true;
       cv.status = "the start did not converge on the shooting system";
       return cv;
@@ -456,9 +585,10 @@ CycleCurve continue_cycle_curve(const Model& m, const CycleSpecialPoint& sp,
       cv.points.push_back(std::move(p0.pt));
     }
     x_ref = u.head(n);
-    sys = cycle_curve_system(m, opts.type, pn, qn, u, x_ref, b, c, io, false);
+    sys = select(cycle_curve_system(m, opts.type, pn, qn, u, x_ref, b, c, io, false));
     Vec t = tangent_of(sys.J, nullptr);
     std::vector<double> marks = opts.at;
+    CycleCurveSystem step_full;  // all rows at the step's corrected point
     while (static_cast<int>(cv.points.size()) < opts.max_points) {
       const Vec w_pred = u + ds * t;
       Vec w = w_pred;
@@ -466,6 +596,7 @@ CycleCurve continue_cycle_curve(const Model& m, const CycleSpecialPoint& sp,
       bool ok = false;
       try {
         ok = correct(w, t, w_pred, std::nullopt, s2, iters);
+        step_full = last_full;
       } catch (const NumericalError&) {
         ok = false;
       } catch (const InputError&) {
@@ -544,8 +675,10 @@ CycleCurve continue_cycle_curve(const Model& m, const CycleSpecialPoint& sp,
       share.at(u[n + 2]);
       x_ref = u.head(n);
       borders(critical_matrix(opts.type, s2.J.topLeftCorner(n, n) + Mat::Identity(n, n),
-                              s2.J.col(n).head(n), s2.J.row(n).head(n).transpose()),
+                              s2.J.col(n).head(n), s2.J.row(n).head(n).transpose(),
+                              ns ? u[n + 3] : 0.0),
               b, c);
+      choose_rows(step_full);
       if (iters <= 5) ds = std::min(ds * 1.5, ds_max);
     }
     cv.status = fmt::format("{} points reached", opts.max_points);

@@ -83,8 +83,13 @@ std::vector<Record> cycle_curve_records(const Model& m, const CycleCurve& cv, bo
         .set_var("{parameter}", cv.vary, pt.q)
         .set("period_s", pt.period)
         .set("residual", pt.residual)
-        .set("test_g", pt.g)
-        .set("mu_trivial_err", pt.trivial_distance)
+        .set("test_g", pt.g);
+    if (cv.type == "NS")
+      r.set("ns_kind", !pt.check_name.empty() ? pt.type
+                       : std::abs(pt.kappa) > 1 ? "neutral_saddle"
+                                                : "ns")
+          .set("ns_kappa", pt.kappa);
+    r.set("mu_trivial_err", pt.trivial_distance)
         .set("distance", pt.critical_distance)
         .set("tolerance", pt.tolerance);
     const bool codim2 = !pt.check_name.empty();
@@ -121,6 +126,12 @@ std::string cycle_curve_summary(const CycleCurve& cv) {
     s += fmt::format("  largest distance from the {} condition: {:.2e} (bound {:.1e}) at {} = {:.10g}{}\n",
                      cv.type, at->critical_distance, at->tolerance, cv.vary, at->q,
                      worst > 1 ? " -- beyond its bound" : "");
+  std::size_t saddles = 0;
+  for (const auto& p : cv.points) saddles += std::abs(p.kappa) > 1 ? 1 : 0;
+  if (saddles > 0)
+    s += fmt::format("  {} of the points are neutral saddles of the Poincare map (|ns_kappa| > 1: "
+                     "real multipliers mu, 1/mu), not NS points\n",
+                     saddles);
   for (const auto& n : cv.notes) s += "  note: " + n + "\n";
   return s;
 }

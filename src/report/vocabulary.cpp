@@ -90,7 +90,8 @@ const std::vector<ColumnInfo>& vocabulary() {
        "of the two multipliers nearest 1)",
        "analyse, orbit, continue, curve, scan, robot --compare"},
       {"test_g", "1",
-       "the bordered test function of a cycle curve, 0 where the LPC or PD condition holds",
+       "the bordered test function of a cycle curve, 0 where the LPC, PD or NS condition holds "
+       "(NS: the larger of its two entries)",
        "curve"},
       {"mu_trivial_align", "1",
        "|cos| of the angle between the trivial multiplier's eigenvector and f(x0)", "orbit"},
@@ -147,6 +148,14 @@ const std::vector<ColumnInfo>& vocabulary() {
        "on a Hopf curve: hopf, neutral_saddle where kappa <= 0 (real eigenvalues "
        "+-sqrt(-kappa), past a Bogdanov-Takens point), bogdanov_takens at the BT row",
        "curve"},
+      {"ns_kind", "",
+       "on an NS curve of cycles: ns, neutral_saddle where |ns_kappa| > 1 (real multipliers mu, "
+       "1/mu, past a 1:2 resonance), R2 at that row",
+       "curve"},
+      {"ns_kappa", "1",
+       "on an NS curve of cycles: the unknown kappa of (M^2 - 2 kappa M + I) v = 0, the cosine of "
+       "the critical pair's angle; -1 at R2",
+       "curve"},
       {"kappa", "1/s^2",
        "on a Hopf curve: the unknown kappa of (J^2 + kappa I) v = 0, omega^2 at a Hopf point, "
        "-mu^2 at a neutral saddle, 0 at Bogdanov-Takens",
@@ -176,8 +185,9 @@ const std::vector<ColumnInfo>& vocabulary() {
       {"distance", "1",
        "a special point's distance from its condition: |mu - 1| (LPC), ||mu| - 1| (PD, NS, BPC), "
        "|Re lambda| of the equilibrium at a Hopf end; on a curve, |check| of a codimension-two "
-       "point; on a cycle curve, |mu + 1| (PD) or half the split of the two multipliers nearest "
-       "1 (LPC)",
+       "point; on a cycle curve, |mu + 1| (PD), half the split of the two multipliers nearest "
+       "1 (LPC), or the larger ||mu| - 1| of the critical pair (NS; |mu1 mu2 - 1| at a neutral "
+       "saddle)",
        "continue, curve"},
       {"eq_symmetry", "", "permutation pattern of an equilibrium: 3, 2+1, 1+1+1", "scan"},
       {"id", "1", "equilibrium number within its set", "equilibria"},

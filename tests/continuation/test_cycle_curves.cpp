@@ -1,4 +1,5 @@
-// Curves of folds of cycles (LPC) by shooting, on the C1 rotating wave.
+// Curves of folds (LPC), period doublings (PD) and Neimark-Sacker points (NS)
+// of cycles by shooting, on the C1 rotating wave and its period-doubled branch.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -238,6 +239,125 @@ TEST(CycleCurve, PdCurveMeetsAStrongResonanceSeenOnTheZ0BranchThere) {
             << ", " << v[1] << " (" << near->point.p - r2->p << " from the curve's)\n";
   EXPECT_NEAR(near->point.p, r2->p, 1e-6);
   EXPECT_LT(mean, 1e-6);
+}
+
+// The period-doubled branch switched at the first PD of the z0 branch from
+// C1 at the model's w0: it carries a Neimark-Sacker point (z0 = 194.232 at
+// w0 = 190), where none of the primary branches has one.
+inline CycleBranch doubled_branch(const Model& m) {
+  const auto br = c1_branch(m, "z0", 150.0);
+  const auto pd = of_type(br, "PD");
+  EXPECT_FALSE(pd.empty()) << br.status;
+  if (pd.empty()) return {};
+  return continue_cycle_from_special(m, *pd[0], c1_options("z0", 150.0));
+}
+
+// The NS system's four G rows (the curve uses two) against differences of
+// the whole map, off the curve in κ and with a phase reference off the
+// point, so that no column is zero by construction.
+TEST(CycleCurve, NsJacobianAgreesWithDifferencesOfTheWholeSystem) {
+  IsolatedNetwork m(preset("C1"));
+  const auto db = doubled_branch(m);
+  const auto ns = of_type(db, "NS");
+  ASSERT_EQ(ns.size(), 1u) << db.status;
+  const auto* sp = ns[0];
+  const int n = m.dim();
+  Vec u(n + 4);
+  u << sp->point.x0, sp->point.period, sp->point.p, m.parameter("w0"),
+      std::cos(std::arg(sp->critical)) + 0.05;
+  const Vec x_ref = sp->point.x0 + 1e-3 * Vec::Ones(n);
+  Mat b(n, 2), c(n, 2);
+  b.col(0) = Vec::LinSpaced(n, 1.0, 2.0).normalized();
+  b.col(1) = Vec::LinSpaced(n, -1.0, 1.0).normalized();
+  c.col(0) = Vec::Ones(n) / std::sqrt(n * 1.0);
+  c.col(1) = Vec::LinSpaced(n, 0.0, 1.0).normalized();
+  const auto io = CycleContinuationOptions::default_integrator();
+  const auto a = cycle_curve_system(m, "NS", "z0", "w0", u, x_ref, b, c, io, false);
+  const auto f = cycle_curve_system(m, "NS", "z0", "w0", u, x_ref, b, c, io, true);
+  ASSERT_EQ(a.J.rows(), n + 5);
+  ASSERT_EQ(a.J.cols(), n + 4);
+  EXPECT_LT((a.F - f.F).cwiseAbs().maxCoeff(), 1e-15);
+  for (int i = 0; i < n + 4; ++i)
+    EXPECT_LT((a.J.col(i) - f.J.col(i)).cwiseAbs().maxCoeff(),
+              1e-5 * (1.0 + f.J.col(i).cwiseAbs().maxCoeff()))
+        << "column " << i;
+}
+
+// The NS curve from the doubled branch's NS at w0 = 190, in w0: at
+// w0 = 190.5 it passes through the NS that the doubled branch at w0 = 190.5
+// locates from its multipliers; the pair's angle grows to pi, where the
+// curve meets a 1:2 resonance (both multipliers at -1, checked on the
+// periodic QR's multipliers) and goes on as neutral saddles (real mu, 1/mu).
+// The PD curve of the same doubled cycle meets the same R2.
+TEST(CycleCurve, NsCurveInW0PassesThroughTheDoubledBranchNsAtW0Of1905AndMeetsItsPdCurveAtR2) {
+  IsolatedNetwork m(preset("C1"));
+  const auto db = doubled_branch(m);
+  const auto ns = of_type(db, "NS");
+  ASSERT_EQ(ns.size(), 1u) << db.status;
+  EXPECT_NEAR(ns[0]->point.p, 194.2324386, 1e-6);
+  CurveOptions o = lpc_options(191.0);
+  o.type = "NS";
+  o.at = {190.5};
+  const auto cv = continue_cycle_curve(m, *ns[0], o);
+  ASSERT_TRUE(cv.completed) << cv.status;
+  const auto* uz = point_of_type(cv, "UZ");
+  const auto* r2 = point_of_type(cv, "R2");
+  ASSERT_NE(uz, nullptr);
+  ASSERT_NE(r2, nullptr);
+  for (const auto& pt : cv.points) {
+    EXPECT_LE(pt.residual, 1e-9) << "at w0 = " << pt.q;
+    EXPECT_LE(pt.critical_distance, pt.tolerance) << "at w0 = " << pt.q << ", kappa " << pt.kappa;
+    // The curve meets R2 once: NS points before it, neutral saddles after.
+    if (pt.type != "R2") {
+      EXPECT_EQ(std::abs(pt.kappa) > 1, pt.q > r2->q) << "at w0 = " << pt.q;
+    }
+  }
+
+  IsolatedNetwork m2(preset("C1"));
+  m2.set_parameter("w0", 190.5);
+  const auto db2 = doubled_branch(m2);
+  const auto ns2 = of_type(db2, "NS");
+  ASSERT_EQ(ns2.size(), 1u) << db2.status;
+  std::cout << std::setprecision(12) << "NS curve at w0 = 190.5: z0 = " << uz->p << ", T = "
+            << uz->period << ", kappa = " << uz->kappa << "; doubled branch's NS: z0 = "
+            << ns2[0]->point.p << ", T = " << ns2[0]->point.period
+            << ", cos arg = " << std::cos(std::arg(ns2[0]->critical)) << "\n";
+  EXPECT_NEAR(uz->p, ns2[0]->point.p, 1e-7);
+  EXPECT_NEAR(uz->period, ns2[0]->point.period, 1e-7);
+  EXPECT_NEAR(uz->kappa, std::cos(std::arg(ns2[0]->critical)), 1e-7);
+
+  EXPECT_EQ(r2->check_name, "mu + 1");
+  EXPECT_LE(std::abs(r2->check), r2->check_tolerance);
+  EXPECT_NEAR(r2->kappa, -1.0, 1e-9);
+  std::vector<std::complex<double>> v(r2->multipliers.data(),
+                                      r2->multipliers.data() + r2->multipliers.size());
+  std::sort(v.begin(), v.end(), [](auto x, auto y) { return std::abs(x + 1.0) < std::abs(y + 1.0); });
+  std::cout << "R2 on the NS curve: (w0, z0) = (" << r2->q << ", " << r2->p << "), multipliers "
+            << v[0] << ", " << v[1] << "\n";
+  EXPECT_LT(std::abs(0.5 * (v[0] + v[1]) + 1.0), 1e-9);
+  EXPECT_LT(std::abs(v[0] + 1.0), r2->tolerance);
+  EXPECT_LT(std::abs(v[1] + 1.0), r2->tolerance);
+
+  // A second method: the R2 is where the doubled cycle's PD curve meets the
+  // NS curve. The doubled branch at w0 = 192 has no NS; the PD below its
+  // fold is followed down in w0 and passes through the same R2.
+  IsolatedNetwork m3(preset("C1"));
+  m3.set_parameter("w0", 192.0);
+  const auto db3 = doubled_branch(m3);
+  const auto pd3 = of_type(db3, "PD");
+  ASSERT_FALSE(pd3.empty()) << db3.status;
+  CurveOptions o3 = lpc_options(190.5);
+  o3.type = "PD";
+  o3.max_points = 20;  // the R2 is the 19th row; past it the curve turns back up in w0
+  const auto pc = continue_cycle_curve(m3, *pd3[0], o3);
+  ASSERT_FALSE(pc.failed) << pc.status;
+  const auto* r2pd = point_of_type(pc, "R2");
+  ASSERT_NE(r2pd, nullptr) << pc.status;
+  std::cout << "R2 on the doubled cycle's PD curve: (w0, z0) = (" << r2pd->q << ", " << r2pd->p
+            << ")\n";
+  EXPECT_NEAR(r2pd->q, r2->q, 1e-8);
+  EXPECT_NEAR(r2pd->p, r2->p, 1e-8);
+  EXPECT_NEAR(r2pd->period, r2->period, 1e-8);
 }
 
 TEST(CycleCurve, StartOfTheWrongTypeIsRefused) {

@@ -27,7 +27,7 @@
 namespace stsp {
 
 struct CurveOptions {
-  std::string type;        // "H" or "LP"; cycles: "LPC" or "PD"
+  std::string type;        // "H" or "LP"; cycles: "LPC", "PD" or "NS"
   std::string parameter;   // the one-parameter branch's parameter (the first of the plane)
   std::string vary;        // the second parameter
   double target = 0;       // stop when `vary` reaches it
