@@ -608,7 +608,7 @@ py::dict continuation(STSP_MODEL_PARAMS, std::string param, double to, std::stri
 py::dict curve(STSP_MODEL_PARAMS, std::string type, std::string start_param, std::string vary,
                double to, double start_to, int index, std::vector<double> at,
                std::optional<std::vector<double>> x0, double ds, double ds_max, int max_points,
-               bool partial) {
+               bool partial, int switch_at, int direction) {
   const ModelCase c = STSP_MODEL_CASE;
   const stsp::Model& m = *c.model;
   stsp::CurveOptions co;
@@ -622,13 +622,19 @@ py::dict curve(STSP_MODEL_PARAMS, std::string type, std::string start_param, std
   co.at = at;
   co.validate();
   if (index < 1) throw InputError(fmt::format("index {} must be >= 1", index));
+  if (switch_at < 0) throw InputError(fmt::format("switch {} must be >= 1", switch_at));
+  if (direction != 1 && direction != -1)
+    throw InputError(fmt::format("direction {} is not 1 or -1", direction));
+  const bool cycle_type = type == "LPC" || type == "PD" || type == "NS";
+  if (switch_at > 0 && !cycle_type)
+    throw InputError("switch switches cycle branches: it needs type LPC, PD or NS");
   stsp::ContinuationOptions bo;
   bo.parameter = start_param;
   bo.target = start_to;
   bo.validate();
   bo.check_range(m);
   Followed out;
-  if (type == "LPC" || type == "PD") {
+  if (cycle_type) {
     // As `stsp curve --branch cycle`: the cycle branch from the attractor
     // the start (default: the model's default start) runs onto.
     const stsp::Vec x = start(x0, m);
@@ -640,7 +646,17 @@ py::dict curve(STSP_MODEL_PARAMS, std::string type, std::string start_param, std
             stsp::attractor_kind_name(a.kind), a.message));
       stsp::CycleContinuationOptions cc;
       cc.base = bo;
-      const auto br = stsp::continue_cycle(m, a.orbit.x0(), a.orbit.period, cc);
+      auto br = stsp::continue_cycle(m, a.orbit.x0(), a.orbit.period, cc);
+      if (switch_at > 0) {
+        int k = 0;
+        const stsp::CycleSpecialPoint* at_sp = nullptr;
+        for (const auto& s : br.special)
+          if ((s.type == "PD" || s.type == "BPC") && ++k == switch_at) at_sp = &s;
+        if (!at_sp)
+          throw NumericalError(fmt::format("PD or BPC point {} is not on the branch (it has {})",
+                                           switch_at, k));
+        br = stsp::continue_cycle_from_special(m, *at_sp, cc, direction);
+      }
       int seen = 0;
       for (const auto& s : br.special)
         if (s.type == type && ++seen == index) return stsp::continue_cycle_curve(m, s, co);
@@ -1063,8 +1079,10 @@ that did not deliver, status 3), with the CLI's one-line message.
   m.def("curve", &curve,
         doc("A Hopf point (type='H') or fold (type='LP') of the equilibrium branch in "
             "`start_param` (to `start_to`; default start: the least unstable equilibrium found), "
-            "or a fold (type='LPC') or period doubling (type='PD') of the cycle branch from the "
-            "attractor that x0 (default: the model's default start) runs onto, "
+            "or a fold (type='LPC'), period doubling (type='PD') or Neimark-Sacker point "
+            "(type='NS') of the cycle branch from the attractor that x0 (default: the model's "
+            "default start) runs onto (switched at its `switch`-th PD or BPC first if switch > 0, "
+            "on the side `direction`), "
             "the `index`-th of its type, followed in (`start_param`, `vary`) until `vary` "
             "reaches `to`, as `stsp curve`; `at`: values of `vary` at which to write a point. "
             "Returns {'points': {column: array} (the curve, special points in 'type'), "
@@ -1075,7 +1093,8 @@ that did not deliver, status 3), with the CLI's one-line message.
         py::kw_only(), STSP_MODEL_ARGS, py::arg("type"), py::arg("start"), py::arg("vary"),
         py::arg("to"), py::arg("start_to") = 0.0, py::arg("index") = 1,
         py::arg("at") = std::vector<double>{}, py::arg("x0") = py::none(), py::arg("ds") = 0.0,
-        py::arg("ds_max") = 0.0, py::arg("max_points") = 2000, py::arg("partial") = false);
+        py::arg("ds_max") = 0.0, py::arg("max_points") = 2000, py::arg("partial") = false,
+        py::arg("switch") = 0, py::arg("direction") = 1);
   m.def("scan", &scan,
         R"(The phase diagram of the isolated network on a (w0, z0) grid, as `stsp scan`:
 {column: array} with one entry per grid point in grid order (index, w0, z0, kind,

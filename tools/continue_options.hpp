@@ -41,18 +41,6 @@ void add_continue_options(CLI::App& sub, ContinueCliOptions& o);
 ContinuationOptions continuation_options(const ContinueCliOptions& o, const Model& m);
 CycleContinuationOptions cycle_options(const ContinueCliOptions& o, const ContinuationOptions& co);
 
-// The special point number k (from 1) among those of the given types
-// (--from-hopf, --switch); throws NumericalError when there are fewer.
-template <class Point>
-const Point& nth_special(const std::vector<Point>& special, int k,
-                         std::initializer_list<const char*> types, const std::string& what) {
-  int seen = 0;
-  for (const auto& s : special)
-    for (const char* t : types)
-      if (s.type == t && ++seen == k) return s;
-  throw NumericalError(fmt::format("{} {} is not on the branch (it has {})", what, k, seen));
-}
-
 // The cycle branch of --branch cycle: written, summarised on stderr.
 void run_cycle_continue(const ContinueCliOptions& o, const Model& m, const ContinuationOptions& co,
                         const report::Metadata& meta);

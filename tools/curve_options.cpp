@@ -12,15 +12,18 @@ std::string curve_branch(const CurveCliOptions& o) {
   if (!o.branch.empty() && o.branch != "equilibrium" && o.branch != "cycle")
     throw InputError(fmt::format("--branch '{}' is not one of: equilibrium, cycle", o.branch));
   if (!cycle_type && !eq_type)
-    throw InputError(fmt::format("--type '{}' is not one of: H, LP (equilibrium), LPC, PD (cycle)",
-                                 o.type));
-  if (o.type == "NS")
-    throw InputError("--type NS: curves of Neimark-Sacker points are not available (LPC, PD are)");
+    throw InputError(fmt::format(
+        "--type '{}' is not one of: H, LP (equilibrium), LPC, PD, NS (cycle)", o.type));
+  if (o.switch_at < 0) throw InputError(fmt::format("--switch {} must be >= 1", o.switch_at));
+  if (o.direction != 1 && o.direction != -1)
+    throw InputError(fmt::format("--direction {} is not 1 or -1", o.direction));
   const std::string branch = o.branch.empty() ? (cycle_type ? "cycle" : "equilibrium") : o.branch;
   if (cycle_type && branch == "equilibrium")
     throw InputError(fmt::format("--type {} is a point of cycles: it needs --branch cycle, not "
                                  "--branch equilibrium",
                                  o.type));
+  if (o.switch_at > 0 && branch != "cycle")
+    throw InputError("--switch switches cycle branches: it needs --branch cycle");
   if (eq_type && branch == "cycle")
     throw InputError(fmt::format("--type {} is a point of equilibria: it needs --branch "
                                  "equilibrium, not --branch cycle",
@@ -62,8 +65,8 @@ void add_curve_options(CLI::App& sub, CurveCliOptions& o) {
   o.output.add_to(sub);
   o.progress.add_to(sub);
   sub.add_option("--type", o.type,
-                 "H (Hopf) or LP (fold) of equilibria; LPC (fold) or PD (period doubling) of "
-                 "cycles")
+                 "H (Hopf) or LP (fold) of equilibria; LPC (fold), PD (period doubling) or NS "
+                 "(Neimark-Sacker) of cycles")
       ->required();
   sub.add_option("--start", o.start, "the parameter of the one-parameter branch (e.g. z0)")
       ->required();
@@ -74,6 +77,11 @@ void add_curve_options(CLI::App& sub, CurveCliOptions& o) {
   sub.add_option("--branch", o.branch,
                  "equilibrium or cycle (the periodic orbit reached from --x0 or the default "
                  "start); default: the one --type belongs to");
+  sub.add_option("--switch", o.switch_at,
+                 "cycle: switch at the K-th PD or BPC of the branch first (the period-doubled or "
+                 "crossing branch carries the point)");
+  sub.add_option("--direction", o.direction, "with --switch: side of the switched branch, 1 or -1")
+      ->capture_default_str();
   sub.add_option("--index", o.index, "follow the K-th point of the type on the branch")
       ->capture_default_str();
   sub.add_option("--x0", o.x0,

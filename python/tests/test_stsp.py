@@ -239,8 +239,28 @@ def test_cycle_curve_that_stops_raises_unless_partial():
     assert "step size" in d["status"] and d["summary"].startswith("LPC curve of cycles")
     assert len(w0) > 5 and w0[0] == pytest.approx(190) and 150 < w0[-1] < 180
     assert np.all(d["points"]["distance"] <= d["points"]["tolerance"])
-    with pytest.raises(stsp.InputError, match="NS"):
-        stsp.curve(preset="C1", type="NS", start="z0", vary="w0", to=150)
+    with pytest.raises(stsp.InputError, match="switch"):
+        stsp.curve(preset="C1", type="H", start="z0", vary="w0", to=150, switch=1)
+
+
+def test_ns_curve_of_the_doubled_cycle_equals_the_cli_curve():
+    # The NS point of the branch switched at the first PD below C1, followed in w0.
+    kw = dict(preset="C1", type="NS", start="z0", start_to=150, switch=1, vary="w0", to=190.5)
+    d = stsp.curve(**kw)
+    args = ("curve", "--preset", "C1", "--type", "NS", "--start", "z0", "--start-to", "150",
+            "--switch", "1", "--vary", "w0", "--to", "190.5")
+    rows = cli_rows(*args)
+    assert cli(*args)[2].endswith(d["summary"])
+    points = d["points"]
+    assert list(points) == list(rows[0]) and len(points["index"]) == len(rows)
+    for k in ("z0", "w0", "period_s", "ns_kappa", "x1"):
+        assert points[k] == pytest.approx([float(r[k]) for r in rows], rel=1e-12, abs=1e-300)
+    assert d["completed"] and not d["failed"]
+    # Before the 1:2 resonance at w0 = 190.94 every point is an NS point, on the unit circle
+    # within the tolerance printed beside it.
+    assert set(points["ns_kind"]) == {"ns"}
+    assert np.all(np.abs(points["ns_kappa"]) < 1)
+    assert np.all(points["distance"] <= points["tolerance"])
 
 
 def test_scan_rows_equal_the_cli_row_file(tmp_path):
