@@ -96,8 +96,9 @@ class StateErrorChecker {
   bool columns_;
 };
 
-// The augmented state z and its stepper. The three-neuron network with its
-// full tangent space (shooting; Lyapunov spectra add the divergence) has a
+// The augmented state z and its stepper. The three-neuron network and the
+// three-dimensional reference flows (Lorenz, Rössler) with their full
+// tangent space (shooting; Lyapunov spectra add the divergence) have a
 // fixed-size z, so odeint's loops run over compile-time lengths.
 template <class State>
 struct Engine {
@@ -113,9 +114,12 @@ struct Engine {
 };
 
 constexpr std::size_t kThreeNeuronTangents = 9 + 9 * 9;
+constexpr std::size_t kThreeDimTangents = 3 + 3 * 3;
 using Engines = std::variant<Engine<std::vector<double>>,
                              Engine<std::array<double, kThreeNeuronTangents>>,
-                             Engine<std::array<double, kThreeNeuronTangents + 1>>>;
+                             Engine<std::array<double, kThreeNeuronTangents + 1>>,
+                             Engine<std::array<double, kThreeDimTangents>>,
+                             Engine<std::array<double, kThreeDimTangents + 1>>>;
 
 class Dopri5Carrier final : public VariationalFlow::Carrier {
  public:
@@ -144,6 +148,10 @@ class Dopri5Carrier final : public VariationalFlow::Carrier {
         make(std::type_identity<std::array<double, kThreeNeuronTangents>>{});
       else if (size == kThreeNeuronTangents + 1)
         make(std::type_identity<std::array<double, kThreeNeuronTangents + 1>>{});
+      else if (size == kThreeDimTangents && n_ == 3)
+        make(std::type_identity<std::array<double, kThreeDimTangents>>{});
+      else if (size == kThreeDimTangents + 1 && n_ == 3)
+        make(std::type_identity<std::array<double, kThreeDimTangents + 1>>{});
       else
         make(std::type_identity<std::vector<double>>{});
       size_ = size;

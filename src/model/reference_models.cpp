@@ -117,17 +117,25 @@ void Lorenz::jacobian(double, ConstVecRef s, MatRef J) const {
        s[1], s[0], -beta_;
 }
 
-double Lorenz::rhs_tangent(double t, ConstVecRef s, const Eigen::Ref<const Mat>& S, VecRef f,
+double Lorenz::rhs_tangent(double, ConstVecRef s, const Eigen::Ref<const Mat>& S, VecRef f,
                            MatRef dS) const {
-  rhs(t, s, f);
-  const double a = rho_ - s[2];
-  for (Eigen::Index j = 0; j < S.cols(); ++j) {
-    const double v0 = S(0, j), v1 = S(1, j), v2 = S(2, j);
-    dS(0, j) = sigma_ * (v1 - v0);
-    dS(1, j) = a * v0 - v1 - s[0] * v2;
-    dS(2, j) = s[1] * v0 + s[0] * v1 - beta_ * v2;
+  // Through raw column pointers: Ref's run-time strides made each entry an
+  // index computation, two thirds of the Lorenz spectrum's instructions.
+  const double x = s[0], y = s[1], z = s[2];
+  f[0] = sigma_ * (y - x);
+  f[1] = x * (rho_ - z) - y;
+  f[2] = x * y - beta_ * z;
+  const double a = rho_ - z;
+  const double* in = S.data();
+  double* out = dS.data();
+  const Eigen::Index si = S.outerStride(), so = dS.outerStride();
+  for (Eigen::Index j = 0; j < S.cols(); ++j, in += si, out += so) {
+    const double v0 = in[0], v1 = in[1], v2 = in[2];
+    out[0] = sigma_ * (v1 - v0);
+    out[1] = a * v0 - v1 - x * v2;
+    out[2] = y * v0 + x * v1 - beta_ * v2;
   }
-  return divergence(t, s);
+  return -(sigma_ + 1.0 + beta_);
 }
 
 double Lorenz::parameter(const std::string& name) const {
