@@ -622,7 +622,8 @@ py::dict curve(STSP_MODEL_PARAMS, std::string type, std::string start_param, std
   co.at = at;
   co.validate();
   if (index < 1) throw InputError(fmt::format("index {} must be >= 1", index));
-  if (switch_at < 0) throw InputError(fmt::format("switch {} must be >= 1", switch_at));
+  if (switch_at < 0)
+    throw InputError(fmt::format("switch {} must be >= 1 (0: no switch)", switch_at));
   if (direction != 1 && direction != -1)
     throw InputError(fmt::format("direction {} is not 1 or -1", direction));
   const bool cycle_type = type == "LPC" || type == "PD" || type == "NS";

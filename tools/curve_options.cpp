@@ -14,7 +14,8 @@ std::string curve_branch(const CurveCliOptions& o) {
   if (!cycle_type && !eq_type)
     throw InputError(fmt::format(
         "--type '{}' is not one of: H, LP (equilibrium), LPC, PD, NS (cycle)", o.type));
-  if (o.switch_at < 0) throw InputError(fmt::format("--switch {} must be >= 1", o.switch_at));
+  if (o.switch_at < 0)
+    throw InputError(fmt::format("--switch {} must be >= 1 (0: no switch)", o.switch_at));
   if (o.direction != 1 && o.direction != -1)
     throw InputError(fmt::format("--direction {} is not 1 or -1", o.direction));
   const std::string branch = o.branch.empty() ? (cycle_type ? "cycle" : "equilibrium") : o.branch;
@@ -23,7 +24,7 @@ std::string curve_branch(const CurveCliOptions& o) {
                                  "--branch equilibrium",
                                  o.type));
   if (o.switch_at > 0 && branch != "cycle")
-    throw InputError("--switch switches cycle branches: it needs --branch cycle");
+    throw InputError("--switch switches cycle branches: it needs --type LPC, PD or NS");
   if (eq_type && branch == "cycle")
     throw InputError(fmt::format("--type {} is a point of equilibria: it needs --branch "
                                  "equilibrium, not --branch cycle",

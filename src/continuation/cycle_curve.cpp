@@ -86,10 +86,21 @@ Mat unit_rhs(Eigen::Index N, Eigen::Index k) {
   return r;
 }
 
+// Solves B X = [0; I_k]; for k = 1 with a vector right-hand side, which
+// Eigen solves with other kernels than a one-column matrix (the LPC and PD
+// curves keep their arithmetic).
+Mat solve_unit(const Mat& B, Eigen::Index N, Eigen::Index k) {
+  const Eigen::PartialPivLU<Mat> lu(B);
+  if (k > 1) return lu.solve(unit_rhs(N, k));
+  Vec r = Vec::Zero(N + 1);
+  r[N] = 1.0;
+  return Mat(lu.solve(r));
+}
+
 // The k x k block G of the bordered solution, column-major.
 Vec bordered_g(const Mat& A, const Mat& b, const Mat& c) {
   const Eigen::Index N = A.rows(), k = b.cols();
-  const Mat G = Eigen::PartialPivLU<Mat>(bordered(A, b, c)).solve(unit_rhs(N, k)).bottomRows(k);
+  const Mat G = solve_unit(bordered(A, b, c), N, k).bottomRows(k);
   return Eigen::Map<const Vec>(G.data(), k * k);
 }
 
@@ -134,6 +145,7 @@ struct Multipliers {
   Vec log_modulus, argument;
   std::vector<int> rest;          // indices of the noncritical ones, in mu's order
   double trivial = 0, critical = 0, tolerance = 0;
+  double kappa = NAN;             // NS: the curve's unknown κ at this point
 };
 
 // The largest corrector step, in the scaled unknowns, relative to the
@@ -186,10 +198,14 @@ Multipliers multipliers_of(const std::string& type, const std::vector<Mat>& fact
     for (int i = 0; i < N; ++i)
       if (i != by1[0] && i != i1 && (i2 < 0 || std::abs(r.mu[i] - r2) < std::abs(r.mu[i2] - r2)))
         i2 = i;
+    // The defining condition on the pair itself, μ1 μ2 = 1 and μ1 + μ2 =
+    // 2κ: both its modulus and its angle, and, as symmetric functions of
+    // the pair, as accurate as the monodromy across the Jordan block at R2,
+    // where the pair's members split by the square root of that.
     r.trivial = std::abs(r.mu[by1[0]] - 1.0);
-    r.critical = std::abs(kappa) <= 1 ? std::max(std::abs(std::abs(r.mu[i1]) - 1.0),
-                                                 std::abs(std::abs(r.mu[i2]) - 1.0))
-                                      : std::abs(r.mu[i1] * r.mu[i2] - 1.0);
+    r.critical = std::max(std::abs(r.mu[i1] * r.mu[i2] - 1.0),
+                          std::abs(r.mu[i1] + r.mu[i2] - 2.0 * kappa));
+    r.kappa = kappa;
     r.tolerance = std::max(kPdFloor, kPdFactor * r.trivial);
     critical = {by1[0], i1, i2};
   } else {
@@ -219,13 +235,22 @@ struct Codim2Test {
   int k;
 };
 
-double codim2_test(const Multipliers& mu, const Codim2Test& t) {
+// Re of the mean of the k multipliers nearest c, minus c.
+double mean_nearest(const Multipliers& mu, const Codim2Test& t) {
   const auto N = static_cast<int>(mu.mu.size());
   if (N < t.k) return NAN;
   const std::vector<int> idx = nearest_to(mu.mu, t.c);
   std::complex<double> sum = 0;
   for (int j = 0; j < t.k; ++j) sum += mu.mu[idx[static_cast<std::size_t>(j)]];
   return (sum / static_cast<double>(t.k)).real() - t.c;
+}
+
+// What changes sign: the mean above, or on NS curves κ - c, an unknown of
+// the curve and smooth through the resonance, where the multipliers nearest
+// c change places once the pair has split along the real axis.
+double codim2_test(const Multipliers& mu, const Codim2Test& t) {
+  if (std::isfinite(mu.kappa)) return mu.kappa - t.c;
+  return mean_nearest(mu, t);
 }
 
 std::vector<Codim2Test> codim2_tests(const std::string& type) {
@@ -288,9 +313,8 @@ CycleCurveSystem cycle_curve_system(const Model& m, const std::string& type,
   // A' from the second variation of the flow in the directions it needs.
   const Eigen::Index N = e.A.rows();
   const Mat B = bordered(e.A, b, c);
-  const Mat R = unit_rhs(N, k);
-  const Mat V = Eigen::PartialPivLU<Mat>(B).solve(R).topRows(N);
-  const Mat W = Eigen::PartialPivLU<Mat>(B.transpose()).solve(R).topRows(N);
+  const Mat V = solve_unit(B, N, k).topRows(N);
+  const Mat W = solve_unit(B.transpose(), N, k).topRows(N);
   auto mp = m.clone();
   mp->set_parameter(pn, u[n + 1]);
   mp->set_parameter(qn, u[n + 2]);
@@ -425,11 +449,12 @@ CycleCurve continue_cycle_curve(const Model& m, const CycleSpecialPoint& sp,
         g_rows = {a, e};
         const Mat Js = select(full).J * D.cwiseInverse().asDiagonal();
         const double smin = Eigen::JacobiSVD<Mat>(Js).singularValues()[Js.rows() - 1];
-        if (smin > best) {
+        if (std::isfinite(smin) && smin > best) {
           best = smin;
           pick = g_rows;
         }
       }
+    if (pick.empty()) throw NumericalError("NS system: no pair of G's entries gives a finite Jacobian");
     g_rows = pick;
   };
   CycleCurveSystem last_full;  // of the latest corrector iterate, all rows
@@ -547,7 +572,7 @@ CycleCurve continue_cycle_curve(const Model& m, const CycleSpecialPoint& sp,
       }
       CycleCurvePoint pt = last->pt;
       pt.check_name = test.c > 0 ? "mu - 1" : "mu + 1";
-      pt.check = test.k * *groot;  // the arriving multiplier's distance from c
+      pt.check = test.k * mean_nearest(last->mu, test);  // the arriving multipliers' distance from c
       // The monodromy's accuracy from the trivial multiplier where it is
       // simple: at the point itself it may sit in a Jordan block at 1.
       const double e = std::min({mu_a.trivial, mu_b.trivial, last->mu.trivial});
@@ -678,6 +703,8 @@ CycleCurve continue_cycle_curve(const Model& m, const CycleSpecialPoint& sp,
                               s2.J.col(n).head(n), s2.J.row(n).head(n).transpose(),
                               ns ? u[n + 3] : 0.0),
               b, c);
+      // The rows were formed with the old borders; the new ones are rotated
+      // onto them, so which pair is well-conditioned carries over.
       choose_rows(step_full);
       if (iters <= 5) ds = std::min(ds * 1.5, ds_max);
     }

@@ -127,7 +127,7 @@ std::string cycle_curve_summary(const CycleCurve& cv) {
                      cv.type, at->critical_distance, at->tolerance, cv.vary, at->q,
                      worst > 1 ? " -- beyond its bound" : "");
   std::size_t saddles = 0;
-  for (const auto& p : cv.points) saddles += std::abs(p.kappa) > 1 ? 1 : 0;
+  for (const auto& p : cv.points) saddles += std::abs(p.kappa) > 1 && p.check_name.empty() ? 1 : 0;
   if (saddles > 0)
     s += fmt::format("  {} of the points are neutral saddles of the Poincare map (|ns_kappa| > 1: "
                      "real multipliers mu, 1/mu), not NS points\n",

@@ -186,8 +186,8 @@ const std::vector<ColumnInfo>& vocabulary() {
        "a special point's distance from its condition: |mu - 1| (LPC), ||mu| - 1| (PD, NS, BPC), "
        "|Re lambda| of the equilibrium at a Hopf end; on a curve, |check| of a codimension-two "
        "point; on a cycle curve, |mu + 1| (PD), half the split of the two multipliers nearest "
-       "1 (LPC), or the larger ||mu| - 1| of the critical pair (NS; |mu1 mu2 - 1| at a neutral "
-       "saddle)",
+       "1 (LPC), or max(|mu1 mu2 - 1|, |mu1 + mu2 - 2 kappa|) of the critical pair (NS, and "
+       "neutral saddles past it)",
        "continue, curve"},
       {"eq_symmetry", "", "permutation pattern of an equilibrium: 3, 2+1, 1+1+1", "scan"},
       {"id", "1", "equilibrium number within its set", "equilibria"},

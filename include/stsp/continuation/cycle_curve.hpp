@@ -51,8 +51,9 @@ struct CycleCurvePoint {
   double g = 0;                   // the bordered test function (NS: the larger entry)
   double kappa = NAN;             // NS: the unknown κ, cos of the critical pair's angle
   // PD: |mu_trivial - 1| and |mu + 1| of the multiplier nearest -1. NS:
-  // |mu_trivial - 1| and the larger ||mu| - 1| of the pair nearest κ ± i
-  // sqrt(1 - κ²), or |μ1 μ2 - 1| of the real pair at a neutral saddle. LPC:
+  // |mu_trivial - 1| and max(|μ1 μ2 - 1|, |μ1 + μ2 - 2κ|) of the pair
+  // nearest the roots κ ± sqrt(κ² - 1) (complex on the circle, real at a
+  // neutral saddle): modulus and angle. LPC:
   // the two multipliers nearest 1 form a Jordan block, split by about the
   // square root of the monodromy's error; trivial_distance is |their mean - 1|
   // (accurate to that error), critical_distance half their separation.
