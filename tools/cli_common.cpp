@@ -4,8 +4,10 @@
 #include <unistd.h>
 
 #include <charconv>
+#include <iostream>
 
 #include "stsp/core/error.hpp"
+#include "stsp/report/continuation.hpp"
 #include "stsp/io/parse.hpp"
 
 namespace stsp::cli {
@@ -112,6 +114,16 @@ Vec parse_state(const std::string& text, const Model& m, const std::string& what
     throw InputError(fmt::format("{} has {} values; model '{}' has {} state variables ({})", what,
                                  v.size(), m.name(), m.dim(), fmt::join(m.state_names(), ",")));
   return Eigen::Map<const Vec>(v.data(), m.dim());
+}
+
+CycleBranch switched_branch(const Model& m, const CycleBranch& br, int k,
+                            const std::string& parameter, const CycleContinuationOptions& cc,
+                            int direction) {
+  std::cerr << report::cycle_branch_summary(br);
+  const auto& sp = nth_special(br.special, k, {"PD", "BPC"}, "PD or BPC point");
+  std::cerr << fmt::format("switching at the {} at {} = {:.12g}\n", sp.type, parameter,
+                           sp.point.p);
+  return continue_cycle_from_special(m, sp, cc, direction);
 }
 
 }  // namespace stsp::cli

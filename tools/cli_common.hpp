@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "cli_model.hpp"
+#include "stsp/continuation/cycle_branch.hpp"
 #include "stsp/core/error.hpp"
 #include "stsp/integrate/integrator.hpp"
 #include "stsp/io/table.hpp"
@@ -90,5 +91,12 @@ const Point& nth_special(const std::vector<Point>& special, int k,
       if (s.type == t && ++seen == k) return s;
   throw NumericalError(fmt::format("{} {} is not on the branch (it has {})", what, k, seen));
 }
+
+// --switch K of `continue` and `curve`: the cycle branch switched at the
+// K-th PD or BPC of br (whose summary goes to stderr first), continued in
+// `parameter` on the side `direction`.
+CycleBranch switched_branch(const Model& m, const CycleBranch& br, int k,
+                            const std::string& parameter, const CycleContinuationOptions& cc,
+                            int direction);
 
 }  // namespace stsp::cli

@@ -51,13 +51,7 @@ void run_cycle_continue(const ContinueCliOptions& o, const Model& m, const Conti
                              a.character.symmetry);
     br = continue_cycle(m, a.orbit.x0(), a.orbit.period, cc);
   }
-  if (o.switch_at > 0) {
-    std::cerr << report::cycle_branch_summary(br);
-    const auto& sp = nth_special(br.special, o.switch_at, {"PD", "BPC"}, "PD or BPC point");
-    std::cerr << fmt::format("switching at the {} at {} = {:.12g}\n", sp.type, o.parameter,
-                             sp.point.p);
-    br = continue_cycle_from_special(m, sp, cc, o.direction);
-  }
+  if (o.switch_at > 0) br = switched_branch(m, br, o.switch_at, o.parameter, cc, o.direction);
   finish_cycle_branch(o, m, br, meta);
 }
 

@@ -32,13 +32,7 @@ void run_cycle_curve(const CurveCliOptions& o, const Model& m, CurveOptions co,
     bo.progress = progress.callback();
     cc.base = bo;
     br = continue_cycle(m, a.orbit.x0(), a.orbit.period, cc);
-    if (o.switch_at > 0) {
-      std::cerr << report::cycle_branch_summary(br);
-      const auto& s = nth_special(br.special, o.switch_at, {"PD", "BPC"}, "PD or BPC point");
-      std::cerr << fmt::format("switching at the {} at {} = {:.12g}\n", s.type, o.start,
-                               s.point.p);
-      br = continue_cycle_from_special(m, s, cc, o.direction);
-    }
+    if (o.switch_at > 0) br = switched_branch(m, br, o.switch_at, o.start, cc, o.direction);
   }
   int seen = 0;
   const CycleSpecialPoint* sp = nullptr;

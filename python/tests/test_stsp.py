@@ -197,16 +197,22 @@ def test_continuation_branch_equals_the_cli_branch():
 
 
 
-def test_curve_equals_the_cli_curve():
-    d = stsp.curve(preset="C1", type="H", start="z0", vary="w0", to=250)
-    args = ("curve", "--preset", "C1", "--type", "H", "--start", "z0", "--vary", "w0", "--to", "250")
+def assert_curve_equals_the_cli(d, args, keys):
+    """The curve d from Python has the rows, columns and summary of `stsp` with args."""
     rows = cli_rows(*args)
     assert cli(*args)[2].endswith(d["summary"])
     points = d["points"]
     assert list(points) == list(rows[0]) and len(points["index"]) == len(rows)
-    for k in ("z0", "w0", "x1"):
+    for k in keys:
         assert points[k] == pytest.approx([float(r[k]) for r in rows], rel=1e-12, abs=1e-300)
     assert list(points["type"]) == [r["type"] for r in rows]
+    return points
+
+
+def test_curve_equals_the_cli_curve():
+    d = stsp.curve(preset="C1", type="H", start="z0", vary="w0", to=250)
+    args = ("curve", "--preset", "C1", "--type", "H", "--start", "z0", "--vary", "w0", "--to", "250")
+    points = assert_curve_equals_the_cli(d, args, ("z0", "w0", "x1"))
     assert "GH" in list(points["type"])
 
 def test_cycle_curve_equals_the_cli_curve():
@@ -215,12 +221,7 @@ def test_cycle_curve_equals_the_cli_curve():
     d = stsp.curve(**kw)
     args = ("curve", "--preset", "C1", "--type", "PD", "--start", "z0", "--start-to", "150",
             "--vary", "w0", "--to", "192", "--at", "191")
-    rows = cli_rows(*args)
-    assert cli(*args)[2].endswith(d["summary"])
-    points = d["points"]
-    assert list(points) == list(rows[0]) and len(points["index"]) == len(rows)
-    for k in ("z0", "w0", "period_s", "x1"):
-        assert points[k] == pytest.approx([float(r[k]) for r in rows], rel=1e-12, abs=1e-300)
+    points = assert_curve_equals_the_cli(d, args, ("z0", "w0", "period_s", "x1"))
     assert d["completed"] and not d["failed"]
     uz = [s for s in d["special"] if s["type"] == "UZ"]
     assert len(uz) == 1 and uz[0]["w0"] == pytest.approx(191, abs=1e-9)
@@ -249,12 +250,7 @@ def test_ns_curve_of_the_doubled_cycle_equals_the_cli_curve():
     d = stsp.curve(**kw)
     args = ("curve", "--preset", "C1", "--type", "NS", "--start", "z0", "--start-to", "150",
             "--switch", "1", "--vary", "w0", "--to", "190.5")
-    rows = cli_rows(*args)
-    assert cli(*args)[2].endswith(d["summary"])
-    points = d["points"]
-    assert list(points) == list(rows[0]) and len(points["index"]) == len(rows)
-    for k in ("z0", "w0", "period_s", "ns_kappa", "x1"):
-        assert points[k] == pytest.approx([float(r[k]) for r in rows], rel=1e-12, abs=1e-300)
+    points = assert_curve_equals_the_cli(d, args, ("z0", "w0", "period_s", "ns_kappa", "x1"))
     assert d["completed"] and not d["failed"]
     # Before the 1:2 resonance at w0 = 190.94 every point is an NS point, on the unit circle
     # within the tolerance printed beside it.
