@@ -16,6 +16,15 @@
 namespace stsp::test {
 namespace {
 
+// Every column of the analytic Jacobian a against the differences f.
+void expect_columns_agree(const CycleCurveSystem& a, const CycleCurveSystem& f) {
+  ASSERT_EQ(a.J.cols(), f.J.cols());
+  for (Eigen::Index i = 0; i < a.J.cols(); ++i)
+    EXPECT_LT((a.J.col(i) - f.J.col(i)).cwiseAbs().maxCoeff(),
+              1e-5 * (1.0 + f.J.col(i).cwiseAbs().maxCoeff()))
+        << "column " << i;
+}
+
 TEST(CycleCurve, JacobianBlocksAgreeWithDifferencesOfTheWholeSystem) {
   IsolatedNetwork m(preset("C1"));
   const auto br = c1_branch(m, "z0", 1500.0);
@@ -30,10 +39,7 @@ TEST(CycleCurve, JacobianBlocksAgreeWithDifferencesOfTheWholeSystem) {
   const auto f = cycle_curve_system(m, "LPC", "z0", "w0", u, sp->point.x0, b, c, io, true);
   ASSERT_EQ(a.J.rows(), n + 2);
   EXPECT_LT((a.F - f.F).cwiseAbs().maxCoeff(), 1e-15);
-  for (int i = 0; i < n + 3; ++i)
-    EXPECT_LT((a.J.col(i) - f.J.col(i)).cwiseAbs().maxCoeff(),
-              1e-5 * (1.0 + f.J.col(i).cwiseAbs().maxCoeff()))
-        << "column " << i;
+  expect_columns_agree(a, f);
 }
 
 // The same for the PD system, at the z0 branch's first period doubling.
@@ -54,10 +60,7 @@ TEST(CycleCurve, PdJacobianAgreesWithDifferencesOfTheWholeSystem) {
   const auto a = cycle_curve_system(m, "PD", "z0", "w0", u, x_ref, b, c, io, false);
   const auto f = cycle_curve_system(m, "PD", "z0", "w0", u, x_ref, b, c, io, true);
   ASSERT_EQ(a.J.rows(), n + 2);
-  for (int i = 0; i < n + 3; ++i)
-    EXPECT_LT((a.J.col(i) - f.J.col(i)).cwiseAbs().maxCoeff(),
-              1e-5 * (1.0 + f.J.col(i).cwiseAbs().maxCoeff()))
-        << "column " << i;
+  expect_columns_agree(a, f);
 }
 
 // The PD curve from the z0 branch's first period doubling (w0 = 190), in w0:
@@ -277,10 +280,7 @@ TEST(CycleCurve, NsJacobianAgreesWithDifferencesOfTheWholeSystem) {
   ASSERT_EQ(a.J.rows(), n + 5);
   ASSERT_EQ(a.J.cols(), n + 4);
   EXPECT_LT((a.F - f.F).cwiseAbs().maxCoeff(), 1e-15);
-  for (int i = 0; i < n + 4; ++i)
-    EXPECT_LT((a.J.col(i) - f.J.col(i)).cwiseAbs().maxCoeff(),
-              1e-5 * (1.0 + f.J.col(i).cwiseAbs().maxCoeff()))
-        << "column " << i;
+  expect_columns_agree(a, f);
 }
 
 // The NS curve from the doubled branch's NS at w0 = 190, in w0: at
