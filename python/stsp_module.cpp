@@ -29,6 +29,7 @@
 #include "stsp/continuation/curve.hpp"
 #include "stsp/continuation/cycle_branch.hpp"
 #include "stsp/continuation/cycle_curve.hpp"
+#include "stsp/continuation/special_points.hpp"
 #include "stsp/continuation/equilibrium_branch.hpp"
 #include "stsp/core/data.hpp"
 #include "stsp/core/error.hpp"
@@ -648,16 +649,10 @@ py::dict curve(STSP_MODEL_PARAMS, std::string type, std::string start_param, std
       stsp::CycleContinuationOptions cc;
       cc.base = bo;
       auto br = stsp::continue_cycle(m, a.orbit.x0(), a.orbit.period, cc);
-      if (switch_at > 0) {
-        int k = 0;
-        const stsp::CycleSpecialPoint* at_sp = nullptr;
-        for (const auto& s : br.special)
-          if ((s.type == "PD" || s.type == "BPC") && ++k == switch_at) at_sp = &s;
-        if (!at_sp)
-          throw NumericalError(fmt::format("PD or BPC point {} is not on the branch (it has {})",
-                                           switch_at, k));
-        br = stsp::continue_cycle_from_special(m, *at_sp, cc, direction);
-      }
+      if (switch_at > 0)
+        br = stsp::continue_cycle_from_special(
+            m, stsp::nth_special(br.special, switch_at, {"PD", "BPC"}, "PD or BPC point"), cc,
+            direction);
       int seen = 0;
       for (const auto& s : br.special)
         if (s.type == type && ++seen == index) return stsp::continue_cycle_curve(m, s, co);

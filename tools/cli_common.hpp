@@ -5,15 +5,13 @@
 // everywhere. Commands declare their own options, call the library and hand
 // the result to the report layer (include/stsp/report/).
 #include <CLI/CLI.hpp>
-#include <fmt/format.h>
 
-#include <initializer_list>
 #include <string>
 #include <vector>
 
 #include "cli_model.hpp"
 #include "stsp/continuation/cycle_branch.hpp"
-#include "stsp/core/error.hpp"
+#include "stsp/continuation/special_points.hpp"
 #include "stsp/integrate/integrator.hpp"
 #include "stsp/io/table.hpp"
 #include "stsp/io/output_file.hpp"
@@ -79,18 +77,6 @@ void register_robot_scan(CLI::App& root, const Invocation& inv);
 void register_robot(CLI::App& root, const Invocation& inv);
 void register_lyapunov(CLI::App& root, const Invocation& inv);
 void register_columns(CLI::App& root, const Invocation& inv);
-
-// The special point number k (from 1) among those of the given types
-// (--from-hopf, --switch); throws NumericalError when there are fewer.
-template <class Point>
-const Point& nth_special(const std::vector<Point>& special, int k,
-                         std::initializer_list<const char*> types, const std::string& what) {
-  int seen = 0;
-  for (const auto& s : special)
-    for (const char* t : types)
-      if (s.type == t && ++seen == k) return s;
-  throw NumericalError(fmt::format("{} {} is not on the branch (it has {})", what, k, seen));
-}
 
 // --switch K of `continue` and `curve`: the cycle branch switched at the
 // K-th PD or BPC of br (whose summary goes to stderr first), continued in
