@@ -26,7 +26,7 @@ add_library(stsp SHARED
   integrate/odeint_integrator.cpp
   integrate/variational_flow.cpp
   integrate/variational_cvodes.cpp
-  integrate/variational_dopri5.cpp
+  integrate/variational_odeint.cpp
   equilibria/newton.cpp
   equilibria/spectrum.cpp
   equilibria/symmetry.cpp

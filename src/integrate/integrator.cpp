@@ -10,13 +10,14 @@
 
 namespace stsp {
 
-std::vector<std::string> method_names() { return {"bdf", "adams", "dopri5", "rosenbrock4"}; }
+std::vector<std::string> method_names() { return {"bdf", "adams", "dopri5", "rosenbrock4", "rkf78"}; }
 
 Method parse_method(const std::string& name) {
   if (name == "bdf") return Method::Bdf;
   if (name == "adams") return Method::Adams;
   if (name == "dopri5") return Method::Dopri5;
   if (name == "rosenbrock4") return Method::Rosenbrock4;
+  if (name == "rkf78") return Method::Rkf78;
   throw InputError(fmt::format("unknown integrator '{}' (known: {})", name,
                                fmt::join(method_names(), ", ")));
 }
@@ -27,6 +28,7 @@ std::string method_name(Method m) {
     case Method::Adams: return "adams";
     case Method::Dopri5: return "dopri5";
     case Method::Rosenbrock4: return "rosenbrock4";
+    case Method::Rkf78: return "rkf78";
   }
   return "?";
 }

@@ -157,6 +157,10 @@ OdeintIntegrator::OdeintIntegrator(const Model& m, const IntegratorOptions& opts
           "rosenbrock4 needs a dense Jacobian; dimension {} exceeds the limit of {} (use bdf)",
           m.dim(), kMaxDenseDim));
     stepper_ = std::make_unique<Rosenbrock4>(m, opts_);
+  } else if (opts_.method == Method::Rkf78) {
+    throw InputError(
+        "integrator 'rkf78' has no dense output, which output times and events need; it "
+        "carries variational flows only (shooting, Floquet multipliers): use dopri5 here");
   } else {
     throw InputError(fmt::format("method '{}' is not an odeint method", method_name(opts_.method)));
   }

@@ -25,8 +25,9 @@ struct VariationalFlow::Carrier {
 namespace detail {
 std::unique_ptr<VariationalFlow::Carrier> make_cvodes_carrier(const Model& m,
                                                               const VariationalFlowOptions& o);
-std::unique_ptr<VariationalFlow::Carrier> make_dopri5_carrier(const Model& m,
-                                                              const VariationalFlowOptions& o);
+// Dopri5 or RKF78 (Boost.Odeint).
+std::unique_ptr<VariationalFlow::Carrier> make_runge_kutta_carrier(
+    const Model& m, const VariationalFlowOptions& o);
 }  // namespace detail
 
 }  // namespace stsp

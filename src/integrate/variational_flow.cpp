@@ -31,7 +31,7 @@ void VariationalFlowOptions::validate() const {
   if (integrator.method == Method::Rosenbrock4)
     throw InputError(
         "integrator 'rosenbrock4' cannot carry tangent vectors (its augmented Jacobian needs "
-        "second derivatives); use bdf, adams or dopri5");
+        "second derivatives); use bdf, adams, dopri5 or rkf78");
   if (!(tangent_tolerance >= 1 && std::isfinite(tangent_tolerance)))
     throw InputError(fmt::format("tangent tolerance factor {} must be a finite number >= 1",
                                  tangent_tolerance));
@@ -44,7 +44,7 @@ VariationalFlow::VariationalFlow(const Model& m, VariationalFlowOptions options)
   options_.validate();
   if (!options_.parameter.empty()) (void)m.parameter(options_.parameter);  // rejects unknown names
   carrier_ = is_cvode(options_.integrator.method) ? detail::make_cvodes_carrier(m, options_)
-                                                  : detail::make_dopri5_carrier(m, options_);
+                                                  : detail::make_runge_kutta_carrier(m, options_);
 }
 
 VariationalFlow::~VariationalFlow() = default;

@@ -345,3 +345,20 @@ TEST(Integrators, DenseSolverRefusesHugeSystems) {
   o.linear_solver = LinearSolver::Auto;
   EXPECT_NO_THROW(make_integrator(*net.model, o));
 }
+
+// RKF78 carries variational flows only: a plain integration, which needs
+// dense output for its output times and events, refuses it by name.
+TEST(Integrators, Rkf78IsRefusedForPlainIntegration) {
+  const auto m = preset_model("C1");
+  EXPECT_EQ(parse_method("rkf78"), Method::Rkf78);
+  EXPECT_EQ(method_name(Method::Rkf78), "rkf78");
+  EXPECT_FALSE(is_cvode(Method::Rkf78));
+  try {
+    auto integ = make_integrator(*m, opts(Method::Rkf78));
+    FAIL() << "rkf78 accepted for plain integration";
+  } catch (const InputError& e) {
+    const std::string msg = e.what();
+    EXPECT_NE(msg.find("rkf78"), std::string::npos) << msg;
+    EXPECT_NE(msg.find("dopri5"), std::string::npos) << msg;
+  }
+}

@@ -1,4 +1,4 @@
-// The variational flow on both carriers: tangent and parameter columns
+// The variational flow on both carriers (CVODES; Dopri5 and RKF78): tangent and parameter columns
 // against finite differences of the flow, the divergence integral against
 // Lorenz's constant trace, monodromy factors against their product, and the
 // error-control choice.
@@ -29,7 +29,7 @@ std::unique_ptr<Model> preset_model(const std::string& name) {
   return make_model("stsp", select_presets(load_presets(), name).at(0).apply());
 }
 
-const Method kCarriers[] = {Method::Bdf, Method::Adams, Method::Dopri5};
+const Method kCarriers[] = {Method::Bdf, Method::Adams, Method::Dopri5, Method::Rkf78};
 
 // x(T) from x0 under the state alone, tighter than the flow under test.
 Vec end_state(const Model& m, const Vec& x0, double T, Method meth) {
@@ -116,8 +116,10 @@ TEST(VariationalFlow, FactorsMultiplyToTheTangents) {
     std::vector<Mat> factors;
     flow.reset(0.0, x0, Mat::Identity(n, n));
     flow.advance(4.0, &factors);
-    if (meth == Method::Dopri5) EXPECT_GT(factors.size(), 4u);
-    else EXPECT_EQ(factors.size(), 16u);
+    // The Runge-Kutta carriers cut a factor every 16 steps, CVODES at
+    // 16 equal times.
+    if (is_cvode(meth)) EXPECT_EQ(factors.size(), 16u);
+    else EXPECT_GT(factors.size(), 4u);
     EXPECT_LT((monodromy_from_segments(factors) - flow.tangents()).norm(),
               1e-13 * flow.tangents().norm());
     // Cutting factors changes the steps (CVODES restarts), not the product.

@@ -1,6 +1,7 @@
 #pragma once
 // One interface for the two integrator families of the toolkit: SUNDIALS
-// CVODE(S) (BDF / Adams) and Boost.Odeint (Dormand-Prince 5, Rosenbrock 4).
+// CVODE(S) (BDF / Adams) and Boost.Odeint (Dormand-Prince 5, Rosenbrock 4;
+// Runge-Kutta-Fehlberg 7(8) for variational flows).
 // Analyses are written against Integrator so each result can be checked by
 // recomputing it with the other family.
 #include <functional>
@@ -12,9 +13,13 @@
 
 namespace stsp {
 
-enum class Method { Bdf, Adams, Dopri5, Rosenbrock4 };
+// Rosenbrock4 integrates states only (VariationalFlow refuses it); Rkf78,
+// which has no dense output for output times and events, only variational
+// flows (make_integrator refuses it).
+enum class Method { Bdf, Adams, Dopri5, Rosenbrock4, Rkf78 };
 
-Method parse_method(const std::string& name);  // "bdf", "adams", "dopri5", "rosenbrock4"
+// "bdf", "adams", "dopri5", "rosenbrock4", "rkf78"
+Method parse_method(const std::string& name);
 std::string method_name(Method m);
 std::vector<std::string> method_names();
 bool is_cvode(Method m);

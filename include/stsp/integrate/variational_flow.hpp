@@ -15,7 +15,8 @@
 //   bdf, adams  CVODES: V and s are forward sensitivities with the analytic
 //               sensitivity right-hand side; q is one more state.
 //   dopri5      Boost.Odeint's Dormand-Prince 5(4) on the augmented vector
-//               (x, V, s, q), each step landing exactly on the end of advance().
+//   rkf78       (x, V, s, q), or its Runge-Kutta-Fehlberg 7(8) (shooting's
+//               default), each step landing exactly on the end of advance().
 // rosenbrock4 is refused: its augmented Jacobian needs second derivatives of f.
 //
 // Typical use (the monodromy of a cycle of period T through x0):

@@ -1,8 +1,12 @@
-// The Dopri5 carrier of the variational flow: Boost.Odeint's Dormand-Prince
-// 5(4) on z = (x, vec V, s, q). An explicit method needs no Jacobian of the
-// augmented system (which would take second derivatives of f), and, unlike a
-// multistep method, loses nothing when the tangent vectors are replaced: the
-// step size carries over.
+// The explicit Runge-Kutta carrier of the variational flow: Boost.Odeint's
+// Dormand-Prince 5(4) or Runge-Kutta-Fehlberg 7(8) on z = (x, vec V, s, q).
+// An explicit method needs no Jacobian of the augmented system (which would
+// take second derivatives of f), and, unlike a multistep method, loses
+// nothing when the tangent vectors are replaced: the step size carries over.
+// RKF78 takes 13 stages a step where Dopri5 takes 6, but at shooting's
+// tolerances its steps are so much longer that a period costs half: C1 at
+// rtol 1e-10, 252 steps and 3692 right-hand sides against Dopri5's 1146 and
+// 7219, and 16 monodromy factors instead of 72 for the periodic QR.
 #include <boost/numeric/odeint.hpp>
 #include <algorithm>
 #include <array>
@@ -100,14 +104,34 @@ class StateErrorChecker {
 // three-dimensional reference flows (Lorenz, Rössler) with their full
 // tangent space (shooting; Lyapunov spectra add the divergence) have a
 // fixed-size z, so odeint's loops run over compile-time lengths.
+// odeint's controlled RKF78 copies a default-constructed stepper whose
+// std::array work space is not yet written (and is written before it is
+// read); GCC flags the copy through the inlining.
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wuninitialized"
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+#endif
+
 template <class State>
+using Dopri5Rk = odeint::runge_kutta_dopri5<State>;
+template <class State>
+using Rkf78Rk = odeint::runge_kutta_fehlberg78<State>;
+
+template <template <class> class Rk, class State>
 struct Engine {
-  using Controlled =
-      odeint::controlled_runge_kutta<odeint::runge_kutta_dopri5<State>, StateErrorChecker,
-                                     odeint::default_step_adjuster<double, double>>;
+  using Controlled = odeint::controlled_runge_kutta<Rk<State>, StateErrorChecker,
+                                                    odeint::default_step_adjuster<double, double>>;
+  // Dopri5 keeps the derivative at the end of its last step (first same as
+  // last); RKF78 evaluates it afresh at every step.
+  static constexpr bool kFsal = std::is_same_v<Rk<State>, Dopri5Rk<State>>;
   Engine(std::size_t size, const Controlled& controlled) : stepper(controlled) {
     if constexpr (std::is_same_v<State, std::vector<double>>) z.assign(size, 0.0);
     else z.fill(0.0);
+  }
+  // After z changed under the stepper: a stored derivative is stale.
+  void restart() {
+    if constexpr (kFsal) stepper.reset();
   }
   State z;
   Controlled stepper;
@@ -115,15 +139,24 @@ struct Engine {
 
 constexpr std::size_t kThreeNeuronTangents = 9 + 9 * 9;
 constexpr std::size_t kThreeDimTangents = 3 + 3 * 3;
-using Engines = std::variant<Engine<std::vector<double>>,
-                             Engine<std::array<double, kThreeNeuronTangents>>,
-                             Engine<std::array<double, kThreeNeuronTangents + 1>>,
-                             Engine<std::array<double, kThreeDimTangents>>,
-                             Engine<std::array<double, kThreeDimTangents + 1>>>;
+template <template <class> class R>
+struct Family {
+  template <class State>
+  using engine = Engine<R, State>;
+};
 
-class Dopri5Carrier final : public VariationalFlow::Carrier {
+// RKF78 is shooting's method: fixed-size for the network's monodromy only.
+using Engines = std::variant<Engine<Dopri5Rk, std::vector<double>>,
+                             Engine<Dopri5Rk, std::array<double, kThreeNeuronTangents>>,
+                             Engine<Dopri5Rk, std::array<double, kThreeNeuronTangents + 1>>,
+                             Engine<Dopri5Rk, std::array<double, kThreeDimTangents>>,
+                             Engine<Dopri5Rk, std::array<double, kThreeDimTangents + 1>>,
+                             Engine<Rkf78Rk, std::vector<double>>,
+                             Engine<Rkf78Rk, std::array<double, kThreeNeuronTangents>>>;
+
+class RungeKuttaCarrier final : public VariationalFlow::Carrier {
  public:
-  Dopri5Carrier(const Model& m, const VariationalFlowOptions& o)
+  RungeKuttaCarrier(const Model& m, const VariationalFlowOptions& o)
       : m_(m), o_(o), n_(m.dim()), dfdp_(n_) {}
 
   void reset(double t0, ConstVecRef x0, const Mat& V0, bool with_p) override {
@@ -140,20 +173,25 @@ class Dopri5Carrier final : public VariationalFlow::Carrier {
           o_.integrator.atol, o_.integrator.rtol, n, derivatives, o_.tangent_tolerance,
           o_.error_control == ErrorControl::StateAndTangentColumns);
       const odeint::default_step_adjuster<double, double> adjuster(o_.integrator.max_step);
-      auto make = [&](auto tag) {
-        using E = Engine<typename decltype(tag)::type>;
+      auto make = [&](auto rk, auto tag) {
+        using E = typename decltype(rk)::template engine<typename decltype(tag)::type>;
         engine_.emplace(std::in_place_type<E>, size, typename E::Controlled(checker, adjuster));
       };
-      if (size == kThreeNeuronTangents)
-        make(std::type_identity<std::array<double, kThreeNeuronTangents>>{});
-      else if (size == kThreeNeuronTangents + 1)
-        make(std::type_identity<std::array<double, kThreeNeuronTangents + 1>>{});
-      else if (size == kThreeDimTangents && n_ == 3)
-        make(std::type_identity<std::array<double, kThreeDimTangents>>{});
-      else if (size == kThreeDimTangents + 1 && n_ == 3)
-        make(std::type_identity<std::array<double, kThreeDimTangents + 1>>{});
-      else
-        make(std::type_identity<std::vector<double>>{});
+      using Array90 = std::array<double, kThreeNeuronTangents>;
+      if (o_.integrator.method == Method::Rkf78) {
+        if (size == kThreeNeuronTangents) make(Family<Rkf78Rk>{}, std::type_identity<Array90>{});
+        else make(Family<Rkf78Rk>{}, std::type_identity<std::vector<double>>{});
+      } else if (size == kThreeNeuronTangents) {
+        make(Family<Dopri5Rk>{}, std::type_identity<Array90>{});
+      } else if (size == kThreeNeuronTangents + 1) {
+        make(Family<Dopri5Rk>{}, std::type_identity<std::array<double, kThreeNeuronTangents + 1>>{});
+      } else if (size == kThreeDimTangents && n_ == 3) {
+        make(Family<Dopri5Rk>{}, std::type_identity<std::array<double, kThreeDimTangents>>{});
+      } else if (size == kThreeDimTangents + 1 && n_ == 3) {
+        make(Family<Dopri5Rk>{}, std::type_identity<std::array<double, kThreeDimTangents + 1>>{});
+      } else {
+        make(Family<Dopri5Rk>{}, std::type_identity<std::vector<double>>{});
+      }
       size_ = size;
     }
     std::visit(
@@ -161,8 +199,7 @@ class Dopri5Carrier final : public VariationalFlow::Carrier {
           std::fill(e.z.begin(), e.z.end(), 0.0);
           Eigen::Map<Vec>(e.z.data(), n_) = x0;
           if (k_ > 0) Eigen::Map<Mat>(e.z.data() + n_, n_, k_) = V0;
-          // The state changed under the FSAL stepper: its stored derivative is stale.
-          e.stepper.reset();
+          e.restart();
         },
         *engine_);
     t = t0;
@@ -198,7 +235,7 @@ class Dopri5Carrier final : public VariationalFlow::Carrier {
       try {
         r = e.stepper.try_step(sys, e.z, t, h);
       } catch (const odeint::step_adjustment_error& err) {
-        throw NumericalError(fmt::format("Dopri5: {}", err.what()));
+        throw NumericalError(fmt::format("{}: {}", method_name(o_.integrator.method), err.what()));
       }
       if (r == odeint::success) {
         ++totals.steps;
@@ -207,7 +244,7 @@ class Dopri5Carrier final : public VariationalFlow::Carrier {
         if (factors && ++in_block == block && t < t1) {
           factors->push_back(Vz);
           Vz.setIdentity();
-          e.stepper.reset();  // the stored derivative belongs to the old tangents
+          e.restart();  // a stored derivative belongs to the old tangents
           in_block = 0;
         }
       } else {
@@ -215,11 +252,13 @@ class Dopri5Carrier final : public VariationalFlow::Carrier {
         dt_ = h;
       }
       if (++taken > o_.integrator.max_steps)
-        throw NumericalError(fmt::format("Dopri5: more than {} steps before t = {:.10g}, at t = {:.10g}",
+        throw NumericalError(fmt::format("{}: more than {} steps before t = {:.10g}, at t = {:.10g}",
+                                         method_name(o_.integrator.method),
                                          o_.integrator.max_steps, t1, t));
       if (!(dt_ > 1e-14 * std::max(1.0, std::abs(t))))
         throw NumericalError(
-            fmt::format("Dopri5: step size collapsed to {:.3g} at t = {:.10g}", dt_, t));
+            fmt::format("{}: step size collapsed to {:.3g} at t = {:.10g}",
+                        method_name(o_.integrator.method), dt_, t));
     }
     read();
     if (factors) {
@@ -249,7 +288,8 @@ class Dopri5Carrier final : public VariationalFlow::Carrier {
     }
     if (o_.divergence) dz[size_ - 1] = div;
     if (!f.allFinite())
-      throw NumericalError(fmt::format("Dopri5: non-finite derivative at t = {:.10g}", tt));
+      throw NumericalError(fmt::format("{}: non-finite derivative at t = {:.10g}",
+                                       method_name(o_.integrator.method), tt));
   }
 
   void read() {
@@ -274,11 +314,15 @@ class Dopri5Carrier final : public VariationalFlow::Carrier {
   double dt_ = 0;
 };
 
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC diagnostic pop
+#endif
+
 }  // namespace
 
-std::unique_ptr<VariationalFlow::Carrier> make_dopri5_carrier(const Model& m,
-                                                              const VariationalFlowOptions& o) {
-  return std::make_unique<Dopri5Carrier>(m, o);
+std::unique_ptr<VariationalFlow::Carrier> make_runge_kutta_carrier(
+    const Model& m, const VariationalFlowOptions& o) {
+  return std::make_unique<RungeKuttaCarrier>(m, o);
 }
 
 }  // namespace stsp::detail
