@@ -13,8 +13,9 @@ std::unique_ptr<stsp::Model> c1() {
   return stsp::make_model("stsp", stsp::select_presets(stsp::load_presets(), "C1").at(0).apply());
 }
 
-// Transient (Dopri5, rtol 1e-9) + shooting with Ceres (variational equations
-// or CVODES sensitivities, rtol 1e-10) + Floquet multipliers.
+// Transient (Dopri5, rtol 1e-9 after a settling run at 1e-6) + shooting with
+// Ceres (variational equations on RKF78 or Dopri5, or CVODES sensitivities,
+// rtol 1e-10) + Floquet multipliers.
 void BM_OrbitFloquetC1(benchmark::State& state, stsp::Method method) {
   const auto m = c1();
   stsp::OrbitOptions o;
@@ -38,6 +39,7 @@ void BM_OrbitFloquetC1(benchmark::State& state, stsp::Method method) {
   state.counters["mu_trivial_err"] = trivial;
   state.counters["iterations"] = iterations;
 }
+BENCHMARK_CAPTURE(BM_OrbitFloquetC1, rkf78, stsp::Method::Rkf78)->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_OrbitFloquetC1, dopri5, stsp::Method::Dopri5)->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_OrbitFloquetC1, bdf, stsp::Method::Bdf)->Unit(benchmark::kMillisecond);
 
@@ -67,6 +69,7 @@ void BM_MonodromyC1(benchmark::State& state, stsp::Method method) {
     benchmark::DoNotOptimize(flow.tangents().data());
   }
 }
+BENCHMARK_CAPTURE(BM_MonodromyC1, rkf78, stsp::Method::Rkf78)->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_MonodromyC1, dopri5, stsp::Method::Dopri5)->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_MonodromyC1, bdf, stsp::Method::Bdf)->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_MonodromyC1, adams, stsp::Method::Adams)->Unit(benchmark::kMillisecond);

@@ -75,10 +75,12 @@ def orbit():
     return res.x[n], mu[np.argsort(-np.abs(mu))]
 
 
-PARTS = [("BM_OrbitFloquetC1/dopri5", "variational equations (Dopri5, default)"),
+PARTS = [("BM_OrbitFloquetC1/rkf78", "variational equations (RKF78, default)"),
+         ("BM_OrbitFloquetC1/dopri5", "Dopri5 variational equations"),
          ("BM_OrbitFloquetC1/bdf", "CVODES sensitivities (BDF)"),
          ("BM_TransientC1", "of which: transient to the section (Dopri5)"),
-         ("BM_MonodromyC1/dopri5", "of which: one period with the monodromy (Dopri5)"),
+         ("BM_MonodromyC1/rkf78", "of which: one period with the monodromy (RKF78)"),
+         ("BM_MonodromyC1/dopri5", "one period with the monodromy, Dopri5"),
          ("BM_MonodromyC1/bdf", "one period with the monodromy, CVODES BDF"),
          ("BM_MonodromyC1/adams", "one period with the monodromy, CVODES Adams")]
 
@@ -105,7 +107,7 @@ def measure(build, quick=False):
                      "ratio": cpu / b["cpu_s"] if full else None})
     rel = abs(T_ours - T_scipy) / T_scipy
     return {"rows": rows, "period_relative_difference": rel,
-            "mu_trivial_err": res["BM_OrbitFloquetC1/dopri5"]["mu_trivial_err"],
+            "mu_trivial_err": res["BM_OrbitFloquetC1/rkf78"]["mu_trivial_err"],
             "checks": [f"periods of SciPy and the toolkit agree to {rel:.1e} (relative); "
                        "leading |mu|: toolkit " + " ".join(f"{v:.3e}" for v in mu_ours[:3])
                        + ", SciPy " + " ".join(f"{v:.3e}" for v in np.abs(mu_scipy[:3]))]}

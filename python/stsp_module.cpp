@@ -1034,7 +1034,7 @@ that did not deliver, status 3), with the CLI's one-line message.
         py::kw_only(), STSP_MODEL_ARGS, py::arg("x0") = py::none(), py::arg("starts") = 0,
         py::arg("seed") = 1, py::arg("segments") = 1, py::arg("tolerance") = 1e-9,
         py::arg("max_iterations") = 40, py::arg("max_period_change") = 0.5,
-        py::arg("samples") = 1200, py::arg("method") = "dopri5", py::arg("rtol") = 1e-10,
+        py::arg("samples") = 1200, py::arg("method") = "rkf78", py::arg("rtol") = 1e-10,
         py::arg("atol") = 1e-12, py::arg("transient_rtol") = 1e-9, py::arg("t_max") = 2000.0,
         py::arg("multipliers") = true);
   m.def("equilibria", &equilibria,

@@ -21,8 +21,9 @@ OrbitOptions orbit_options(const OrbitCliOptions& o) {
 
 void add_orbit_options(CLI::App& sub, OrbitCliOptions& o) {
   o.model.add_to(sub, true);
+  // Before add_to, which shows it as the default.
+  o.integrator.method = "rkf78";
   o.integrator.add_to(sub, 1e-10, 1e-12);
-  o.integrator.method = "dopri5";
   o.output.add_to(sub);
   o.progress.add_to(sub);
   sub.add_option("--x0", o.x0, "start state (default: the model's default start)")

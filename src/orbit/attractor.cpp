@@ -80,11 +80,8 @@ AttractorResult find_attractor(const Model& m, ConstVecRef start, const OrbitOpt
                                               o.shooting.integrator, o.krylov)
                             : floquet_analysis(m, a.orbit.x0(), a.orbit.period,
                                                a.orbit.monodromy_factors);
-    IntegratorOptions ci = o.shooting.integrator;
-    // The samples only classify the orbit; Dopri5 at the shooting tolerance is
-    // several times cheaper than BDF for it.
-    ci.method = Method::Dopri5;
-    a.character = characterise_orbit(m, a.orbit.x0(), a.orbit.period, ci, o.samples,
+    a.character = characterise_orbit(m, a.orbit.x0(), a.orbit.period,
+                                     sampling_integrator(o.shooting.integrator), o.samples,
                                      o.symmetry_tolerance);
   } catch (const NumericalError& e) {
     a.message = fmt::format("cycle analysis failed: {}", e.what());

@@ -112,6 +112,11 @@ std::string SymmetryElement::label() const {
   return s;
 }
 
+IntegratorOptions sampling_integrator(IntegratorOptions shooting) {
+  shooting.method = Method::Dopri5;
+  return shooting;
+}
+
 OrbitCharacter characterise_orbit(const Model& m, ConstVecRef x0, double period,
                                   const IntegratorOptions& opts, int samples,
                                   double symmetry_tolerance) {

@@ -12,7 +12,7 @@ namespace stsp {
 
 namespace {
 
-// Dopri5's derivatives ride on the steps the state chooses (their accuracy
+// The explicit methods' derivatives ride on the steps the state chooses (their accuracy
 // shows in the trivial multiplier); CVODES keeps its sensitivities in the
 // error test, so that it is the stricter reference the tests compare with.
 VariationalFlowOptions shooting_flow(const IntegratorOptions& opts, std::string parameter) {

@@ -31,6 +31,8 @@ void TransientOptions::validate() const {
   if (max_multiplicity < 1)
     throw InputError(fmt::format("max multiplicity = {} must be >= 1", max_multiplicity));
   if (!(rest_speed > 0)) throw InputError(fmt::format("rest speed = {} must be > 0", rest_speed));
+  if (!(settle_rtol > 0 && settle_rtol < 1))
+    throw InputError(fmt::format("settle rtol = {} must lie in (0, 1)", settle_rtol));
 }
 
 namespace {
@@ -51,7 +53,10 @@ TransientResult detect_oscillation(const Model& m, ConstVecRef start, const Tran
     m.rhs(0.0, x, f);
     return f.lpNorm<Eigen::Infinity>() <= o.rest_speed * (1.0 + x.lpNorm<Eigen::Infinity>());
   };
-  auto integ = make_integrator(m, o.integrator);
+  IntegratorOptions settling = o.integrator;
+  settling.rtol = std::max(o.integrator.rtol, o.settle_rtol);
+  settling.atol = std::max(o.integrator.atol, 1e-2 * o.settle_rtol);
+  auto integ = make_integrator(m, settling);
   long steps = 0;
   auto done = [&](TransientKind kind, Vec x, std::string msg) {
     res.kind = kind;
@@ -63,9 +68,18 @@ TransientResult detect_oscillation(const Model& m, ConstVecRef start, const Tran
   };
   integ->reset(0.0, start);
   integ->advance(o.settle);
+  steps += integ->stats().steps;
+  {
+    const Vec settled = integ->state();
+    integ = make_integrator(m, o.integrator);
+    integ->reset(o.settle, settled);
+  }
 
   // The section: the component with the largest range over a second settle
-  // window, at the middle of that range, crossed upwards.
+  // window, at the middle of that range, crossed upwards. Of ranges within
+  // 1e-3 of the largest, the first: a symmetric network's neurons have the
+  // same range, and which one's sampled range came out largest would depend
+  // on where the steps fell.
   Vec lo = integ->state(), hi = integ->state();
   while (integ->time() < 2 * o.settle) {
     integ->step();
@@ -75,8 +89,9 @@ TransientResult detect_oscillation(const Model& m, ConstVecRef start, const Tran
   }
   if (at_rest(integ->state()))
     return done(TransientKind::Equilibrium, integ->state(), "settled to rest");
+  const Vec range = hi - lo;
   Eigen::Index k = 0;
-  (hi - lo).maxCoeff(&k);
+  while (range[k] < (1 - 1e-3) * range.maxCoeff()) ++k;
   res.section_component = static_cast<int>(k);
   res.section_level = 0.5 * (lo[k] + hi[k]);
   const double level = res.section_level;

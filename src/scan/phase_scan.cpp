@@ -157,9 +157,9 @@ std::vector<PhasePoint> PhaseScan::line(int l) const {
         if (s.converged) {
           const FloquetResult fl = floquet_analysis(m, s.x0(), s.period, s.monodromy);
           if (fl.stability == Stability::Stable) {
-            const OrbitCharacter ch =
-                characterise_orbit(m, s.x0(), s.period, o_.orbit.shooting.integrator,
-                                   o_.character_samples, o_.orbit.symmetry_tolerance);
+            const OrbitCharacter ch = characterise_orbit(
+                m, s.x0(), s.period, sampling_integrator(o_.orbit.shooting.integrator),
+                o_.character_samples, o_.orbit.symmetry_tolerance);
             fill_cycle(r, m, s, fl, ch);
             r.source = "continued";
             carry = {AttractorKind::Cycle, s.x0(), s.period};

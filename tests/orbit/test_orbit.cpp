@@ -31,7 +31,8 @@ std::unique_ptr<Model> preset_model(const std::string& name, bool static_synapse
   return make_model("stsp", p);
 }
 
-OrbitOptions options(Method shooting = Method::Dopri5, int segments = 1, double rtol = 1e-10) {
+OrbitOptions options(Method shooting = ShootingOptions::default_integrator().method,
+                     int segments = 1, double rtol = 1e-10) {
   OrbitOptions o;
   o.shooting.integrator.method = shooting;
   o.shooting.integrator.rtol = rtol;
@@ -142,7 +143,7 @@ TEST(Orbit, ShootingJacobianMatchesFiniteDifferences) {
   const auto m = preset_model("S2");
   const auto tr = detect_oscillation(*m, m->default_initial_state(), TransientOptions{});
   ASSERT_EQ(tr.kind, TransientKind::Cycle) << tr.message;
-  for (Method meth : {Method::Dopri5, Method::Bdf}) {
+  for (Method meth : {Method::Rkf78, Method::Dopri5, Method::Bdf}) {
     SCOPED_TRACE(method_name(meth));
     IntegratorOptions io = ShootingOptions::default_integrator();
     io.method = meth;
@@ -179,6 +180,61 @@ TEST(Orbit, ShootingJacobianMatchesFiniteDifferences) {
     const Vec fd = (rp - rm) / (2 * dz0);
     EXPECT_LT((drdp - fd).cwiseAbs().maxCoeff() / drdp.cwiseAbs().maxCoeff(), 1e-5);
   }
+}
+
+// Shooting's three carriers from the same poor guess (so that each
+// iterates): RKF78 (the default), Dopri5 and CVODES sensitivities find the
+// same orbit and the same multipliers.
+TEST(Orbit, EveryShootingIntegratorFindsTheSameOrbit) {
+  const auto m = preset_model("C1");
+  const auto tr = detect_oscillation(*m, m->default_initial_state(), TransientOptions{});
+  ASSERT_EQ(tr.kind, TransientKind::Cycle) << tr.message;
+  Vec guess = tr.x;
+  guess.head(3).array() += 0.01;
+  std::vector<std::pair<ShootingResult, FloquetResult>> res;
+  for (Method meth : {Method::Rkf78, Method::Dopri5, Method::Bdf}) {
+    SCOPED_TRACE(method_name(meth));
+    ShootingOptions so;
+    so.integrator.method = meth;
+    const ShootingResult s = shoot(*m, guess, tr.period, so);
+    ASSERT_TRUE(s.converged) << s.message;
+    EXPECT_GE(s.iterations, 1);
+    const FloquetResult fl = floquet_analysis(*m, s.x0(), s.period, s.monodromy_factors);
+    EXPECT_LT(fl.trivial_distance, 1e-8);
+    res.emplace_back(s, fl);
+  }
+  for (std::size_t k = 1; k < res.size(); ++k) {
+    EXPECT_LT(rel(res[k].first.period, res[0].first.period), 1e-10) << k;
+    EXPECT_LT((res[k].first.x0() - res[0].first.x0()).lpNorm<Eigen::Infinity>(), 1e-8) << k;
+    for (int i = 0; i < m->dim(); ++i) {
+      if (res[0].second.modulus[i] > 1e-7) {
+        EXPECT_LT(rel(res[k].second.modulus[i], res[0].second.modulus[i]), 1e-7) << k << " mu" << i;
+      }
+    }
+  }
+}
+
+// The settling run at its loose tolerance changes the first guess by less
+// than shooting's tolerance: the same section, the same return time, and a
+// state within the returns' own distance of the guess at full tolerance.
+TEST(Orbit, LooseSettlingGivesTheSameFirstGuess) {
+  for (const char* name : {"C1", "S2", "T1"}) {
+    SCOPED_TRACE(name);
+    const auto m = preset_model(name);
+    TransientOptions tight;
+    tight.settle_rtol = tight.integrator.rtol;
+    const auto a = detect_oscillation(*m, m->default_initial_state(), TransientOptions{});
+    const auto b = detect_oscillation(*m, m->default_initial_state(), tight);
+    ASSERT_EQ(a.kind, TransientKind::Cycle) << a.message;
+    ASSERT_EQ(b.kind, TransientKind::Cycle) << b.message;
+    EXPECT_EQ(a.section_component, b.section_component);
+    EXPECT_LT(rel(a.period, b.period), 1e-9);
+    EXPECT_LT((a.x - b.x).lpNorm<Eigen::Infinity>(), 1e-6);
+    EXPECT_LT(a.steps, b.steps);
+  }
+  TransientOptions bad;
+  bad.settle_rtol = 0;
+  EXPECT_THROW(bad.validate(), InputError);
 }
 
 TEST(Orbit, CvodesAndVariationalMonodromyAgree) {
@@ -315,7 +371,7 @@ TEST(Orbit, DoubleTraversalIsRecognised) {
   const auto twice = shoot(m, x0, 2.02 * 2 * std::numbers::pi, so);
   ASSERT_TRUE(twice.converged) << twice.message;
   EXPECT_LT(rel(twice.period, 4 * std::numbers::pi), 1e-9);
-  const IntegratorOptions io = ShootingOptions::default_integrator();
+  const IntegratorOptions io = sampling_integrator(ShootingOptions::default_integrator());
   EXPECT_EQ(characterise_orbit(m, twice.x0(), twice.period, io).traversals, 2);
   EXPECT_EQ(characterise_orbit(m, twice.x0(), twice.period / 2, io).traversals, 1);
   const auto c1 = preset_model("C1");
@@ -544,11 +600,13 @@ TEST(Orbit, PeriodTwoReturnsGiveTheTruePeriod) {
 
 TEST(Orbit, LorenzPeriodThreeReturns) {
   // At ρ = 160 Lorenz has a stable cycle that winds around both wings: the
-  // transient's section is crossed three times per period.
+  // transient's section is crossed more than once per period (three times
+  // on y = its middle, four on z = its middle; which component's range the
+  // chaotic transient's window makes the largest depends on the settling).
   Lorenz m(10.0, 160.0, 8.0 / 3.0);
   const auto a = find_attractor(m, m.default_initial_state(), options());
   ASSERT_EQ(a.kind, AttractorKind::Cycle) << a.message;
-  EXPECT_EQ(a.transient.returns, 3);
+  EXPECT_GT(a.transient.returns, 1);
   const double T = a.orbit.period;
   EXPECT_LT(rel(a.transient.period, T), 1e-6);
   EXPECT_LT(a.floquet.trivial_distance, 1e-8);

@@ -40,6 +40,11 @@ OrbitCharacter characterise_orbit(const Model& m, ConstVecRef x0, double period,
                                   const IntegratorOptions& opts, int samples = 1200,
                                   double symmetry_tolerance = 1e-5);
 
+// The integrator that samples an orbit found by shooting: Dopri5 at the
+// shooting's tolerances (several times cheaper than BDF for it, and the
+// samples only classify the orbit; shooting's rkf78 has no dense output).
+IntegratorOptions sampling_integrator(IntegratorOptions shooting);
+
 // Units in peak order, 1-based and joined by '-', e.g. "1-3-2".
 std::string peak_order_text(const std::vector<int>& order);
 

@@ -67,12 +67,13 @@ struct ShootingOptions {
   // has collapsed onto an equilibrium and is reported as a failure.
   double min_speed = 1e-6;
   std::string parameter;            // optional: also compute d r / d parameter
-  // Dopri5 (variational equations) by default: on the STSP network one
-  // period with CVODES sensitivities costs ~30x more. Bdf / Adams select
-  // CVODES forward sensitivities; the tests check the two agree.
+  // RKF78 (variational equations) by default: on the STSP network one
+  // period costs half of Dopri5's and 1/50 of CVODES sensitivities'. Dopri5
+  // and Bdf / Adams (CVODES forward sensitivities) are the alternatives;
+  // the tests check all of them agree.
   static IntegratorOptions default_integrator() {
     IntegratorOptions o;
-    o.method = Method::Dopri5;
+    o.method = Method::Rkf78;
     o.rtol = 1e-10;
     o.atol = 1e-12;
     return o;
