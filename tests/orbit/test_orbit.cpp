@@ -43,6 +43,16 @@ OrbitOptions options(Method shooting = ShootingOptions::default_integrator().met
 
 double rel(double a, double b) { return std::abs(a - b) / std::abs(b); }
 
+// The transient's first guess of m's cycle with the first three components
+// moved by `offset`: a deliberately poor guess, so that shooting iterates.
+std::pair<Vec, double> poor_guess(const Model& m, double offset) {
+  const auto tr = detect_oscillation(m, m.default_initial_state(), TransientOptions{});
+  EXPECT_EQ(tr.kind, TransientKind::Cycle) << tr.message;
+  Vec guess = tr.x;
+  guess.head(3).array() += offset;
+  return {guess, tr.period};
+}
+
 // Central differences of the residual, one unknown at a time.
 Mat fd_jacobian(ShootingProblem& p, const Vec& z, double h) {
   Mat J(p.size(), p.size());
@@ -117,16 +127,12 @@ TEST(Orbit, TrivialMultiplierOfEveryPreset) {
 
 TEST(Orbit, SingleAndMultipleShootingAgree) {
   const auto m = preset_model("C1");
-  const auto tr = detect_oscillation(*m, m->default_initial_state(), TransientOptions{});
-  ASSERT_EQ(tr.kind, TransientKind::Cycle) << tr.message;
-  // A deliberately poor guess, so that the solver has to iterate.
-  Vec guess = tr.x;
-  guess.head(3).array() += 0.05;
+  const auto [guess, period] = poor_guess(*m, 0.05);
   std::vector<ShootingResult> res;
   for (int seg : {1, 2, 5}) {
     ShootingOptions so;
     so.segments = seg;
-    res.push_back(shoot(*m, guess, tr.period * 1.001, so));
+    res.push_back(shoot(*m, guess, period * 1.001, so));
     ASSERT_TRUE(res.back().converged) << res.back().message;
     EXPECT_GE(res.back().iterations, 1);
   }
@@ -187,16 +193,13 @@ TEST(Orbit, ShootingJacobianMatchesFiniteDifferences) {
 // same orbit and the same multipliers.
 TEST(Orbit, EveryShootingIntegratorFindsTheSameOrbit) {
   const auto m = preset_model("C1");
-  const auto tr = detect_oscillation(*m, m->default_initial_state(), TransientOptions{});
-  ASSERT_EQ(tr.kind, TransientKind::Cycle) << tr.message;
-  Vec guess = tr.x;
-  guess.head(3).array() += 0.01;
+  const auto [guess, period] = poor_guess(*m, 0.01);
   std::vector<std::pair<ShootingResult, FloquetResult>> res;
   for (Method meth : {Method::Rkf78, Method::Dopri5, Method::Bdf}) {
     SCOPED_TRACE(method_name(meth));
     ShootingOptions so;
     so.integrator.method = meth;
-    const ShootingResult s = shoot(*m, guess, tr.period, so);
+    const ShootingResult s = shoot(*m, guess, period, so);
     ASSERT_TRUE(s.converged) << s.message;
     EXPECT_GE(s.iterations, 1);
     const FloquetResult fl = floquet_analysis(*m, s.x0(), s.period, s.monodromy_factors);
