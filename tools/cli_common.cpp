@@ -15,7 +15,8 @@ namespace stsp::cli {
 void IntegratorCliOptions::add_to(CLI::App& app, double default_rtol, double default_atol) {
   rtol = default_rtol;
   atol = default_atol;
-  app.add_option("--integrator", method, "bdf, adams (CVODE), dopri5, rosenbrock4, rkf78 (Boost.Odeint; rkf78 for "
+  app.add_option("--integrator", method,
+                 "bdf, adams (CVODE), dopri5, rosenbrock4, rkf78 (Boost.Odeint; rkf78 for "
                  "shooting only)")
       ->capture_default_str();
   app.add_option("--rtol", rtol, "relative tolerance")->capture_default_str();

@@ -10,7 +10,9 @@
 
 namespace stsp {
 
-std::vector<std::string> method_names() { return {"bdf", "adams", "dopri5", "rosenbrock4", "rkf78"}; }
+std::vector<std::string> method_names() {
+  return {"bdf", "adams", "dopri5", "rosenbrock4", "rkf78"};
+}
 
 Method parse_method(const std::string& name) {
   if (name == "bdf") return Method::Bdf;

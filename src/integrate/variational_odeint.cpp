@@ -100,10 +100,6 @@ class StateErrorChecker {
   bool columns_;
 };
 
-// The augmented state z and its stepper. The three-neuron network and the
-// three-dimensional reference flows (Lorenz, Rössler) with their full
-// tangent space (shooting; Lyapunov spectra add the divergence) have a
-// fixed-size z, so odeint's loops run over compile-time lengths.
 // odeint's controlled RKF78 copies a default-constructed stepper whose
 // std::array work space is not yet written (and is written before it is
 // read); GCC flags the copy through the inlining.
@@ -118,6 +114,10 @@ using Dopri5Rk = odeint::runge_kutta_dopri5<State>;
 template <class State>
 using Rkf78Rk = odeint::runge_kutta_fehlberg78<State>;
 
+// The augmented state z and its stepper. The three-neuron network and the
+// three-dimensional reference flows (Lorenz, Rössler) with their full
+// tangent space (shooting; Lyapunov spectra add the divergence) have a
+// fixed-size z, so odeint's loops run over compile-time lengths.
 template <template <class> class Rk, class State>
 struct Engine {
   using Controlled = odeint::controlled_runge_kutta<Rk<State>, StateErrorChecker,

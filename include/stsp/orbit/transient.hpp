@@ -15,7 +15,7 @@ struct TransientOptions {
   // The settling run goes at max(this, integrator.rtol), atol 1e-2 of it;
   // the window that chooses the section and the returns at `integrator`'s
   // tolerances. The attractor's pull over the window takes the settling
-  // run's errors away: C1's transient takes 2065 steps instead of 2648,
+  // run's errors away: C1's transient takes 2033 steps instead of 2648,
   // and its first guess still needs no Newton step.
   double settle_rtol = 1e-6;
   double t_max = 2000.0;            // give up after this much model time
