@@ -8,6 +8,7 @@
 #include <utility>
 #include <vector>
 
+#include "../integrate/state_error.hpp"
 #include "stsp/core/error.hpp"
 
 namespace stsp::detail {
@@ -16,32 +17,13 @@ namespace {
 
 namespace odeint = boost::numeric::odeint;
 
-// odeint's error norm over the first n components only: the variations ride
-// along on the steps the state chooses, as in VariationalFlow, so the orbit
-// is integrated on the same steps as the shooting residual's.
-class StateOnlyError {
- public:
-  using value_type = double;
-  StateOnlyError() : StateOnlyError(1e-6, 1e-6, 0) {}
-  StateOnlyError(double eps_abs, double eps_rel, std::size_t n)
-      : abs_(eps_abs), rel_(eps_rel), n_(n) {}
-  template <class Algebra, class StateT, class Deriv, class Err, class Time>
-  double error(Algebra&, const StateT& x_old, const Deriv& dxdt_old, Err& x_err, Time dt) const {
-    const double adt = std::abs(dt);
-    double e = 0;
-    for (std::size_t i = 0; i < n_; ++i)
-      e = std::max(e, std::abs(x_err[i]) /
-                          (abs_ + rel_ * (std::abs(x_old[i]) + adt * std::abs(dxdt_old[i]))));
-    return e;
-  }
-
- private:
-  double abs_, rel_;
-  std::size_t n_;
-};
-
 using State = std::vector<double>;
-using Stepper = odeint::controlled_runge_kutta<odeint::runge_kutta_dopri5<State>, StateOnlyError,
+// The error norm over the first n components only (no derivatives in the
+// test): the variations ride along on the steps the state chooses, as in
+// VariationalFlow, so the orbit is integrated on the same steps as the
+// shooting residual's.
+using Stepper = odeint::controlled_runge_kutta<odeint::runge_kutta_dopri5<State>,
+                                               StateErrorChecker,
                                                odeint::default_step_adjuster<double, double>>;
 
 // Layout of the augmented state: x | Φ | s | Y | η_1 .. η_k (column-major
@@ -118,7 +100,7 @@ SecondVariations integrate(const Model& m, const std::string& p, const std::stri
   Eigen::Map<Mat>(z.data() + n, n, n).setIdentity();
   Eigen::Map<Mat>(z.data() + rhs.y_offset(), n, k) = V;
 
-  Stepper stepper(StateOnlyError(io.atol, io.rtol, static_cast<std::size_t>(n)),
+  Stepper stepper(StateErrorChecker(io.atol, io.rtol, static_cast<std::size_t>(n), 0, 1.0, false),
                   odeint::default_step_adjuster<double, double>(io.max_step));
   auto sys = [&rhs](const State& zz, State& dzz, double tt) { rhs(zz, dzz, tt); };
   // The same first step and landing rule as VariationalFlow's Dopri5 carrier.
