@@ -13,9 +13,9 @@ std::unique_ptr<stsp::Model> c1() {
   return stsp::make_model("stsp", stsp::select_presets(stsp::load_presets(), "C1").at(0).apply());
 }
 
-// Transient (Dopri5, rtol 1e-9 after a settling run at 1e-6) + shooting with
-// Ceres (variational equations on RKF78 or Dopri5, or CVODES sensitivities,
-// rtol 1e-10) + Floquet multipliers.
+// Transient (Dopri5: settling and the section's window at rtol 1e-6, the
+// returns at 1e-9) + shooting with Ceres (variational equations on RKF78 or
+// Dopri5, or CVODES sensitivities, rtol 1e-10) + Floquet multipliers.
 void BM_OrbitFloquetC1(benchmark::State& state, stsp::Method method) {
   const auto m = c1();
   stsp::OrbitOptions o;

@@ -50,7 +50,9 @@ void add_orbit_options(CLI::App& sub, OrbitCliOptions& o) {
                  "fail when the period leaves [T/(1+f), T(1+f)] of the transient's guess T")
       ->capture_default_str();
   sub.add_option("--transient-rtol", o.transient_rtol,
-                 "rtol of the Dopri5 transient run that finds the first guess")
+                 "rtol of the Dopri5 transient's returns to its section, which give the "
+                 "first guess (its first 10 s, settling and placing the section, at "
+                 "max(this, 1e-6))")
       ->capture_default_str();
   sub.add_option("--t-max", o.t_max, "give up the transient after this model time [s]")
       ->capture_default_str();

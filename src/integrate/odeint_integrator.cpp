@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "stsp/core/error.hpp"
+#include "finite.hpp"
 
 namespace stsp {
 
@@ -33,9 +34,14 @@ struct Counter {
   long rhs = 0, jac = 0;
 };
 
-void check_finite(const Eigen::Ref<const Vec>& f, double t) {
-  if (!f.allFinite())
-    throw NumericalError(fmt::format("odeint: non-finite derivative at t = {:.10g}", t));
+[[noreturn]] void throw_non_finite(double t) {
+  throw NumericalError(fmt::format("odeint: non-finite derivative at t = {:.10g}", t));
+}
+
+// Inlined where it is called, so that a std::array state's length is known
+// to the loop.
+inline void check_finite(const double* f, std::size_t n, double t) {
+  if (!detail::all_finite(f, n)) throw_non_finite(t);
 }
 
 // State is std::vector<double>, or a std::array for the three-neuron
@@ -61,7 +67,7 @@ class Dopri5 final : public detail::OdeintStepper {
       ++count_.rhs;
       Eigen::Map<Vec> out(dx.data(), n_);
       model_.rhs(t, Eigen::Map<const Vec>(x.data(), n_), out);
-      check_finite(out, t);
+      check_finite(dx.data(), dx.size(), t);
     };
     return stepper_.do_step(f);
   }
@@ -111,7 +117,7 @@ class Rosenbrock4 final : public detail::OdeintStepper {
       ++count_.rhs;
       Eigen::Map<Vec> out(&dx[0], n_);
       model_.rhs(t, Eigen::Map<const Vec>(&x[0], n_), out);
-      check_finite(out, t);
+      check_finite(&dx[0], static_cast<std::size_t>(n_), t);
     };
     auto jac = [this](const State& x, Matrix& Jout, double t, State& dfdt) {
       ++count_.jac;
@@ -186,6 +192,7 @@ void OdeintIntegrator::reset(double t0, ConstVecRef x0) {
   x_ = x0;
   steps_ = 0;
   g_left_.resize(events_.count);
+  g_right_.resize(events_.count);
   g_tmp_.resize(events_.count);
   if (events_.count) events_.g(t_, x_, g_left_);
   initialised_ = true;
@@ -193,8 +200,11 @@ void OdeintIntegrator::reset(double t0, ConstVecRef x0) {
 
 bool OdeintIntegrator::find_event(double b, AdvanceResult& r) {
   if (events_.count == 0 || b <= search_from_) return false;
-  Vec gb(events_.count);
-  stepper_->calc_state(b, x_tmp_);
+  // Most searches end at the step's end, where the stepper holds the state
+  // itself: no interpolation, no allocation, once per step.
+  Vec& gb = g_right_;
+  if (b == step_end_) stepper_->current_state(x_tmp_);
+  else stepper_->calc_state(b, x_tmp_);
   events_.g(b, x_tmp_, gb);
   auto crosses = [&](int k, double ga, double gbk) {
     const int dir = events_.direction[k];

@@ -17,6 +17,7 @@
 #include <optional>
 
 #include "stsp/core/error.hpp"
+#include "finite.hpp"
 #include "state_error.hpp"
 #include "variational_carrier.hpp"
 
@@ -213,7 +214,7 @@ class RungeKuttaCarrier final : public VariationalFlow::Carrier {
       if (o_.divergence) div = m_.divergence(tt, xz);
     }
     if (o_.divergence) dz[size_ - 1] = div;
-    if (!f.allFinite())
+    if (!all_finite(dz, static_cast<std::size_t>(n_)))
       throw NumericalError(fmt::format("{}: non-finite derivative at t = {:.10g}",
                                        method_name(o_.integrator.method), tt));
   }

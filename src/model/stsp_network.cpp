@@ -189,7 +189,17 @@ Vec IsolatedNetwork::default_initial_state() const {
 
 void IsolatedNetwork::rhs(double, ConstVecRef x, VecRef f) const {
   const double w0 = p_.w0;
-  network_rhs(p_, x, f, [w0](int, double y) { return w0 * y; });
+  auto drive = [w0](int, double y) { return w0 * y; };
+  if (p_.n != 3) {
+    network_rhs(p_, x, f, drive);
+    return;
+  }
+  // On local arrays, as OpenNetwork::rhs: the same arithmetic, with no
+  // aliasing between x, f and the parameters for the compiler to allow for.
+  std::array<double, 9> s, out;
+  for (int i = 0; i < 9; ++i) s[i] = x[i];
+  network_rhs<3>(p_, s, out, drive);
+  for (int i = 0; i < 9; ++i) f[i] = out[i];
 }
 
 void IsolatedNetwork::jacobian(double, ConstVecRef x, MatRef J) const {

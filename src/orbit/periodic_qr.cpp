@@ -17,27 +17,25 @@ bool eigenvalue_before(double mod_a, double im_a, double mod_b, double im_b) {
 
 namespace {
 
+template <class M>
 struct QrStep {
-  Mat Q, R;
+  M Q, R;
 };
 
-QrStep qr_of(const Mat& A) {
-  Eigen::HouseholderQR<Mat> qr(A);
-  QrStep s;
+template <class M>
+QrStep<M> qr_of(const M& A) {
+  Eigen::HouseholderQR<M> qr(A);
+  QrStep<M> s;
   s.Q = qr.householderQ();
-  s.R = qr.matrixQR().triangularView<Eigen::Upper>();
+  s.R = qr.matrixQR().template triangularView<Eigen::Upper>();
   return s;
 }
 
-}  // namespace
-
-PeriodicEigenvalues periodic_eigenvalues(const std::vector<Mat>& factors, int max_passes) {
-  if (factors.empty()) throw InputError("periodic eigenvalues need at least one factor");
-  if (max_passes < 2) throw InputError(fmt::format("max passes = {} must be >= 2", max_passes));
+// M is Mat, or a fixed-size matrix for the three-neuron network's 9 x 9
+// factors: its products and QRs then allocate nothing, and cost a third.
+template <class M>
+PeriodicEigenvalues periodic_eigenvalues_of(const std::vector<M>& factors, int max_passes) {
   const Eigen::Index n = factors.front().rows();
-  for (const auto& F : factors)
-    if (F.rows() != n || F.cols() != n || !F.allFinite())
-      throw NumericalError(fmt::format("monodromy factors must be finite {} x {} matrices", n, n));
   PeriodicEigenvalues pe;
   pe.factors = static_cast<int>(factors.size());
 
@@ -45,22 +43,24 @@ PeriodicEigenvalues periodic_eigenvalues(const std::vector<Mat>& factors, int ma
   // many neighbours can be multiplied together before their product loses
   // the weakest direction to round-off.
   constexpr double kMaxGroupSpread = 9.2;  // ln 1e4
-  Mat Q = Mat::Identity(n, n);
-  std::vector<Mat> groups;
-  Mat G;
+  M Q = M::Identity(n, n);
+  std::vector<M> groups;
+  M G;
+  bool have_group = false;
   double spread_sum = 0;
   for (const auto& F : factors) {
-    QrStep st = qr_of(F * Q);
+    QrStep<M> st = qr_of<M>(F * Q);
     const Vec d = st.R.diagonal().cwiseAbs();
     if (!(d.minCoeff() > 0))
       throw NumericalError("a monodromy factor is singular: no Floquet multipliers");
     const double spread = std::log(d.maxCoeff()) - std::log(d.minCoeff());
-    if (G.size() > 0 && spread_sum + spread <= kMaxGroupSpread) {
+    if (have_group && spread_sum + spread <= kMaxGroupSpread) {
       G = F * G;
       spread_sum += spread;
     } else {
-      if (G.size() > 0) groups.push_back(G);
+      if (have_group) groups.push_back(G);
       G = F;
+      have_group = true;
       spread_sum = spread;
     }
     Q = std::move(st.Q);
@@ -71,13 +71,13 @@ PeriodicEigenvalues periodic_eigenvalues(const std::vector<Mat>& factors, int ma
   // Orthogonal iteration over the period until one pass changes the basis
   // only within blocks of at most 2 x 2.
   constexpr double kCoupled = 1e-10;
-  std::vector<Mat> R(groups.size());
-  Mat P;
+  std::vector<M> R(groups.size());
+  M P;
   std::vector<int> block_end(static_cast<std::size_t>(n));  // last index of i's block
   for (pe.passes = 1; pe.passes <= max_passes; ++pe.passes) {
-    Mat Qp = Q;
+    M Qp = Q;
     for (std::size_t g = 0; g < groups.size(); ++g) {
-      QrStep st = qr_of(groups[g] * Qp);
+      QrStep<M> st = qr_of<M>(groups[g] * Qp);
       Qp = std::move(st.Q);
       R[g] = std::move(st.R);
     }
@@ -109,22 +109,25 @@ PeriodicEigenvalues periodic_eigenvalues(const std::vector<Mat>& factors, int ma
     for (Eigen::Index i = j + 1; i < n; ++i)
       if (i > block_end[static_cast<std::size_t>(j)]) pe.residual = std::max(pe.residual, std::abs(P(i, j)));
 
+  // A diagonal block: on the stack for a fixed-size M.
+  using Block = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, M::MaxRowsAtCompileTime,
+                              M::MaxColsAtCompileTime>;
   std::vector<double> logmod, arg;
   for (Eigen::Index b = 0; b < n;) {
     const Eigen::Index e = block_end[static_cast<std::size_t>(b)], s = e - b + 1;
     // Product of the factors' diagonal blocks (upper triangular), each
     // divided by its geometric-mean scale, the scales summed as logarithms.
-    Mat T = Mat::Identity(s, s);
+    Block T = Block::Identity(s, s);
     double logscale = 0;
     for (const auto& Rg : R) {
-      const Mat B = Rg.block(b, b, s, s);
+      const Block B = Rg.block(b, b, s, s);
       T = B * T;
       const double nt = T.cwiseAbs().maxCoeff();
       T /= nt;
       logscale += std::log(nt);
     }
-    const Mat K = P.block(b, b, s, s) * T;
-    Eigen::EigenSolver<Mat> es(K, false);
+    const Block K = P.block(b, b, s, s) * T;
+    Eigen::EigenSolver<Block> es(K, false);
     if (es.info() != Eigen::Success) throw NumericalError("eigenvalues of a periodic block failed");
     for (Eigen::Index k = 0; k < s; ++k) {
       const std::complex<double> lam = es.eigenvalues()[k];
@@ -148,6 +151,22 @@ PeriodicEigenvalues periodic_eigenvalues(const std::vector<Mat>& factors, int ma
     pe.values[k] = std::polar(std::exp(logmod[i]), arg[i]);
   }
   return pe;
+}
+
+}  // namespace
+
+PeriodicEigenvalues periodic_eigenvalues(const std::vector<Mat>& factors, int max_passes) {
+  if (factors.empty()) throw InputError("periodic eigenvalues need at least one factor");
+  if (max_passes < 2) throw InputError(fmt::format("max passes = {} must be >= 2", max_passes));
+  const Eigen::Index n = factors.front().rows();
+  for (const auto& F : factors)
+    if (F.rows() != n || F.cols() != n || !F.allFinite())
+      throw NumericalError(fmt::format("monodromy factors must be finite {} x {} matrices", n, n));
+  if (n == 9) {
+    using M9 = Eigen::Matrix<double, 9, 9>;
+    return periodic_eigenvalues_of(std::vector<M9>(factors.begin(), factors.end()), max_passes);
+  }
+  return periodic_eigenvalues_of(factors, max_passes);
 }
 
 }  // namespace stsp

@@ -68,12 +68,6 @@ TransientResult detect_oscillation(const Model& m, ConstVecRef start, const Tran
   };
   integ->reset(0.0, start);
   integ->advance(o.settle);
-  steps += integ->stats().steps;
-  {
-    const Vec settled = integ->state();
-    integ = make_integrator(m, o.integrator);
-    integ->reset(o.settle, settled);
-  }
 
   // The section: the component with the largest range over a second settle
   // window, at the middle of that range, crossed upwards. Of ranges within
@@ -99,10 +93,16 @@ TransientResult detect_oscillation(const Model& m, ConstVecRef start, const Tran
   ev.count = 1;
   ev.direction = {+1};
   ev.g = [k, level](double, ConstVecRef x, VecRef g) { g[0] = x[k] - level; };
-  integ->set_events(std::move(ev));
+  // The returns at the integrator's tolerances. The window, which only
+  // places the section, ran on at the settling run's.
   steps += integ->stats().steps;
-  const Vec here = integ->state();
-  integ->reset(integ->time(), here);
+  {
+    const Vec settled = integ->state();
+    const double t = integ->time();
+    integ = make_integrator(m, o.integrator);
+    integ->set_events(std::move(ev));
+    integ->reset(t, settled);
+  }
 
   std::deque<std::pair<double, Vec>> returns;  // the last max_multiplicity + 1 crossings
   double last_gap = o.settle;

@@ -1,6 +1,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
+#include <string>
 #include <numbers>
 
 #include "stsp/integrate/cvode_integrator.hpp"
@@ -360,5 +362,71 @@ TEST(Integrators, Rkf78IsRefusedForPlainIntegration) {
     const std::string msg = e.what();
     EXPECT_NE(msg.find("rkf78"), std::string::npos) << msg;
     EXPECT_NE(msg.find("dopri5"), std::string::npos) << msg;
+  }
+}
+
+namespace {
+
+// dx/dt = -x, except that component `bad` of f turns to `value` (NaN or an
+// infinity) from t = 0.5 on. Nine components take odeint's fixed-size state
+// (the three-neuron network's), two the dynamic one.
+class TurnsNonFinite final : public Model {
+ public:
+  TurnsNonFinite(int n, int bad, double value) : n_(n), bad_(bad), value_(value) {}
+  std::string name() const override { return "turns-non-finite"; }
+  int dim() const override { return n_; }
+  std::vector<std::string> state_names() const override {
+    std::vector<std::string> s;
+    for (int i = 0; i < n_; ++i) s.push_back("x" + std::to_string(i + 1));
+    return s;
+  }
+  Vec default_initial_state() const override { return Vec::Ones(n_); }
+  void rhs(double t, ConstVecRef x, VecRef f) const override {
+    f = -x;
+    if (t >= 0.5) f[bad_] = value_;
+  }
+  void jacobian(double, ConstVecRef, MatRef J) const override { J = -Mat::Identity(n_, n_); }
+  std::vector<std::string> parameter_names() const override { return {}; }
+  double parameter(const std::string& p) const override { throw InputError("no parameter " + p); }
+  void set_parameter(const std::string& p, double) override {
+    throw InputError("no parameter " + p);
+  }
+  void parameter_derivative(const std::string& p, double, ConstVecRef, VecRef) const override {
+    throw InputError("no parameter " + p);
+  }
+  std::unique_ptr<Model> clone() const override { return std::make_unique<TurnsNonFinite>(*this); }
+
+ private:
+  int n_, bad_;
+  double value_;
+};
+
+}  // namespace
+
+TEST(Integrators, OdeintStopsAtANonFiniteDerivative) {
+  const double values[] = {std::numeric_limits<double>::quiet_NaN(),
+                           std::numeric_limits<double>::infinity(),
+                           -std::numeric_limits<double>::infinity()};
+  for (Method meth : {Method::Dopri5, Method::Rosenbrock4}) {
+    for (int n : {2, 9}) {
+      for (int bad = 0; bad < n; ++bad) {
+        for (double v : values) {
+          SCOPED_TRACE(method_name(meth) + " n = " + std::to_string(n) + " component " +
+                       std::to_string(bad) + " value " + std::to_string(v));
+          const TurnsNonFinite m(n, bad, v);
+          auto integ = make_integrator(m, opts(meth, 1e-8, 1e-10));
+          integ->reset(0.0, m.default_initial_state());
+          integ->advance(0.4);  // finite so far
+          EXPECT_TRUE(integ->state().allFinite());
+          try {
+            integ->advance(1.0);
+            ADD_FAILURE() << "no error past t = 0.5";
+          } catch (const NumericalError& e) {
+            EXPECT_NE(std::string(e.what()).find("non-finite derivative"), std::string::npos)
+                << e.what();
+          }
+        }
+      }
+    }
   }
 }

@@ -220,8 +220,13 @@ TEST(Orbit, EveryShootingIntegratorFindsTheSameOrbit) {
 // The settling run at its loose tolerance changes the first guess by less
 // than shooting's tolerance: the same section, the same return time, and a
 // state within the returns' own distance of the guess at full tolerance.
-TEST(Orbit, LooseSettlingGivesTheSameFirstGuess) {
-  for (const char* name : {"C1", "S2", "T1"}) {
+// The settling run and the section's window at the loose settle tolerance:
+// the window's coarser samples move the section's level a little, so the
+// section point moves along the orbit, but the guess is as good: the same
+// period, and shooting needs no more Newton steps from it than from the
+// guess of a transient run at the tight tolerance throughout.
+TEST(Orbit, LooseSettlingGivesAsGoodAFirstGuess) {
+  for (const char* name : {"C1", "S1", "S2", "T1"}) {
     SCOPED_TRACE(name);
     const auto m = preset_model(name);
     TransientOptions tight;
@@ -231,9 +236,16 @@ TEST(Orbit, LooseSettlingGivesTheSameFirstGuess) {
     ASSERT_EQ(a.kind, TransientKind::Cycle) << a.message;
     ASSERT_EQ(b.kind, TransientKind::Cycle) << b.message;
     EXPECT_EQ(a.section_component, b.section_component);
+    EXPECT_LT(std::abs(a.section_level - b.section_level), 1e-2 * (1 + std::abs(b.section_level)));
     EXPECT_LT(rel(a.period, b.period), 1e-9);
-    EXPECT_LT((a.x - b.x).lpNorm<Eigen::Infinity>(), 1e-6);
-    EXPECT_LT(a.steps, b.steps);
+    EXPECT_LT(10 * a.steps, 7 * b.steps);
+    const ShootingOptions so;
+    const auto from_a = shoot(*m, a.x, a.period, so);
+    const auto from_b = shoot(*m, b.x, b.period, so);
+    ASSERT_TRUE(from_a.converged) << from_a.message;
+    ASSERT_TRUE(from_b.converged) << from_b.message;
+    EXPECT_LE(from_a.iterations, from_b.iterations);
+    EXPECT_LT(rel(from_a.period, from_b.period), 1e-9);
   }
   TransientOptions bad;
   bad.settle_rtol = 0;
@@ -253,44 +265,60 @@ TEST(Orbit, CvodesAndVariationalMonodromyAgree) {
   EXPECT_LT((M - a.orbit.monodromy).cwiseAbs().maxCoeff(), 1e-6 * M.cwiseAbs().maxCoeff());
 }
 
-// A product with a known spectrum spread over 45 orders of e: a complex pair,
-// a negative real multiplier and two below the round-off of the largest,
-// split into 20 factors F_k = V_k D_k V_{k-1}^{-1} with V_20 = V_0.
+// A product with a known spectrum spread over 45 (90) orders of e: a complex
+// pair, a negative real multiplier and two (four) below the round-off of the
+// largest, split into 20 factors F_k = V_k D_k V_{k-1}^{-1} with V_20 = V_0.
+// Five dimensions take the dynamic-size path, nine the fixed-size one of the
+// three-neuron network.
 TEST(Floquet, PeriodicQrResolvesMultipliersBelowRoundOff) {
-  const int n = 5, K = 20;
-  Random rng(3);
-  std::vector<Mat> V(K + 1);
-  for (int k = 0; k < K; ++k) {
-    V[k] = Mat::Identity(n, n);
-    for (auto& v : V[k].reshaped()) v += rng.uniform(-0.3, 0.3);
+  for (const int n : {5, 9}) {
+    SCOPED_TRACE(n);
+    const int K = 20;
+    Random rng(3);
+    std::vector<Mat> V(K + 1);
+    for (int k = 0; k < K; ++k) {
+      V[k] = Mat::Identity(n, n);
+      for (auto& v : V[k].reshaped()) v += rng.uniform(-0.3, 0.3);
+    }
+    V[K] = V[0];
+    const double theta = 0.7;
+    // ln|mu| of the real multipliers after the pair (the first is negative),
+    // and the whole spectrum's, sorted, with the arguments.
+    const std::vector<double> real_logs =
+        n == 5 ? std::vector<double>{-20.0, -45.0}
+               : std::vector<double>{-20.0, -45.0, -3.0, -7.0, -60.0, -90.0};
+    std::vector<std::pair<double, double>> expected = {{0.0, 0.0}, {-1.0, theta}, {-1.0, -theta}};
+    for (std::size_t i = 0; i < real_logs.size(); ++i)
+      expected.emplace_back(real_logs[i], i == 0 ? std::numbers::pi : 0.0);
+    std::stable_sort(expected.begin(), expected.end(),
+                     [](const auto& a, const auto& b) { return a.first > b.first; });
+    std::vector<Mat> F;
+    for (int k = 1; k <= K; ++k) {
+      Mat D = Mat::Zero(n, n);
+      D(0, 0) = 1.0;
+      const double r = std::exp(-1.0 / K), c = std::cos(theta / K), s = std::sin(theta / K);
+      D.block(1, 1, 2, 2) << r * c, -r * s, r * s, r * c;
+      for (std::size_t i = 0; i < real_logs.size(); ++i)
+        D(3 + static_cast<int>(i), 3 + static_cast<int>(i)) =
+            std::exp(real_logs[i] / K) * (i == 0 && k == 7 ? -1.0 : 1.0);
+      F.push_back(V[k] * D * V[k - 1].inverse());
+    }
+    const PeriodicEigenvalues pe = periodic_eigenvalues(F);
+    ASSERT_TRUE(pe.converged) << "max block " << pe.max_block;
+    EXPECT_EQ(pe.max_block, 2);
+    EXPECT_LT(pe.residual, 1e-10);
+    for (int k = 0; k < n; ++k) {
+      const auto [log_modulus, argument] = expected[static_cast<std::size_t>(k)];
+      EXPECT_NEAR(pe.log_modulus[k], log_modulus, 1e-9) << k;
+      if (argument == std::numbers::pi) EXPECT_NEAR(std::abs(pe.argument[k]), argument, 1e-9) << k;
+      else EXPECT_NEAR(pe.argument[k], argument, 1e-9) << k;
+    }
+    // The formed product cannot resolve e^-45: its smallest eigenvalue is
+    // round-off, which is what the periodic QR is for.
+    const Eigen::VectorXcd direct =
+        Eigen::EigenSolver<Mat>(monodromy_from_segments(F)).eigenvalues();
+    EXPECT_GT(std::abs(std::log(direct.cwiseAbs().minCoeff()) + 45.0), 1.0);
   }
-  V[K] = V[0];
-  const double theta = 0.7;
-  const Vec logs = (Vec(5) << 0.0, -1.0, -1.0, -20.0, -45.0).finished();
-  std::vector<Mat> F;
-  for (int k = 1; k <= K; ++k) {
-    Mat D = Mat::Zero(n, n);
-    D(0, 0) = 1.0;
-    const double r = std::exp(-1.0 / K), c = std::cos(theta / K), s = std::sin(theta / K);
-    D.block(1, 1, 2, 2) << r * c, -r * s, r * s, r * c;
-    D(3, 3) = std::exp(-20.0 / K) * (k == 7 ? -1.0 : 1.0);
-    D(4, 4) = std::exp(-45.0 / K);
-    F.push_back(V[k] * D * V[k - 1].inverse());
-  }
-  const PeriodicEigenvalues pe = periodic_eigenvalues(F);
-  ASSERT_TRUE(pe.converged) << "max block " << pe.max_block;
-  EXPECT_EQ(pe.max_block, 2);
-  EXPECT_LT(pe.residual, 1e-10);
-  for (int k = 0; k < n; ++k) EXPECT_NEAR(pe.log_modulus[k], logs[k], 1e-9) << k;
-  EXPECT_NEAR(pe.argument[0], 0.0, 1e-12);
-  EXPECT_NEAR(pe.argument[1], theta, 1e-9);
-  EXPECT_NEAR(pe.argument[2], -theta, 1e-9);
-  EXPECT_NEAR(std::abs(pe.argument[3]), std::numbers::pi, 1e-9);
-  EXPECT_NEAR(pe.argument[4], 0.0, 1e-9);
-  // The formed product cannot resolve e^-45: its smallest eigenvalue is
-  // round-off, which is what the periodic QR is for.
-  const Eigen::VectorXcd direct = Eigen::EigenSolver<Mat>(monodromy_from_segments(F)).eigenvalues();
-  EXPECT_GT(std::abs(std::log(direct.cwiseAbs().minCoeff()) + 45.0), 1.0);
   EXPECT_THROW(periodic_eigenvalues({}), InputError);
 }
 

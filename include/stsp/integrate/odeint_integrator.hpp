@@ -31,7 +31,7 @@ class OdeintIntegrator final : public Integrator {
   bool initialised_ = false;
   double step_begin_ = 0, step_end_ = 0;  // the last internal step
   double search_from_ = 0;                // events before this time are known
-  Vec g_left_, g_tmp_, x_tmp_;            // g_left_: event values at search_from_
+  Vec g_left_, g_right_, g_tmp_, x_tmp_;  // g_left_: event values at search_from_
   long steps_ = 0;
 
   // Searches (search_from_, b] for the first event root; on success moves

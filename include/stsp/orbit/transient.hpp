@@ -12,11 +12,12 @@ namespace stsp {
 struct TransientOptions {
   IntegratorOptions integrator = default_integrator();
   double settle = 5.0;              // run before the section is chosen [model time]
-  // The settling run goes at max(this, integrator.rtol), atol 1e-2 of it;
-  // the window that chooses the section and the returns at `integrator`'s
-  // tolerances. The attractor's pull over the window takes the settling
-  // run's errors away: C1's transient takes 2033 steps instead of 2648,
-  // and its first guess still needs no Newton step.
+  // The settling run and the window that chooses the section go at
+  // max(this, integrator.rtol), atol 1e-2 of it; the returns at
+  // `integrator`'s tolerances. The attractor's pull before the first return
+  // takes the loose run's errors away: C1's transient takes 1463 steps
+  // instead of 2648 all at `integrator`'s, and its first guess still needs
+  // no Newton step.
   double settle_rtol = 1e-6;
   double t_max = 2000.0;            // give up after this much model time
   // A return to the section matches an earlier one when every component
