@@ -176,6 +176,27 @@ double dot(const V3& a, const V3& b) { return a[0] * b[0] + a[1] * b[1] + a[2] *
 
 using Quaternion = std::array<double, 4>;
 
+// Slider i of a robot: the weight's position along its rod and its rate,
+// from the two bodies' states. The joints are made with every weight at the
+// shell's centre and unrotated, so a slider's zero is the centre and its
+// axis the weight's body axis i; the position is then that axis dotted with
+// the weight's offset from the centre, and the rate the axis dotted with the
+// weight's velocity less the axis dotted with the shell's. These are ODE's
+// dJointGetSliderPosition and dJointGetSliderPositionRate for these joints,
+// bit for bit (Diagnostics::slider_reading_error, tested at every step), for
+// about 80 instructions a slider where the two calls take 130; the closed
+// loop reads every slider at every step.
+struct SliderReading {
+  double position, rate;
+};
+// ps, vs: the shell's position and velocity (dBodyGetPosition, ...LinearVel).
+SliderReading read_slider(dBodyID weight, const dReal* ps, const dReal* vs, int i) {
+  const V3 axis = body_axis(weight, i);
+  const dReal* pw = dBodyGetPosition(weight);
+  const V3 offset{pw[0] - ps[0], pw[1] - ps[1], pw[2] - ps[2]};
+  return {dot(axis, offset), dot(axis, vec3(dBodyGetLinearVel(weight))) - dot(axis, vec3(vs))};
+}
+
 // ODE normalises a quaternion whenever one is set, and normalising is not
 // idempotent in floating point, so an orientation read back and set again
 // may move by an ulp. Renormalising once after each step, and remembering
@@ -429,14 +450,15 @@ struct World::Impl {
 
   void drive_sliders(RobotBody& r) {
     const auto& p = r.net.params();
-    // ODE computes a slider's position and rate from both bodies' poses at
-    // every call: read once per step, all before the first force is added.
+    // Every slider read once per step, all before the first force is added.
     std::array<double, 3> xa_true{}, va{};
+    const dReal* ps = dBodyGetPosition(r.shell.get());
+    const dReal* vs = dBodyGetLinearVel(r.shell.get());
     for (std::size_t i = 0; i < 3; ++i) {
-      dJointID j = r.sliders[i].get();
-      const double xa = dJointGetSliderPosition(j);
+      const SliderReading slider = read_slider(r.weights[i].get(), ps, vs, static_cast<int>(i));
+      const double xa = slider.position;
       xa_true[i] = xa;
-      va[i] = dJointGetSliderPositionRate(j);
+      va[i] = slider.rate;
       r.xa_in[static_cast<int>(i)] =
           r.noise_sigma > 0 ? xa * (1.0 + r.noise_sigma * r.rng.normal()) : xa;
     }
@@ -795,6 +817,13 @@ Diagnostics World::diagnostics() const {
       const V3 off{p[0] - c[0], p[1] - c[1], p[2] - c[2]};
       const double along = dot(off, a);
       const V3 perp{off[0] - along * a[0], off[1] - along * a[1], off[2] - along * a[2]};
+      const SliderReading reading = read_slider(w, dBodyGetPosition(r.shell.get()),
+                                                dBodyGetLinearVel(r.shell.get()), i);
+      dJointID joint = r.sliders[static_cast<std::size_t>(i)].get();
+      d.slider_reading_error =
+          std::max({d.slider_reading_error,
+                    std::abs(reading.position - dJointGetSliderPosition(joint)),
+                    std::abs(reading.rate - dJointGetSliderPositionRate(joint))});
       const dReal* rw = dBodyGetRotation(w);
       double rot_err = 0.0;
       for (int e = 0; e < 12; ++e) rot_err = std::max(rot_err, std::abs(rw[e] - rs[e]));

@@ -568,3 +568,30 @@ TEST(RobotWorld, HeadingTurnsThePath) {
   EXPECT_NEAR(b.position[1], a.position[0], 1e-6);
   for (std::size_t i = 0; i < 3; ++i) EXPECT_NEAR(b.xa[i], a.xa[i], 1e-6);
 }
+
+// The controller reads the sliders from the bodies' states, not through
+// ODE's joint getters: the two agree to the last bit at every step, on open
+// ground, in the maze, with the servo, and with three robots among blocks,
+// one of them turned (its rods off the world axes).
+TEST(RobotLoop, SlidersAreReadAsOdeReadsThem) {
+  auto check = [](const WorldConfig& c, const std::string& what) {
+    World w(c);
+    for (int k = 0; k < 4000; ++k) {
+      w.step();
+      ASSERT_EQ(w.diagnostics().slider_reading_error, 0.0) << what << ", step " << k;
+    }
+    EXPECT_GT(w.robot(0).xa_rate[0] * w.robot(0).xa_rate[0] +
+                  w.robot(0).xa_rate[1] * w.robot(0).xa_rate[1],
+              0.0)
+        << what << ": the weights move";
+  };
+  WorldConfig open;
+  open.robots.front().network = preset("C1");
+  check(open, "open ground");
+  WorldConfig maze;
+  maze.layout = load_maze(default_maze_path());
+  maze.robots.front().network = preset("chaos-U4");
+  check(maze, "maze");
+  check(servo_loop(), "servo");
+  check(crowded_arena(), "three robots among blocks");
+}

@@ -148,6 +148,10 @@ struct Diagnostics {
   std::array<double, 3> momentum{};         // total linear momentum of the robots [kg m/s]
   std::array<double, 3> centre_of_mass{};   // of the robots (shells and weights)
   double slider_error = 0;  // largest weight offset off its rod plus rotation mismatch
+  // Largest difference between the sliders' positions and rates as the
+  // controller reads them (from the bodies' states) and as ODE's joint
+  // getters give them [m, m/s]: 0 when they agree bit for bit.
+  double slider_reading_error = 0;
   // The same per robot: kinetic energy of its shell and weights [J], its
   // largest slider error.
   std::vector<double> robot_kinetic_energy, robot_slider_error;
