@@ -16,8 +16,8 @@ void IntegratorCliOptions::add_to(CLI::App& app, double default_rtol, double def
   rtol = default_rtol;
   atol = default_atol;
   app.add_option("--integrator", method,
-                 "bdf, adams (CVODE), dopri5, rosenbrock4, rkf78 (Boost.Odeint; rkf78 for "
-                 "shooting only)")
+                 "bdf, adams (CVODE), dopri5, rosenbrock4, rkf78 (Boost.Odeint; rkf78: no "
+                 "interpolant, a step for every state between its steps)")
       ->capture_default_str();
   app.add_option("--rtol", rtol, "relative tolerance")->capture_default_str();
   app.add_option("--atol", atol, "absolute tolerance")->capture_default_str();

@@ -24,6 +24,10 @@ struct detail::OdeintStepper {
   virtual void current_state(VecRef out) const = 0;
   virtual long rhs_evals() const = 0;
   virtual long jac_evals() const { return 0; }
+  // calc_state costs a step of its own (no interpolant): event roots are
+  // then found by safeguarded regula falsi, in a few evaluations rather
+  // than the fifty halvings of bisection.
+  virtual bool costly_states() const { return false; }
 };
 
 namespace {
@@ -96,6 +100,95 @@ class Dopri5 final : public detail::OdeintStepper {
   }
 };
 
+// odeint's controlled RKF78 copies a default-constructed stepper whose
+// std::array work space is not yet written (and is written before it is
+// read); GCC flags the copy through the inlining, as in the variational
+// carrier.
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wuninitialized"
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+#endif
+
+// Runge-Kutta-Fehlberg 7(8), controlled on the state. It has no dense
+// output: the state at a time t inside the last step [t0, t1] is one
+// RKF78 step from the state at t0 of length t - t0, as accurate as the
+// accepted step, for 13 right-hand sides. At tight tolerances its steps are
+// so much longer than Dopri5's that a run with a handful of such states
+// (events, a few output times a step) costs half: C1 over 6.6 s at rtol
+// 1e-9, 272 steps and 4095 right-hand sides against Dopri5's 1036 and 6619.
+template <class State>
+class Rkf78 final : public detail::OdeintStepper {
+ public:
+  Rkf78(const Model& m, const IntegratorOptions& o)
+      : model_(m), n_(m.dim()),
+        stepper_(odeint::make_controlled(o.atol, o.rtol, o.max_step > 0 ? o.max_step : 0.0,
+                                         odeint::runge_kutta_fehlberg78<State>())),
+        x_(make_state(n_)), x0_(make_state(n_)), tmp_(make_state(n_)) {}
+
+  void initialize(double t0, ConstVecRef x0, double dt0) override {
+    std::copy(x0.data(), x0.data() + n_, x_.begin());
+    x0_ = x_;
+    t_ = t0_ = t0;
+    dt_ = dt0;
+  }
+  std::pair<double, double> do_step() override {
+    auto f = system();
+    x0_ = x_;
+    t0_ = t_;
+    while (true) {
+      odeint::controlled_step_result r;
+      try {
+        r = stepper_.try_step(f, x_, t_, dt_);
+      } catch (const odeint::step_adjustment_error& e) {
+        throw NumericalError(fmt::format("rkf78: {}", e.what()));
+      }
+      if (r == odeint::success) return {t0_, t_};
+      if (!(dt_ > 1e-14 * std::max(1.0, std::abs(t_))))
+        throw NumericalError(fmt::format("rkf78: step size collapsed to {:.3g} at t = {:.10g}",
+                                         dt_, t_));
+    }
+  }
+  void calc_state(double t, VecRef out) override {
+    if (t == t_) {
+      current_state(out);
+      return;
+    }
+    if (t == t0_) {
+      out = Eigen::Map<const Vec>(x0_.data(), n_);
+      return;
+    }
+    single_.do_step(system(), x0_, t0_, tmp_, t - t0_);
+    out = Eigen::Map<const Vec>(tmp_.data(), n_);
+  }
+  void current_state(VecRef out) const override { out = Eigen::Map<const Vec>(x_.data(), n_); }
+  long rhs_evals() const override { return count_.rhs; }
+  bool costly_states() const override { return true; }
+
+ private:
+  auto system() {
+    return [this](const State& x, State& dx, double t) {
+      ++count_.rhs;
+      Eigen::Map<Vec> out(dx.data(), n_);
+      model_.rhs(t, Eigen::Map<const Vec>(x.data(), n_), out);
+      check_finite(dx.data(), dx.size(), t);
+    };
+  }
+  static State make_state(int n) {
+    State s{};
+    if constexpr (std::is_same_v<State, std::vector<double>>) s.resize(static_cast<std::size_t>(n));
+    return s;
+  }
+
+  const Model& model_;
+  int n_;
+  odeint::controlled_runge_kutta<odeint::runge_kutta_fehlberg78<State>> stepper_;
+  odeint::runge_kutta_fehlberg78<State> single_;
+  State x_, x0_, tmp_;  // the state now, at the last step's start, scratch
+  double t_ = 0, t0_ = 0, dt_ = 0;
+  Counter count_;
+};
+
 class Rosenbrock4 final : public detail::OdeintStepper {
  public:
   using State = ublas::vector<double>;
@@ -164,15 +257,18 @@ OdeintIntegrator::OdeintIntegrator(const Model& m, const IntegratorOptions& opts
           m.dim(), kMaxDenseDim));
     stepper_ = std::make_unique<Rosenbrock4>(m, opts_);
   } else if (opts_.method == Method::Rkf78) {
-    throw InputError(
-        "integrator 'rkf78' has no dense output, which output times and events need; it "
-        "carries variational flows only (shooting, Floquet multipliers): use dopri5 here");
+    if (m.dim() == 9) stepper_ = std::make_unique<Rkf78<std::array<double, 9>>>(m, opts_);
+    else stepper_ = std::make_unique<Rkf78<std::vector<double>>>(m, opts_);
   } else {
     throw InputError(fmt::format("method '{}' is not an odeint method", method_name(opts_.method)));
   }
   x_ = Vec::Zero(m.dim());
   x_tmp_ = x_;
 }
+
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC diagnostic pop
+#endif
 
 OdeintIntegrator::~OdeintIntegrator() = default;
 
@@ -211,8 +307,11 @@ bool OdeintIntegrator::find_event(double b, AdvanceResult& r) {
     const bool rising = ga < 0 && gbk >= 0, falling = ga > 0 && gbk <= 0;
     return (rising && dir >= 0) || (falling && dir <= 0);
   };
-  // Bracket [lo, hi] holding the earliest crossing; shrink it by bisection
-  // until its width is at the level of round-off in t.
+  // Bracket [lo, hi] holding the earliest crossing; shrink it until its
+  // width is at the level of round-off in t: by bisection, or, where a state
+  // costs a step (costly_states), by regula falsi on the first crossing
+  // event with the Illinois halving, a bisection after any step that did not
+  // halve the bracket.
   double lo = search_from_, hi = b;
   bool any = false;
   for (int k = 0; k < events_.count; ++k) any = any || crosses(k, g_left_[k], gb[k]);
@@ -223,9 +322,29 @@ bool OdeintIntegrator::find_event(double b, AdvanceResult& r) {
   }
   Vec glo = g_left_, ghi = gb;
   const double tol = 4 * std::numeric_limits<double>::epsilon() * std::max(1.0, std::abs(b));
+  const bool falsi = stepper_->costly_states();
+  int k0 = -1;                       // the event regula falsi follows
+  double flo = 0, fhi = 0;           // its values at lo and hi, Illinois-scaled
+  int moved = 0;                     // the end the last step moved: -1 lo, +1 hi
+  bool bisect = false;               // the next step bisects
+  auto follow = [&] {
+    k0 = 0;
+    while (k0 < events_.count && !crosses(k0, glo[k0], ghi[k0])) ++k0;
+    if (k0 < events_.count) {
+      flo = glo[k0];
+      fhi = ghi[k0];
+    }
+    moved = 0;
+  };
+  if (falsi) follow();
   while (hi - lo > tol) {
-    const double mid = 0.5 * (lo + hi);
+    double mid = 0.5 * (lo + hi);
+    if (falsi && !bisect && k0 < events_.count) {
+      const double s = lo + (hi - lo) * (flo / (flo - fhi));
+      if (s > lo && s < hi) mid = s;
+    }
     if (mid <= lo || mid >= hi) break;
+    const double width = hi - lo;
     stepper_->calc_state(mid, x_tmp_);
     events_.g(mid, x_tmp_, g_tmp_);
     bool left = false;
@@ -236,6 +355,23 @@ bool OdeintIntegrator::find_event(double b, AdvanceResult& r) {
     } else {
       lo = mid;
       glo = g_tmp_;
+    }
+    if (falsi) {
+      if (k0 < events_.count && crosses(k0, glo[k0], ghi[k0])) {
+        // Illinois: an end kept twice in a row has its value halved, so
+        // that both ends close in.
+        if (left) {
+          fhi = ghi[k0];
+          if (moved == 1) flo *= 0.5;
+        } else {
+          flo = glo[k0];
+          if (moved == -1) fhi *= 0.5;
+        }
+        moved = left ? 1 : -1;
+      } else {
+        follow();  // another event crosses first
+      }
+      bisect = !bisect && hi - lo > 0.5 * width;
     }
   }
   // Report the right end of the bracket: there g already has its new sign, so

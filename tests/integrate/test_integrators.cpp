@@ -2,8 +2,10 @@
 
 #include <cmath>
 #include <limits>
-#include <string>
 #include <numbers>
+#include <string>
+
+#include <fmt/format.h>
 
 #include "stsp/integrate/cvode_integrator.hpp"
 #include "stsp/core/error.hpp"
@@ -49,7 +51,8 @@ std::unique_ptr<Model> preset_model(const std::string& name) {
   return make_model("stsp", select_presets(load_presets(), name).at(0).apply());
 }
 
-const Method kAll[] = {Method::Bdf, Method::Adams, Method::Dopri5, Method::Rosenbrock4};
+const Method kAll[] = {Method::Bdf, Method::Adams, Method::Dopri5, Method::Rosenbrock4,
+                       Method::Rkf78};
 
 }  // namespace
 
@@ -348,21 +351,67 @@ TEST(Integrators, DenseSolverRefusesHugeSystems) {
   EXPECT_NO_THROW(make_integrator(*net.model, o));
 }
 
-// RKF78 carries variational flows only: a plain integration, which needs
-// dense output for its output times and events, refuses it by name.
-TEST(Integrators, Rkf78IsRefusedForPlainIntegration) {
-  const auto m = preset_model("C1");
+// RKF78 has no interpolant: a state between steps is one RKF78 step from
+// the step's start. Many output times a step and two event functions
+// crossing in one long step (the earlier reported first, then the other),
+// against the closed form and against Dopri5.
+TEST(Integrators, Rkf78StatesBetweenItsStepsAndItsEvents) {
   EXPECT_EQ(parse_method("rkf78"), Method::Rkf78);
   EXPECT_EQ(method_name(Method::Rkf78), "rkf78");
   EXPECT_FALSE(is_cvode(Method::Rkf78));
-  try {
-    auto integ = make_integrator(*m, opts(Method::Rkf78));
-    FAIL() << "rkf78 accepted for plain integration";
-  } catch (const InputError& e) {
-    const std::string msg = e.what();
-    EXPECT_NE(msg.find("rkf78"), std::string::npos) << msg;
-    EXPECT_NE(msg.find("dopri5"), std::string::npos) << msg;
+  const double lambda = 0.7, omega = 2.3;
+  StuartLandau m(lambda, omega);
+  const Vec x0 = (Vec(2) << 0.05, 0.0).finished();
+  auto integ = make_integrator(m, opts(Method::Rkf78));
+  integ->reset(0, x0);
+  for (int k = 1; k <= 400; ++k) {
+    const double t = 0.025 * k;
+    integ->advance(t);
+    const double e = std::exp(2 * lambda * t), r0s = 0.0025;
+    const double r = std::sqrt(lambda * r0s * e / (lambda + r0s * (e - 1)));
+    const Vec exact = (Vec(2) << r * std::cos(omega * t), r * std::sin(omega * t)).finished();
+    ASSERT_LT((integ->state() - exact).norm(), 2e-8) << "t = " << t;
   }
+  EXPECT_LT(integ->stats().steps, 200) << "several output times a step";
+
+  StuartLandau circle(1.0, 1.0);
+  auto events = [&](Method meth, double rtol) {
+    auto it = make_integrator(circle, opts(meth, rtol, 1e-2 * rtol));
+    EventSpec ev;
+    ev.count = 2;
+    ev.g = [](double, ConstVecRef x, VecRef g) {
+      g[0] = x[1] - 0.02;
+      g[1] = x[1];
+    };
+    ev.direction = {+1, +1};
+    it->set_events(ev);
+    it->reset(0, (Vec(2) << 1.0, -0.05).finished());
+    std::vector<std::pair<double, int>> hits;
+    while (hits.size() < 4) {
+      const auto r = it->advance(100.0);
+      if (!r.event) break;
+      hits.emplace_back(r.t, r.fired.at(0) != 0 ? 0 : 1);
+      EXPECT_EQ(r.fired.at(0) + r.fired.at(1), 1);
+    }
+    return std::pair{hits, it->stats().steps};
+  };
+  const auto [reference, ref_steps] = events(Method::Dopri5, 1e-12);
+  const auto [loose, loose_steps] = events(Method::Rkf78, 1e-6);
+  const auto [tight, tight_steps] = events(Method::Rkf78, 1e-12);
+  ASSERT_EQ(reference.size(), 4u);
+  ASSERT_EQ(loose.size(), 4u);
+  ASSERT_EQ(tight.size(), 4u);
+  // x2 = 0 is crossed before x2 = 0.02 in every turn, 0.02 rad later: within
+  // one step of the loose run, whose steps are some 0.6 rad long.
+  EXPECT_LT(loose_steps, 30);
+  for (std::size_t i = 0; i < 4; ++i) {
+    EXPECT_EQ(reference[i].second, static_cast<int>(1 - i % 2)) << i;
+    EXPECT_EQ(loose[i].second, reference[i].second) << i;
+    EXPECT_EQ(tight[i].second, reference[i].second) << i;
+    EXPECT_NEAR(loose[i].first, reference[i].first, 1e-5) << i;
+    EXPECT_NEAR(tight[i].first, reference[i].first, 1e-11) << i;
+  }
+  EXPECT_LT(tight_steps, ref_steps / 3);
 }
 
 namespace {
@@ -377,7 +426,7 @@ class TurnsNonFinite final : public Model {
   int dim() const override { return n_; }
   std::vector<std::string> state_names() const override {
     std::vector<std::string> s;
-    for (int i = 0; i < n_; ++i) s.push_back("x" + std::to_string(i + 1));
+    for (int i = 0; i < n_; ++i) s.push_back(fmt::format("x{}", i + 1));
     return s;
   }
   Vec default_initial_state() const override { return Vec::Ones(n_); }
@@ -411,8 +460,8 @@ TEST(Integrators, OdeintStopsAtANonFiniteDerivative) {
     for (int n : {2, 9}) {
       for (int bad = 0; bad < n; ++bad) {
         for (double v : values) {
-          SCOPED_TRACE(method_name(meth) + " n = " + std::to_string(n) + " component " +
-                       std::to_string(bad) + " value " + std::to_string(v));
+          SCOPED_TRACE(::testing::Message()
+                       << method_name(meth) << " n = " << n << " component " << bad << " value " << v);
           const TurnsNonFinite m(n, bad, v);
           auto integ = make_integrator(m, opts(meth, 1e-8, 1e-10));
           integ->reset(0.0, m.default_initial_state());

@@ -42,7 +42,8 @@ OrbitCharacter characterise_orbit(const Model& m, ConstVecRef x0, double period,
 
 // The integrator that samples an orbit found by shooting: Dopri5 at the
 // shooting's tolerances (several times cheaper than BDF for it, and the
-// samples only classify the orbit; shooting's rkf78 has no dense output).
+// samples only classify the orbit; shooting's rkf78 pays a step for every
+// state between its steps).
 IntegratorOptions sampling_integrator(IntegratorOptions shooting);
 
 // Units in peak order, 1-based and joined by '-', e.g. "1-3-2".
