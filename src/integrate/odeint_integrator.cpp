@@ -10,6 +10,7 @@
 
 #include "stsp/core/error.hpp"
 #include "finite.hpp"
+#include "odeint_warnings.hpp"
 
 namespace stsp {
 
@@ -100,15 +101,7 @@ class Dopri5 final : public detail::OdeintStepper {
   }
 };
 
-// odeint's controlled RKF78 copies a default-constructed stepper whose
-// std::array work space is not yet written (and is written before it is
-// read); GCC flags the copy through the inlining, as in the variational
-// carrier.
-#if defined(__GNUC__) && !defined(__clang__)
-#pragma GCC diagnostic push
-#pragma GCC diagnostic ignored "-Wuninitialized"
-#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
-#endif
+STSP_ODEINT_WARNINGS_OFF  // odeint's RKF78 (see odeint_warnings.hpp)
 
 // Runge-Kutta-Fehlberg 7(8), controlled on the state. It has no dense
 // output: the state at a time t inside the last step [t0, t1] is one
@@ -266,9 +259,7 @@ OdeintIntegrator::OdeintIntegrator(const Model& m, const IntegratorOptions& opts
   x_tmp_ = x_;
 }
 
-#if defined(__GNUC__) && !defined(__clang__)
-#pragma GCC diagnostic pop
-#endif
+STSP_ODEINT_WARNINGS_ON
 
 OdeintIntegrator::~OdeintIntegrator() = default;
 

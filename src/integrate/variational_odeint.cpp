@@ -18,6 +18,7 @@
 
 #include "stsp/core/error.hpp"
 #include "finite.hpp"
+#include "odeint_warnings.hpp"
 #include "state_error.hpp"
 #include "variational_carrier.hpp"
 
@@ -27,14 +28,7 @@ namespace {
 
 namespace odeint = boost::numeric::odeint;
 
-// odeint's controlled RKF78 copies a default-constructed stepper whose
-// std::array work space is not yet written (and is written before it is
-// read); GCC flags the copy through the inlining.
-#if defined(__GNUC__) && !defined(__clang__)
-#pragma GCC diagnostic push
-#pragma GCC diagnostic ignored "-Wuninitialized"
-#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
-#endif
+STSP_ODEINT_WARNINGS_OFF  // odeint's RKF78 (see odeint_warnings.hpp)
 
 template <class State>
 using Dopri5Rk = odeint::runge_kutta_dopri5<State>;
@@ -241,9 +235,7 @@ class RungeKuttaCarrier final : public VariationalFlow::Carrier {
   double dt_ = 0;
 };
 
-#if defined(__GNUC__) && !defined(__clang__)
-#pragma GCC diagnostic pop
-#endif
+STSP_ODEINT_WARNINGS_ON
 
 }  // namespace
 
