@@ -70,9 +70,13 @@ void expect_died_of(int st, int sig, const std::string& what) {
 
 }  // namespace
 
-TEST(Signals, ScanKeepsItsCompleteRowsAndResumesToTheUninterruptedFile) {
-  TempDir dir("scan");
-  const std::string grid = "scan --w0 170:230:6 --z0 450:650:8 --progress never --threads 1 -o ";
+namespace {
+
+// `grid` ends in "-o ": killed by each signal after its first row, the file
+// keeps a prefix of whole rows of the uninterrupted run, which --resume
+// completes into that run's file.
+void expect_kept_rows_resume(const std::string& name, const std::string& grid) {
+  TempDir dir(name);
   const auto plain = dir / "plain.csv";
   const auto r = stsp_test::run_cli(grid + plain.string());
   ASSERT_EQ(r.status, 0) << r.err;
@@ -82,18 +86,34 @@ TEST(Signals, ScanKeepsItsCompleteRowsAndResumesToTheUninterruptedFile) {
     const pid_t pid = spawn(grid + out.string(), dir / "err.txt");
     // The header and its column line, then at least one row.
     ASSERT_TRUE(wait_until(pid, [&] { return count_lines(slurp(out)) >= 3; }))
-        << "the scan ended before it could be interrupted";
+        << name << " ended before it could be interrupted";
     ::kill(pid, sig);
-    expect_died_of(stsp_test::wait_cli(pid), sig, "scan");
+    expect_died_of(stsp_test::wait_cli(pid), sig, name);
     const std::string cut = slurp(out);
     ASSERT_FALSE(cut.empty());
-    EXPECT_EQ(cut.back(), '\n') << "the file ends in half a row";
-    EXPECT_EQ(full.compare(0, cut.size(), cut), 0) << "the kept rows are not a prefix of the scan";
-    EXPECT_LT(cut.size(), full.size()) << "the scan had finished: nothing was interrupted";
+    EXPECT_EQ(cut.back(), '\n') << name << ": the file ends in half a row";
+    EXPECT_EQ(full.compare(0, cut.size(), cut), 0)
+        << name << ": the kept rows are not a prefix of the scan";
+    EXPECT_LT(cut.size(), full.size()) << name << " had finished: nothing was interrupted";
     const auto resumed = stsp_test::run_cli(grid + out.string() + " --resume");
     ASSERT_EQ(resumed.status, 0) << resumed.err;
-    EXPECT_EQ(slurp(out), full);
+    EXPECT_EQ(slurp(out), full) << name << ": resumed file";
   }
+}
+
+}  // namespace
+
+TEST(Signals, ScanKeepsItsCompleteRowsAndResumesToTheUninterruptedFile) {
+  expect_kept_rows_resume(
+      "scan", "scan --w0 170:230:6 --z0 450:650:8 --progress never --threads 1 -o ");
+}
+
+// The robot's scan on the same engine, each point a run continued from its
+// neighbour's state (about a quarter of a second each, eight of them).
+TEST(Signals, RobotScanKeepsItsCompleteRowsAndResumesToTheUninterruptedFile) {
+  expect_kept_rows_resume("robot-scan",
+                          "robot-scan --w0 185:195:2 --z0 570:630:4 --settle 5 --measure 70 "
+                          "--ramp-time 5 --progress never --threads 1 -o ");
 }
 
 TEST(Signals, RobotLyapunovAndContinueLeaveNothingAndReplaceNothing) {
