@@ -3,7 +3,7 @@
 # one table (with the load average before and after) on standard output,
 # BUILD_DIR/bench/results.json, and the generated section of
 # docs/benchmarks.md with docs/figures/network_scaling.png rewritten from it.
-# About 10 minutes on a quiet 2-core machine. Debian's Python is used whatever
+# Its duration is printed with the table. Debian's Python is used whatever
 # python3 comes first on the PATH (its numpy and scipy are the baselines').
 #
 # usage: bench/run_all.sh BUILD_DIR [--quick] [--no-docs] [--only SECTION,...] [--json FILE]
