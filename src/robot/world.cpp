@@ -820,10 +820,11 @@ Diagnostics World::diagnostics() const {
       const SliderReading reading = read_slider(w, dBodyGetPosition(r.shell.get()),
                                                 dBodyGetLinearVel(r.shell.get()), i);
       dJointID joint = r.sliders[static_cast<std::size_t>(i)].get();
-      d.slider_reading_error =
-          std::max({d.slider_reading_error,
-                    std::abs(reading.position - dJointGetSliderPosition(joint)),
-                    std::abs(reading.rate - dJointGetSliderPositionRate(joint))});
+      // A NaN difference counts as an infinite error: std::max would drop it.
+      for (const double e : {std::abs(reading.position - dJointGetSliderPosition(joint)),
+                             std::abs(reading.rate - dJointGetSliderPositionRate(joint))})
+        d.slider_reading_error = std::isnan(e) ? std::numeric_limits<double>::infinity()
+                                               : std::max(d.slider_reading_error, e);
       const dReal* rw = dBodyGetRotation(w);
       double rot_err = 0.0;
       for (int e = 0; e < 12; ++e) rot_err = std::max(rot_err, std::abs(rw[e] - rs[e]));
