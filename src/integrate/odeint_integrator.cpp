@@ -2,6 +2,7 @@
 
 #include <boost/numeric/odeint.hpp>
 #include <algorithm>
+#include <limits>
 #include <array>
 #include <type_traits>
 #include <cmath>
@@ -286,12 +287,17 @@ void OdeintIntegrator::reset(double t0, ConstVecRef x0) {
 }
 
 bool OdeintIntegrator::find_event(double b, AdvanceResult& r) {
+  tmp_t_ = std::numeric_limits<double>::quiet_NaN();
   if (events_.count == 0 || b <= search_from_) return false;
   // Most searches end at the step's end, where the stepper holds the state
   // itself: no interpolation, no allocation, once per step.
   Vec& gb = g_right_;
-  if (b == step_end_) stepper_->current_state(x_tmp_);
-  else stepper_->calc_state(b, x_tmp_);
+  if (b == step_end_) {
+    stepper_->current_state(x_tmp_);
+  } else {
+    stepper_->calc_state(b, x_tmp_);
+    tmp_t_ = b;
+  }
   events_.g(b, x_tmp_, gb);
   auto crosses = [&](int k, double ga, double gbk) {
     const int dir = events_.direction[k];
@@ -302,7 +308,10 @@ bool OdeintIntegrator::find_event(double b, AdvanceResult& r) {
   // width is at the level of round-off in t: by bisection, or, where a state
   // costs a step (costly_states), by regula falsi on the first crossing
   // event with the Illinois halving, a bisection after any step that did not
-  // halve the bracket.
+  // halve the bracket. Regula falsi closes in from one side: its point ends
+  // within round-off of that end, so it is kept tol/2 inside the bracket,
+  // where it closes the bracket on the root (a rejected point instead would
+  // leave bisection to do the rest, some 40 states).
   double lo = search_from_, hi = b;
   bool any = false;
   for (int k = 0; k < events_.count; ++k) any = any || crosses(k, g_left_[k], gb[k]);
@@ -312,6 +321,12 @@ bool OdeintIntegrator::find_event(double b, AdvanceResult& r) {
     return false;
   }
   Vec glo = g_left_, ghi = gb;
+  tmp_t_ = std::numeric_limits<double>::quiet_NaN();  // x_tmp_ is the search's from here
+  // The state reported at hi is the stepper's interpolation there, as a
+  // plain output's; at the step's end x_tmp_ holds the step's own state
+  // instead (it may differ by an ulp), interpolated anew if hi stays there.
+  bool have_hi = b != step_end_;
+  if (have_hi) x_hi_ = x_tmp_;
   const double tol = 4 * std::numeric_limits<double>::epsilon() * std::max(1.0, std::abs(b));
   const bool falsi = stepper_->costly_states();
   int k0 = -1;                       // the event regula falsi follows
@@ -332,7 +347,7 @@ bool OdeintIntegrator::find_event(double b, AdvanceResult& r) {
     double mid = 0.5 * (lo + hi);
     if (falsi && !bisect && k0 < events_.count) {
       const double s = lo + (hi - lo) * (flo / (flo - fhi));
-      if (s > lo && s < hi) mid = s;
+      if (std::isfinite(s)) mid = std::clamp(s, lo + 0.5 * tol, hi - 0.5 * tol);
     }
     if (mid <= lo || mid >= hi) break;
     const double width = hi - lo;
@@ -343,6 +358,8 @@ bool OdeintIntegrator::find_event(double b, AdvanceResult& r) {
     if (left) {
       hi = mid;
       ghi = g_tmp_;
+      x_hi_ = x_tmp_;
+      have_hi = true;
     } else {
       lo = mid;
       glo = g_tmp_;
@@ -371,7 +388,8 @@ bool OdeintIntegrator::find_event(double b, AdvanceResult& r) {
   r.fired.assign(events_.count, 0);
   for (int k = 0; k < events_.count; ++k)
     if (crosses(k, glo[k], ghi[k])) r.fired[k] = ghi[k] >= glo[k] ? 1 : -1;
-  stepper_->calc_state(hi, x_);
+  if (have_hi) x_ = x_hi_;
+  else stepper_->calc_state(hi, x_);
   t_ = r.t = search_from_ = hi;
   g_left_ = ghi;
   return true;
@@ -388,7 +406,8 @@ AdvanceResult OdeintIntegrator::advance(double tout) {
     if (find_event(std::min(step_end_, tout), r)) return r;
     if (tout <= step_end_) {
       if (tout > t_) {
-        stepper_->calc_state(tout, x_);
+        if (tmp_t_ == tout) x_ = x_tmp_;  // the event search's state at tout
+        else stepper_->calc_state(tout, x_);
         t_ = tout;
       }
       r.t = t_;

@@ -355,6 +355,22 @@ TEST(Integrators, DenseSolverRefusesHugeSystems) {
 // the step's start. Many output times a step and two event functions
 // crossing in one long step (the earlier reported first, then the other),
 // against the closed form and against Dopri5.
+namespace {
+
+// x2 rising through 0.02 (event 0) and through 0 (event 1).
+EventSpec rising_through_0_and_002() {
+  EventSpec ev;
+  ev.count = 2;
+  ev.g = [](double, ConstVecRef x, VecRef g) {
+    g[0] = x[1] - 0.02;
+    g[1] = x[1];
+  };
+  ev.direction = {+1, +1};
+  return ev;
+}
+
+}  // namespace
+
 TEST(Integrators, Rkf78StatesBetweenItsStepsAndItsEvents) {
   EXPECT_EQ(parse_method("rkf78"), Method::Rkf78);
   EXPECT_EQ(method_name(Method::Rkf78), "rkf78");
@@ -377,14 +393,7 @@ TEST(Integrators, Rkf78StatesBetweenItsStepsAndItsEvents) {
   StuartLandau circle(1.0, 1.0);
   auto events = [&](Method meth, double rtol) {
     auto it = make_integrator(circle, opts(meth, rtol, 1e-2 * rtol));
-    EventSpec ev;
-    ev.count = 2;
-    ev.g = [](double, ConstVecRef x, VecRef g) {
-      g[0] = x[1] - 0.02;
-      g[1] = x[1];
-    };
-    ev.direction = {+1, +1};
-    it->set_events(ev);
+    it->set_events(rising_through_0_and_002());
     it->reset(0, (Vec(2) << 1.0, -0.05).finished());
     std::vector<std::pair<double, int>> hits;
     while (hits.size() < 4) {
@@ -412,6 +421,31 @@ TEST(Integrators, Rkf78StatesBetweenItsStepsAndItsEvents) {
     EXPECT_NEAR(tight[i].first, reference[i].first, 1e-11) << i;
   }
   EXPECT_LT(tight_steps, ref_steps / 3);
+
+  // What the roots cost: the same run with and without the events (the same
+  // steps), 32 roots in 100 s. Regula falsi needs a handful of states per
+  // root, each one RKF78 step of 13 right-hand sides; left to bisection once
+  // its point sits on the bracket's end (as it does within round-off of the
+  // root), it needed some 27.
+  for (double rtol : {1e-6, 1e-12}) {
+    SCOPED_TRACE(::testing::Message() << "rtol " << rtol);
+    auto run = [&](bool with_events) {
+      auto it = make_integrator(circle, opts(Method::Rkf78, rtol, 1e-2 * rtol));
+      if (with_events) it->set_events(rising_through_0_and_002());
+      it->reset(0, (Vec(2) << 1.0, -0.05).finished());
+      int roots = 0;
+      while (it->advance(100.0).event) ++roots;
+      return std::pair{roots, it->stats()};
+    };
+    const auto [roots, with] = run(true);
+    const auto [none, without] = run(false);
+    ASSERT_EQ(roots, 32);
+    EXPECT_EQ(none, 0);
+    EXPECT_EQ(with.steps, without.steps);
+    const double states_per_root =
+        static_cast<double>(with.rhs_evals - without.rhs_evals) / (13.0 * roots);
+    EXPECT_LT(states_per_root, 10.0);
+  }
 }
 
 namespace {
@@ -456,14 +490,18 @@ TEST(Integrators, OdeintStopsAtANonFiniteDerivative) {
   const double values[] = {std::numeric_limits<double>::quiet_NaN(),
                            std::numeric_limits<double>::infinity(),
                            -std::numeric_limits<double>::infinity()};
-  for (Method meth : {Method::Dopri5, Method::Rosenbrock4}) {
+  for (Method meth : {Method::Dopri5, Method::Rosenbrock4, Method::Rkf78}) {
     for (int n : {2, 9}) {
       for (int bad = 0; bad < n; ++bad) {
         for (double v : values) {
           SCOPED_TRACE(::testing::Message()
                        << method_name(meth) << " n = " << n << " component " << bad << " value " << v);
           const TurnsNonFinite m(n, bad, v);
-          auto integ = make_integrator(m, opts(meth, 1e-8, 1e-10));
+          IntegratorOptions o = opts(meth, 1e-8, 1e-10);
+          // RKF78's steps, long on this smooth flow, would reach past t = 0.5
+          // from before 0.4 (it steps on past an output time).
+          if (meth == Method::Rkf78) o.max_step = 0.05;
+          auto integ = make_integrator(m, o);
           integ->reset(0.0, m.default_initial_state());
           integ->advance(0.4);  // finite so far
           EXPECT_TRUE(integ->state().allFinite());

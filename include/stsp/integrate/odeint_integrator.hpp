@@ -3,6 +3,7 @@
 // independent integrator family. Dopri5 (explicit, dense output) for
 // non-stiff work, Rosenbrock4 (linearly implicit, analytic Jacobian) for
 // stiff work. Events are located on the dense output by bracketing.
+#include <limits>
 #include <memory>
 
 #include "stsp/integrate/integrator.hpp"
@@ -32,6 +33,11 @@ class OdeintIntegrator final : public Integrator {
   double step_begin_ = 0, step_end_ = 0;  // the last internal step
   double search_from_ = 0;                // events before this time are known
   Vec g_left_, g_right_, g_tmp_, x_tmp_;  // g_left_: event values at search_from_
+  // The search's states the stepper interpolated, kept so that none is
+  // computed twice (with rkf78 each is a step): x_tmp_ at tmp_t_ (NaN when
+  // it holds no such state), and the bracket's right end.
+  double tmp_t_ = std::numeric_limits<double>::quiet_NaN();
+  Vec x_hi_;
   long steps_ = 0;
 
   // Searches (search_from_, b] for the first event root; on success moves
