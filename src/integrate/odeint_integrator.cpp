@@ -310,8 +310,8 @@ bool OdeintIntegrator::find_event(double b, AdvanceResult& r) {
   // event with the Illinois halving, a bisection after any step that did not
   // halve the bracket. Regula falsi closes in from one side: its point ends
   // within round-off of that end, so it is kept tol/2 inside the bracket,
-  // where it closes the bracket on the root (a rejected point instead would
-  // leave bisection to do the rest, some 40 states).
+  // where it closes the bracket on the root (rejected there, it left the
+  // rest to bisection: some 27 states per root on the tests' circle, not 7).
   double lo = search_from_, hi = b;
   bool any = false;
   for (int k = 0; k < events_.count; ++k) any = any || crosses(k, g_left_[k], gb[k]);
@@ -321,7 +321,6 @@ bool OdeintIntegrator::find_event(double b, AdvanceResult& r) {
     return false;
   }
   Vec glo = g_left_, ghi = gb;
-  tmp_t_ = std::numeric_limits<double>::quiet_NaN();  // x_tmp_ is the search's from here
   // The state reported at hi is the stepper's interpolation there, as a
   // plain output's; at the step's end x_tmp_ holds the step's own state
   // instead (it may differ by an ulp), interpolated anew if hi stays there.

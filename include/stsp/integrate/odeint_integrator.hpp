@@ -34,8 +34,8 @@ class OdeintIntegrator final : public Integrator {
   double search_from_ = 0;                // events before this time are known
   Vec g_left_, g_right_, g_tmp_, x_tmp_;  // g_left_: event values at search_from_
   // The search's states the stepper interpolated, kept so that none is
-  // computed twice (with rkf78 each is a step): x_tmp_ at tmp_t_ (NaN when
-  // it holds no such state), and the bracket's right end.
+  // computed twice (with rkf78 each is a step): x_tmp_ at tmp_t_ after a
+  // search that found no root (NaN otherwise), and the bracket's right end.
   double tmp_t_ = std::numeric_limits<double>::quiet_NaN();
   Vec x_hi_;
   long steps_ = 0;
