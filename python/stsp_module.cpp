@@ -1056,8 +1056,8 @@ that did not deliver, status 3), with the CLI's one-line message.
         py::arg("align") = 20.0, py::arg("duration") = 1000.0, py::arg("interval") = 0.0,
         py::arg("max_interval") = 1.0, py::arg("max_contraction") = 1e3, py::arg("blocks") = 20,
         py::arg("seed") = 1, py::arg("zero_tolerance") = 0.01, py::arg("x0") = py::none(),
-        py::arg("method") = "dopri5", py::arg("rtol") = 1e-8, py::arg("atol") = 1e-10,
-        py::arg("running") = false, py::arg("running_every") = 0.0);
+        py::arg("method") = stsp::method_name(stsp::LyapunovOptions{}.integrator.method),
+        py::arg("rtol") = 1e-8, py::arg("atol") = 1e-10, py::arg("running") = false, py::arg("running_every") = 0.0);
   m.def("continuation", &continuation,
         doc("Pseudo-arclength continuation in `param` up to `to`, of the cycle reached from x0 "
             "(branch='cycle', by orthogonal collocation on `intervals` mesh intervals, ending "

@@ -21,6 +21,8 @@ endfunction()
 
 stsp_test(test_models model/test_models.cpp)
 stsp_test(test_integrators integrate/test_integrators.cpp integrate/test_variational_flow.cpp)
+# The sparse RKF78 test reaches into the private integrator headers.
+target_include_directories(test_integrators PRIVATE ${PROJECT_SOURCE_DIR}/src/integrate)
 stsp_test(test_core core/test_core.cpp)
 stsp_test(test_io io/test_io.cpp io/test_output.cpp)
 add_dependencies(test_io stsp_tool)

@@ -4,9 +4,10 @@ namespace stsp::cli {
 
 void add_lyapunov_options(CLI::App& sub, LyapunovCliOptions& o) {
   o.model.add_to(sub, true);
-  // Dopri5 by default: CVODE must restart its multistep method at every
-  // re-orthonormalisation, which makes it several times slower here.
-  o.integrator.method = "dopri5";
+  // RKF78 by default (see LyapunovOptions): CVODE must restart its
+  // multistep method at every re-orthonormalisation, which makes it several
+  // times slower here.
+  o.integrator.method = method_name(LyapunovOptions{}.integrator.method);
   o.integrator.add_to(sub);
   o.output.add_to(sub);
   auto& l = o.lyap;
@@ -39,8 +40,8 @@ void add_lyapunov_options(CLI::App& sub, LyapunovCliOptions& o) {
       ->capture_default_str();
   sub.add_option("--tangent-tolerance", l.tangent_tolerance,
                  "with state+tangents or state+columns: the tangent vectors' tolerances as a "
-                 "multiple of --rtol and --atol (>= 1; 0: 100 with state+columns and 20 with "
-                 "state+tangents for dopri5, 1 for bdf and adams)")
+                 "multiple of --rtol and --atol (>= 1; 0: 100 with state+columns, 50 with "
+                 "state+tangents for rkf78 and 20 for dopri5, 1 for bdf and adams)")
       ->capture_default_str();
   sub.add_option("--x0", o.x0, "initial state, comma-separated (default: the model's)")
       ->check(non_empty());

@@ -12,6 +12,7 @@
 #include "stsp/core/error.hpp"
 #include "finite.hpp"
 #include "odeint_warnings.hpp"
+#include "sparse_rk.hpp"
 
 namespace stsp {
 
@@ -104,7 +105,8 @@ class Dopri5 final : public detail::OdeintStepper {
 
 STSP_ODEINT_WARNINGS_OFF  // odeint's RKF78 (see odeint_warnings.hpp)
 
-// Runge-Kutta-Fehlberg 7(8), controlled on the state. It has no dense
+// Runge-Kutta-Fehlberg 7(8) (with its tableau's zero weights skipped, see
+// sparse_rk.hpp), controlled on the state. It has no dense
 // output: the state at a time t inside the last step [t0, t1] is one
 // RKF78 step from the state at t0 of length t - t0, as accurate as the
 // accepted step, for 13 right-hand sides. At tight tolerances its steps are
@@ -117,7 +119,7 @@ class Rkf78 final : public detail::OdeintStepper {
   Rkf78(const Model& m, const IntegratorOptions& o)
       : model_(m), n_(m.dim()),
         stepper_(odeint::make_controlled(o.atol, o.rtol, o.max_step > 0 ? o.max_step : 0.0,
-                                         odeint::runge_kutta_fehlberg78<State>())),
+                                         detail::SparseRkf78<State>())),
         x_(make_state(n_)), x0_(make_state(n_)), tmp_(make_state(n_)) {}
 
   void initialize(double t0, ConstVecRef x0, double dt0) override {
@@ -176,8 +178,8 @@ class Rkf78 final : public detail::OdeintStepper {
 
   const Model& model_;
   int n_;
-  odeint::controlled_runge_kutta<odeint::runge_kutta_fehlberg78<State>> stepper_;
-  odeint::runge_kutta_fehlberg78<State> single_;
+  odeint::controlled_runge_kutta<detail::SparseRkf78<State>> stepper_;
+  detail::SparseRkf78<State> single_;
   State x_, x0_, tmp_;  // the state now, at the last step's start, scratch
   double t_ = 0, t0_ = 0, dt_ = 0;
   Counter count_;

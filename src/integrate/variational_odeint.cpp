@@ -19,6 +19,7 @@
 #include "stsp/core/error.hpp"
 #include "finite.hpp"
 #include "odeint_warnings.hpp"
+#include "sparse_rk.hpp"
 #include "state_error.hpp"
 #include "variational_carrier.hpp"
 
@@ -32,8 +33,9 @@ STSP_ODEINT_WARNINGS_OFF  // odeint's RKF78 (see odeint_warnings.hpp)
 
 template <class State>
 using Dopri5Rk = odeint::runge_kutta_dopri5<State>;
+// RKF78 with the zero weights of its tableau skipped (sparse_rk.hpp).
 template <class State>
-using Rkf78Rk = odeint::runge_kutta_fehlberg78<State>;
+using Rkf78Rk = SparseRkf78<State>;
 
 // The augmented state z and its stepper. The three-neuron network and the
 // three-dimensional reference flows (Lorenz, Rössler) with their full
@@ -66,14 +68,16 @@ struct Family {
   using engine = Engine<R, State>;
 };
 
-// RKF78 is shooting's method: fixed-size for the network's monodromy only.
 using Engines = std::variant<Engine<Dopri5Rk, std::vector<double>>,
                              Engine<Dopri5Rk, std::array<double, kThreeNeuronTangents>>,
                              Engine<Dopri5Rk, std::array<double, kThreeNeuronTangents + 1>>,
                              Engine<Dopri5Rk, std::array<double, kThreeDimTangents>>,
                              Engine<Dopri5Rk, std::array<double, kThreeDimTangents + 1>>,
                              Engine<Rkf78Rk, std::vector<double>>,
-                             Engine<Rkf78Rk, std::array<double, kThreeNeuronTangents>>>;
+                             Engine<Rkf78Rk, std::array<double, kThreeNeuronTangents>>,
+                             Engine<Rkf78Rk, std::array<double, kThreeNeuronTangents + 1>>,
+                             Engine<Rkf78Rk, std::array<double, kThreeDimTangents>>,
+                             Engine<Rkf78Rk, std::array<double, kThreeDimTangents + 1>>>;
 
 class RungeKuttaCarrier final : public VariationalFlow::Carrier {
  public:
@@ -98,21 +102,23 @@ class RungeKuttaCarrier final : public VariationalFlow::Carrier {
         using E = typename decltype(rk)::template engine<typename decltype(tag)::type>;
         engine_.emplace(std::in_place_type<E>, size, typename E::Controlled(checker, adjuster));
       };
-      using Array90 = std::array<double, kThreeNeuronTangents>;
-      if (o_.integrator.method == Method::Rkf78) {
-        if (size == kThreeNeuronTangents) make(Family<Rkf78Rk>{}, std::type_identity<Array90>{});
-        else make(Family<Rkf78Rk>{}, std::type_identity<std::vector<double>>{});
-      } else if (size == kThreeNeuronTangents) {
-        make(Family<Dopri5Rk>{}, std::type_identity<Array90>{});
-      } else if (size == kThreeNeuronTangents + 1) {
-        make(Family<Dopri5Rk>{}, std::type_identity<std::array<double, kThreeNeuronTangents + 1>>{});
-      } else if (size == kThreeDimTangents && n_ == 3) {
-        make(Family<Dopri5Rk>{}, std::type_identity<std::array<double, kThreeDimTangents>>{});
-      } else if (size == kThreeDimTangents + 1 && n_ == 3) {
-        make(Family<Dopri5Rk>{}, std::type_identity<std::array<double, kThreeDimTangents + 1>>{});
-      } else {
-        make(Family<Dopri5Rk>{}, std::type_identity<std::vector<double>>{});
-      }
+      // The fixed sizes: shooting (x, V) and the full Lyapunov spectrum
+      // (x, V, divergence) of the three-neuron network and of the
+      // three-dimensional reference flows.
+      auto make_sized = [&](auto family) {
+        using Array = std::array<double, kThreeNeuronTangents>;
+        using ArrayDiv = std::array<double, kThreeNeuronTangents + 1>;
+        using Array3 = std::array<double, kThreeDimTangents>;
+        using Array3Div = std::array<double, kThreeDimTangents + 1>;
+        if (size == kThreeNeuronTangents) make(family, std::type_identity<Array>{});
+        else if (size == kThreeNeuronTangents + 1) make(family, std::type_identity<ArrayDiv>{});
+        else if (size == kThreeDimTangents && n_ == 3) make(family, std::type_identity<Array3>{});
+        else if (size == kThreeDimTangents + 1 && n_ == 3)
+          make(family, std::type_identity<Array3Div>{});
+        else make(family, std::type_identity<std::vector<double>>{});
+      };
+      if (o_.integrator.method == Method::Rkf78) make_sized(Family<Rkf78Rk>{});
+      else make_sized(Family<Dopri5Rk>{});
       size_ = size;
     }
     std::visit(
@@ -125,6 +131,8 @@ class RungeKuttaCarrier final : public VariationalFlow::Carrier {
         *engine_);
     t = t0;
     if (!o_.keep_step_size) dt_ = 0;  // chosen by the next advance
+    else if (dt_restart_ > 0) dt_ = std::min(dt_, dt_restart_);
+    restarted_ = true;
     read();
   }
 
@@ -148,8 +156,9 @@ class RungeKuttaCarrier final : public VariationalFlow::Carrier {
     int in_block = 0;
     long taken = 0;
     while (t < t1) {
-      // Land on t1 exactly; a truncated step does not shrink the step size
-      // the controller has learned.
+      // Land on t1 exactly; a truncated step leaves the step size the
+      // controller has learned as it was (its proposal, grown from a short
+      // step's small error, would overstate it).
       const bool last = dt_ >= t1 - t;
       double h = last ? t1 - t : dt_;
       odeint::controlled_step_result r;
@@ -161,7 +170,11 @@ class RungeKuttaCarrier final : public VariationalFlow::Carrier {
       if (r == odeint::success) {
         ++totals.steps;
         if (last) t = t1;  // no round-off drift past the end
-        if (!last || h > dt_) dt_ = h;
+        if (!last) {
+          dt_ = h;
+          if (restarted_) dt_restart_ = h;
+        }
+        restarted_ = false;
         if (factors && ++in_block == block && t < t1) {
           factors->push_back(Vz);
           Vz.setIdentity();
@@ -233,6 +246,13 @@ class RungeKuttaCarrier final : public VariationalFlow::Carrier {
   std::optional<Engines> engine_;
   std::size_t size_ = 0;  // of z
   double dt_ = 0;
+  // With keep_step_size: the controller's proposal after the first step that
+  // followed a reset. New tangent vectors (a QR's orthonormal columns) hold
+  // the strongly contracting directions at full size again, where at the end
+  // of the last interval they had shrunk below the absolute tolerance and no
+  // longer limited the step: the step learned there fails its error test.
+  double dt_restart_ = 0;
+  bool restarted_ = false;
 };
 
 STSP_ODEINT_WARNINGS_ON

@@ -116,11 +116,13 @@ struct Reorthonormalised {
 
 // The error message names the time t; formatted only on failure (this runs
 // thousands of times per spectrum).
-Reorthonormalised reorthonormalise(const Mat& V, double t) {
+template <class QR>
+Reorthonormalised reorthonormalise_with(const QR& qr, const Mat& V, double t) {
   const Eigen::Index n = V.rows(), k = V.cols();
-  Eigen::HouseholderQR<Mat> qr(V);
   Reorthonormalised out;
-  out.Q = qr.householderQ() * Mat::Identity(n, k);
+  using Square = typename QR::MatrixType;
+  if constexpr (Square::RowsAtCompileTime != Eigen::Dynamic) out.Q = Square(qr.householderQ());
+  else out.Q = qr.householderQ() * Mat::Identity(n, k);
   out.log_r.resize(k);
   for (Eigen::Index i = 0; i < k; ++i) {
     const double r = qr.matrixQR()(i, i);
@@ -133,6 +135,14 @@ Reorthonormalised reorthonormalise(const Mat& V, double t) {
     out.log_contraction = std::max(out.log_contraction, std::log(V.col(i).norm()) - out.log_r[i]);
   }
   return out;
+}
+
+// The three-neuron network's full spectrum on a fixed-size QR, which runs at
+// every interval: no heap, and Q formed without the general product.
+Reorthonormalised reorthonormalise(const Mat& V, double t) {
+  if (V.rows() == 9 && V.cols() == 9)
+    return reorthonormalise_with(Eigen::HouseholderQR<Eigen::Matrix<double, 9, 9>>(V), V, t);
+  return reorthonormalise_with(Eigen::HouseholderQR<Mat>(V), V, t);
 }
 
 }  // namespace
@@ -165,6 +175,7 @@ LyapunovResult lyapunov_spectrum(const Model& m, ConstVecRef x0, const LyapunovO
   fo.tangent_tolerance = o.tangent_tolerance > 0        ? o.tangent_tolerance
                          : is_cvode(o.integrator.method) ? 1.0
                          : o.error_control == ErrorControl::StateAndTangentColumns ? 100.0
+                         : o.integrator.method == Method::Rkf78                    ? 50.0
                                                                                    : 20.0;
   fo.first_step = 1e-4;  // the controller finds its step within a few steps
   fo.keep_step_size = true;  // every interval continues the one trajectory

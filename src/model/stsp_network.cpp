@@ -244,7 +244,9 @@ void tangent_columns(int n_dyn, const ConstTangentCoefficients& k, double* own_s
   const double* __restrict e = k.e;
   const double* __restrict g = k.g;
   const double* __restrict h = k.h;
-  double* __restrict own = own_scratch;
+  // For a fixed N the scratch is local, so it can live in registers.
+  std::array<double, (NN > 0 ? NN : 1)> own_local;
+  double* __restrict own = NN > 0 ? own_local.data() : own_scratch;
   for (Eigen::Index col = 0; col < S.cols(); ++col) {
     const double* __restrict v = S.col(col).data();
     double* __restrict w = dS.col(col).data();
@@ -279,6 +281,8 @@ LinearisationSums linearise_network_n(const StspParameters& p, ConstVecRef x, do
   const double gamma = p.gamma, w0 = p.w0, umax = p.umax, tu = p.tu, tphi = p.tphi;
   const bool stat = p.static_synapses;
   double total = 0.0, trace = -n * (1.0 / tu + 1.0 / tphi);
+  // Divisions out of the loop: this runs at every stage of a tangent flow.
+  const double e_scale = (umax - 1.0) / tu, inv_umax_tphi = 1.0 / (umax * tphi);
   for (int j = 0; j < n; ++j) {
     const double u = x[n + j], phi = x[2 * n + j];
     y[j] = firing_rate(p.a, x[j]);
@@ -291,9 +295,9 @@ LinearisationSums linearise_network_n(const StspParameters& p, ConstVecRef x, do
     k.c[j] = stat ? 0.0 : y[j] * u;
     k.d[j] = -gamma + w0 * dy;
     trace += k.d[j];
-    k.e[j] = (umax - 1.0) * dy / tu;
-    k.g[j] = -u * dy / (umax * tphi);
-    k.h[j] = -y[j] / (umax * tphi);
+    k.e[j] = e_scale * dy;
+    k.g[j] = -u * dy * inv_umax_tphi;
+    k.h[j] = -y[j] * inv_umax_tphi;
   }
   return {total, trace};
 }

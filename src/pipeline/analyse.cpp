@@ -92,9 +92,8 @@ SetAnalysis analyse_set(const Model& m, const StspParameters* stsp_params,
     a.static_x_range = simulated_run(*make_model("stsp", q), o.transient, o.window, o.integrator).x_range;
   }
   if (o.lyapunov_duration > 0) {
-    // `stsp lyapunov`'s defaults (Dopri5 tangent flow) but a shorter average.
+    // `stsp lyapunov`'s defaults but a shorter average.
     LyapunovOptions lo;
-    lo.integrator.method = Method::Dopri5;
     lo.duration = o.lyapunov_duration;
     try {
       const auto r = lyapunov_spectrum(m, m.default_initial_state(), lo);

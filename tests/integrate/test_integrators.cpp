@@ -1,5 +1,7 @@
 #include <gtest/gtest.h>
 
+#include <array>
+#include <boost/numeric/odeint.hpp>
 #include <cmath>
 #include <limits>
 #include <numbers>
@@ -14,6 +16,9 @@
 #include "stsp/model/presets.hpp"
 #include "stsp/model/reference_models.hpp"
 #include "stsp/model/stsp_network.hpp"
+// Private to the library: the sparse RKF78 against odeint's.
+#include "odeint_warnings.hpp"
+#include "sparse_rk.hpp"
 
 using namespace stsp;
 
@@ -516,4 +521,61 @@ TEST(Integrators, OdeintStopsAtANonFiniteDerivative) {
       }
     }
   }
+}
+
+namespace {
+
+STSP_ODEINT_WARNINGS_OFF  // odeint's RKF78 (see odeint_warnings.hpp)
+
+namespace odeint = boost::numeric::odeint;
+
+// Lorenz on any state container: chaos turns a difference in the last bit
+// into one in the first digits within a few hundred steps.
+template <class State>
+void lorenz(const State& x, State& dx, double) {
+  dx[0] = 10.0 * (x[1] - x[0]);
+  dx[1] = x[0] * (28.0 - x[2]) - x[1];
+  dx[2] = x[0] * x[1] - 8.0 / 3.0 * x[2];
+}
+
+// Controlled steps (the sums into fresh buffers) and plain in-place steps
+// (odeint sums the solution into the state it reads) of the sparse RKF78
+// against odeint's own, compared bit for bit after every step.
+template <class State>
+void expect_sparse_rkf78_is_odeints(State x) {
+  auto ours = odeint::make_controlled(1e-10, 1e-10, detail::SparseRkf78<State>());
+  auto theirs = odeint::make_controlled(1e-10, 1e-10, odeint::runge_kutta_fehlberg78<State>());
+  State y = x;
+  double t = 0, s = 0, h = 1e-3, g = 1e-3;
+  int accepted = 0;
+  for (int i = 0; i < 3000; ++i) {
+    const auto a = ours.try_step(lorenz<State>, x, t, h);
+    const auto b = theirs.try_step(lorenz<State>, y, s, g);
+    ASSERT_EQ(a, b) << "step " << i;
+    ASSERT_EQ(t, s) << "step " << i;
+    ASSERT_EQ(h, g) << "step " << i;
+    for (std::size_t k = 0; k < x.size(); ++k) ASSERT_EQ(x[k], y[k]) << "step " << i;
+    accepted += a == odeint::success;
+  }
+  EXPECT_GT(t, 20.0);  // well into the chaos
+  EXPECT_GT(accepted, 1000);
+  detail::SparseRkf78<State> plain_ours;
+  odeint::runge_kutta_fehlberg78<State> plain_theirs;
+  for (int i = 0; i < 500; ++i) {
+    plain_ours.do_step(lorenz<State>, x, t, 1e-3);
+    plain_theirs.do_step(lorenz<State>, y, t, 1e-3);
+    t += 1e-3;
+    for (std::size_t k = 0; k < x.size(); ++k) ASSERT_EQ(x[k], y[k]) << "plain step " << i;
+  }
+}
+
+STSP_ODEINT_WARNINGS_ON
+
+}  // namespace
+
+// The RKF78 that skips its tableau's zero weights is odeint's, bit for bit,
+// on fixed-size (array_algebra) and dynamic (range_algebra) states.
+TEST(Integrators, SparseRkf78IsOdeintsRkf78BitForBit) {
+  expect_sparse_rkf78_is_odeints(std::array<double, 3>{1.0, 1.0, 20.0});
+  expect_sparse_rkf78_is_odeints(std::vector<double>{1.0, 1.0, 20.0});
 }

@@ -161,7 +161,7 @@ TEST(Lyapunov, StableEquilibriumGivesJacobianEigenvalues) {
   EXPECT_DOUBLE_EQ(r.kaplan_yorke, 0.0);
 }
 
-TEST(Lyapunov, C1MatchesFloquetExponentsWithBothIntegrators) {
+TEST(Lyapunov, C1MatchesFloquetExponentsWithEveryIntegrator) {
   const auto m = c1();
   const Cycle c = find_cycle(*m);
   ASSERT_GT(c.period, 1.0);
@@ -181,28 +181,32 @@ TEST(Lyapunov, C1MatchesFloquetExponentsWithBothIntegrators) {
   auto cv = options(Method::Bdf, 20 * c.period);
   cv.blocks = 10;
   const auto b = lyapunov_spectrum(*m, m->default_initial_state(), cv);
-  for (const auto* r : {&a, &b}) {
+  const auto rk = lyapunov_spectrum(*m, m->default_initial_state(), options(Method::Rkf78, 1000));
+  for (const auto* r : {&a, &b, &rk}) {
     const auto lam = sorted_desc(r->exponents);
     ASSERT_EQ(lam.size(), 9u);
+    const char* name = r == &a ? "dopri5" : r == &b ? "bdf" : "rkf78";
     for (int i = 0; i < 9; ++i)
-      EXPECT_NEAR(lam[i], floq[i], 0.02) << (r == &a ? "dopri5" : "bdf") << " exponent " << i + 1;
+      EXPECT_NEAR(lam[i], floq[i], 0.02) << name << " exponent " << i + 1;
     EXPECT_NEAR(r->sum, r->mean_divergence, 1e-5);
     EXPECT_EQ(r->verdict, "limit cycle");
   }
   expect_agree_within_errors(a, b, "C1 dopri5 vs bdf");
+  expect_agree_within_errors(rk, b, "C1 rkf78 vs bdf");
   EXPECT_LT(floq.back(), -20.0);  // the strongly contracting direction is in the test
 }
 
-// C1's 1000 s spectrum with the default error control is the strict path's
-// to 1e-4 in every exponent, for a fraction of the steps.
+// C1's 1000 s spectrum with the defaults (RKF78) is Dopri5's, strict and
+// default, to 1e-4 in every exponent, for a fraction of the right-hand
+// sides, and its Liouville residual stays below 1e-5.
 TEST(Lyapunov, DefaultErrorControlKeepsC1SpectrumOfTheStrictPath) {
-  stsp_test::expect_default_error_control_keeps_spectrum(*c1(), 1e-4);
+  stsp_test::expect_default_error_control_keeps_spectrum(*c1(), 1e-4, 1e-5);
 }
 
-// The state+columns control (tangent entries measured against their
-// column's size, at 100x the tolerances) keeps C1's 1000 s spectrum of the
-// default path to 1e-4 in every exponent (the degenerate ones as a set), for
-// at most 70 % of its steps.
+// Dopri5's state+columns control (tangent entries measured against their
+// column's size, at 100x the tolerances) keeps C1's 1000 s spectrum of
+// Dopri5's default path to 1e-4 in every exponent (the degenerate ones as a
+// set), for at most 70 % of its right-hand sides.
 TEST(Lyapunov, TangentColumnControlKeepsC1SpectrumOfTheDefaultPath) {
   const auto m = c1();
   LyapunovOptions columns;

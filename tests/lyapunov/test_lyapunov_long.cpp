@@ -10,6 +10,6 @@ TEST(LyapunovLong, DefaultErrorControlKeepsEveryPresetSpectrumOfTheStrictPath) {
   for (const auto& preset : stsp::load_presets()) {
     SCOPED_TRACE(preset.name);
     stsp_test::expect_default_error_control_keeps_spectrum(*stsp::make_model("stsp", preset.apply()),
-                                                           1e-4);
+                                                           1e-4, 1e-5);
   }
 }

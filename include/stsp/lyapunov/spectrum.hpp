@@ -5,7 +5,8 @@
 // vectors are replaced by the Q of their QR factorisation and log |R_ii| is
 // accumulated. The tangent vectors ride on the VariationalFlow, so either
 // integrator family carries them: CVODES (BDF or Adams, tangent vectors as
-// forward sensitivities) or Boost.Odeint (Dopri5 on the augmented system).
+// forward sensitivities) or Boost.Odeint (RKF78 or Dopri5 on the augmented
+// system).
 //
 // Each result carries its own checks: block-average standard errors, the sum
 // of the exponents against the time-averaged divergence (Liouville: they are
@@ -42,7 +43,13 @@ struct LyapunovOptions {
   // Exponents with |λ| <= max(zero_tolerance, 3 standard errors) count as 0
   // for the verdict and the Kaplan-Yorke dimension [1/s].
   double zero_tolerance = 0.01;
-  IntegratorOptions integrator;  // bdf, adams (CVODES) or dopri5 (Boost.Odeint)
+  // bdf, adams (CVODES), dopri5 or rkf78 (Boost.Odeint). RKF78 by default,
+  // shooting's method: its 13 stages take longer steps than Dopri5's 6. At
+  // C1 (1000 s, rtol 1e-8, the defaults below) it takes 55k steps where
+  // Dopri5 takes 220k, in 0.6 times the time, with the Liouville residual
+  // |sum - mean divergence| at 3.8e-6 (Dopri5: 4.3e-6) and the exponents
+  // within 3.5e-6 of Dopri5's strict path.
+  IntegratorOptions integrator{.method = Method::Rkf78};
   // What the step-size control watches: the state alone (the tangent
   // vectors ride on its steps, as in shooting), or the state, the tangent
   // vectors and the divergence integral, these at tangent_tolerance times
@@ -51,9 +58,9 @@ struct LyapunovOptions {
   // attractor, does not show, so with Dopri5 they set the step size when
   // they are controlled as strictly as the state. C1, 1000 s, rtol 1e-8
   // (steps; Liouville residual |sum - mean divergence| at C1 and Lorenz):
-  //   factor 1: 387k, 1.8e-7, 1.1e-7     factor 20: 222k, 4.0e-6, 8.6e-7
-  //   factor 10: 251k, 2.0e-6, 6.5e-7    factor 100: 172k, 1.9e-5, 1.2e-6
-  //   state alone: 115k, 1.9e-4, 1.4e-6 (and C1's -29.5 moves by 1.8e-4)
+  //   factor 1: 382k, 1.9e-7, 1.1e-7     factor 20: 220k, 4.3e-6, 8.2e-7
+  //   factor 10: 248k, 2.1e-6, 6.5e-7    factor 100: 172k, 2.0e-5, 1.2e-6
+  //   state alone: 117k, 1.8e-4, 1.4e-6 (and C1's -29.5 moves by 1.8e-4)
   // The exponent that moves most moves by about the residual. 20 keeps it
   // below 1e-5 at C1 and 1e-6 at Lorenz. CVODES gains nothing from looser
   // tangents (its cost is the restart at every interval) and they move
@@ -63,12 +70,17 @@ struct LyapunovOptions {
   // relative accuracy, and entries near zero no longer hold the step to the
   // absolute tolerance. C1, 1000 s (steps; Liouville residual; largest
   // exponent deviation from the state+tangents path at 20, the default):
-  //   columns, factor 10: 194k, 6.9e-6    factor 15: 181k, 9.5e-6
-  //   factor 20: 174k, 1.2e-5, 7.5e-6     factor 100: 144k, 4.2e-5, 3.6e-5
-  // (chaos-U4 at 100: 151k -> 103k steps, 1.2e-5). The exponent that moves
-  // is the most contracting one. Lorenz gains little (171k -> 164k at 20).
-  // 0: 100 with state+columns and Dopri5, 20 with state+tangents and
-  // Dopri5, 1 with CVODES.
+  //   columns, factor 10: 193k, 7.1e-6    factor 15: 179k, 9.4e-6
+  //   factor 20: 173k, 1.2e-5, 7.4e-6     factor 100: 142k, 4.1e-5, 3.5e-5
+  // (chaos-U4 at 100: 150k -> 101k steps, 1.6e-5). The exponent that moves
+  // is the most contracting one. Lorenz gains little (169k -> 167k at 20).
+  // RKF78 with state+tangents (C1 as above; Lorenz):
+  //   factor 1: 81k, 8.6e-8, 9.1e-8     factor 20: 60k, 1.5e-6, 4.5e-7
+  //   factor 50: 55k, 3.8e-6, 5.3e-7    factor 100: 51k, 6.8e-6, 5.5e-7
+  // At 50 no preset's residual is more than 1.2 times Dopri5's at 20 (all
+  // between 1.2e-6 and 3.8e-6), for a quarter of the steps.
+  // 0: 100 with state+columns, 50 with state+tangents and RKF78, 20 with
+  // state+tangents and Dopri5, 1 with CVODES.
   ErrorControl error_control = ErrorControl::StateAndTangents;
   double tangent_tolerance = 0.0;
   // Called with the fraction done (0..1) about a hundred times per run.
