@@ -1,11 +1,13 @@
 // The full Lyapunov spectrum of C1 with the defaults of `stsp lyapunov`
 // (100 s transient, 20 s alignment, 1000 s averaging, rtol 1e-8, atol 1e-10,
-// Dopri5, tangent vectors at 20x the state's tolerances), the run
+// RKF78, tangent vectors at 50x the state's tolerances), the run
 // bench/lyapunov_scipy.py repeats in SciPy; the same for Lorenz; and, for
-// comparison, the strict (tangents as strictly controlled as the state) and
-// the state-only error control, and the state+columns control (tangent
-// entries against their column's size, at 100x). The 100 s averaging is the quick mode's job
-// (bench/run_all.sh --quick).
+// comparison, Dopri5 with its default control (tangents at 20x: the default
+// before RKF78), the strict one (tangents as strictly controlled as the
+// state: the reference of the spectrum), the state-only control, and the
+// state+columns control (tangent entries against their column's size, at
+// 100x). The 100 s averaging is the quick mode's job (bench/run_all.sh
+// --quick).
 #include <benchmark/benchmark.h>
 
 #include "stsp/lyapunov/spectrum.hpp"
@@ -44,6 +46,12 @@ void BM_LyapunovC1(benchmark::State& state, stsp::Method method, double duration
       stsp::make_model("stsp", stsp::select_presets(stsp::load_presets(), "C1").at(0).apply());
   run(state, *m, method, duration, control);
 }
+BENCHMARK_CAPTURE(BM_LyapunovC1, rkf78_1000s, stsp::Method::Rkf78, 1000.0, Control::Default)
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(3);
+BENCHMARK_CAPTURE(BM_LyapunovC1, rkf78_100s, stsp::Method::Rkf78, 100.0, Control::Default)
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(3);
 BENCHMARK_CAPTURE(BM_LyapunovC1, dopri5_1000s, stsp::Method::Dopri5, 1000.0, Control::Default)
     ->Unit(benchmark::kMillisecond)
     ->Iterations(3);
@@ -70,14 +78,17 @@ BENCHMARK_CAPTURE(BM_LyapunovC1, bdf_100s, stsp::Method::Bdf, 100.0, Control::De
     ->Unit(benchmark::kMillisecond)
     ->Iterations(1);
 
-void BM_LyapunovLorenz(benchmark::State& state, Control control) {
+void BM_LyapunovLorenz(benchmark::State& state, stsp::Method method, Control control) {
   const stsp::Lorenz m;
-  run(state, m, stsp::Method::Dopri5, 1000.0, control);
+  run(state, m, method, 1000.0, control);
 }
-BENCHMARK_CAPTURE(BM_LyapunovLorenz, dopri5_1000s, Control::Default)
+BENCHMARK_CAPTURE(BM_LyapunovLorenz, rkf78_1000s, stsp::Method::Rkf78, Control::Default)
     ->Unit(benchmark::kMillisecond)
     ->Iterations(3);
-BENCHMARK_CAPTURE(BM_LyapunovLorenz, dopri5_strict_1000s, Control::Strict)
+BENCHMARK_CAPTURE(BM_LyapunovLorenz, dopri5_1000s, stsp::Method::Dopri5, Control::Default)
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(3);
+BENCHMARK_CAPTURE(BM_LyapunovLorenz, dopri5_strict_1000s, stsp::Method::Dopri5, Control::Strict)
     ->Unit(benchmark::kMillisecond)
     ->Iterations(3);
 

@@ -52,11 +52,19 @@ def targets(results):
     add(15, "C1 cycle + all Floquet multipliers, transient included, < 2 ms", "orbit",
         "C1 cycle + Floquet", "variational equations",
         lambda r, s: (_ms(r["cpu_s"]), r["cpu_s"] < 2e-3))
-    add(15, "C1 Lyapunov spectrum, 1000 s: ≥ 200× SciPy (same run)", "lyapunov",
-        "C1 spectrum", "Dopri5, tangents at 20x tol (default)",
-        lambda r, s: (f"{_s(r['cpu_s'])}, {r['ratio']:.0f}× SciPy", r["ratio"] >= 200))
+    def against_scipy(r, s):
+        # The default against each SciPy solver of the same run; judged on the
+        # faster one (DOP853 is of the default RKF78's order).
+        rows = [x for x in s["rows"] if x["work"] == r["work"] and x["toolkit"] == r["toolkit"]
+                and x.get("ratio")]
+        worst = min(rows, key=lambda x: x["ratio"])
+        ratios = ", ".join(f"{x['ratio']:.0f}× {x['baseline'].split(' +')[0]}" for x in rows)
+        return f"{_s(r['cpu_s'])}: {ratios}", worst["ratio"] >= 200
+
+    add(15, "C1 Lyapunov spectrum, 1000 s: ≥ 200× SciPy (same run; its faster solver)",
+        "lyapunov", "C1 spectrum", "RKF78, tangents at 50x tol (default)", against_scipy)
     add(15, "Lorenz Lyapunov spectrum, 1000 s: < 0.1 s", "lyapunov",
-        "Lorenz spectrum", "Dopri5, tangents at 20x tol (default)",
+        "Lorenz spectrum", "RKF78, tangents at 50x tol (default)",
         lambda r, s: (_ms(r["cpu_s"]), r["cpu_s"] < 0.1))
     def loop_cost(r, s):
         # The time figure is the median of the interleaved pairs' ratios; the
