@@ -6,13 +6,23 @@
 // points, Operations and Algebra, made to skip them: the operations keep
 // their weights in an array, and the algebra sums only the nonzero ones,
 // element by element in odeint's order. Adding a zero term changes no sum
-// (x + 0 * k == x for finite k), so the results are odeint's, bit for bit.
+// of finite numbers (x + 0 * k == x, up to the sign of a zero), so the
+// results are odeint's, bit for bit, as long as the compiler does not fuse
+// multiply-adds (it would fuse odeint's longer sums differently). This
+// build does not: x86-64 without -march has no FMA instruction. Where a
+// skipped weight meets an infinite k odeint would give NaN, the sum here the
+// finite rest; both end in a rejected step or a non-finite state.
+//
+// Hidden visibility: the instantiations stay inside the library, so no
+// other object's copy can interpose them.
 #include <boost/numeric/odeint.hpp>
 
 #include <array>
 #include <cstddef>
 #include <type_traits>
 #include <utility>
+
+#pragma GCC visibility push(hidden)
 
 namespace stsp::detail {
 
@@ -87,7 +97,9 @@ void weighted_sum(double* __restrict out, const double* c, const double* const* 
     q[k] = p[k];
     w[k] = c[k];
   }
+#if defined(__GNUC__) && !defined(__clang__)
 #pragma GCC ivdep
+#endif
   for (std::size_t i = 0; i < size; ++i) {
     double acc = w[0] * q[0][i];
     for (std::size_t k = 1; k < M; ++k) acc += w[k] * q[k][i];
@@ -235,3 +247,5 @@ using SparseRkf78 = boost::numeric::odeint::runge_kutta_fehlberg78<
     SparseOperations>;
 
 }  // namespace stsp::detail
+
+#pragma GCC visibility pop

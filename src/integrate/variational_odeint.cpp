@@ -120,6 +120,7 @@ class RungeKuttaCarrier final : public VariationalFlow::Carrier {
       if (o_.integrator.method == Method::Rkf78) make_sized(Family<Rkf78Rk>{});
       else make_sized(Family<Dopri5Rk>{});
       size_ = size;
+      dt_ = dt_restart_ = 0;  // learned on another system
     }
     std::visit(
         [&](auto& e) {

@@ -573,9 +573,19 @@ STSP_ODEINT_WARNINGS_ON
 
 }  // namespace
 
+// odeint's stage sums reach the sparse sum (not the element loop, which
+// would give the same bits and hide that nothing is skipped).
+static_assert(detail::kSparseTerms<odeint::detail::generic_rk_scale_sum<
+                  4, detail::SparseOperations, double, double>> == 5);
+static_assert(detail::kSparseTerms<odeint::default_operations::rel_error<double>> == 0);
+
 // The RKF78 that skips its tableau's zero weights is odeint's, bit for bit,
-// on fixed-size (array_algebra) and dynamic (range_algebra) states.
+// on fixed-size (array_algebra) and dynamic (range_algebra) states, where
+// the compiler does not fuse multiply-adds (see sparse_rk.hpp).
 TEST(Integrators, SparseRkf78IsOdeintsRkf78BitForBit) {
+#ifdef __FP_FAST_FMA
+  GTEST_SKIP() << "fused multiply-adds: odeint's longer sums fuse differently";
+#endif
   expect_sparse_rkf78_is_odeints(std::array<double, 3>{1.0, 1.0, 20.0});
   expect_sparse_rkf78_is_odeints(std::vector<double>{1.0, 1.0, 20.0});
 }

@@ -11,6 +11,7 @@
 #include <fstream>
 #include <map>
 #include <sstream>
+#include <utility>
 
 #include "cli_run.hpp"
 #include "lyapunov_paths.hpp"
@@ -217,6 +218,24 @@ TEST(Lyapunov, TangentColumnControlKeepsC1SpectrumOfTheDefaultPath) {
   stsp_test::expect_spectrum_of_path(*m, a, reference, 1e-4, 0.7);
   // Its own check, looser than the default's 1e-5 by the factor's trade.
   EXPECT_NEAR(a.sum, a.mean_divergence, 1e-4);
+}
+
+// After a QR the tangent vectors are orthonormal again, and the step the
+// controller learned at the end of the interval fails them; the first step
+// after a reset starts at the proposal after the previous interval's first
+// step instead. C1, 200 s, rejected steps per interval: RKF78 0.43 (1.02
+// without that rule), Dopri5 0.90 (1.80).
+TEST(Lyapunov, StepsAfterAQrAreSeldomRejected) {
+  const auto m = c1();
+  for (const auto& [method, bound] : {std::pair{Method::Rkf78, 0.6}, {Method::Dopri5, 1.2}}) {
+    auto o = options(method, 200);
+    o.transient = 0;  // the rejections counted are the tangent flow's
+    const auto r = lyapunov_spectrum(*m, m->default_initial_state(), o);
+    EXPECT_LT(static_cast<double>(r.stats.error_test_failures),
+              bound * static_cast<double>(r.intervals))
+        << method_name(method) << ": " << r.stats.error_test_failures << " rejected steps, "
+        << r.intervals << " intervals";
+  }
 }
 
 // CVODES keeps its tangents as strictly controlled as the state by default.

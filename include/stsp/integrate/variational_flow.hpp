@@ -44,12 +44,13 @@ enum class ErrorControl {
   // derivatives at VariationalFlowOptions::tangent_tolerance times the
   // state's tolerances.
   StateAndTangents,
-  // As StateAndTangents, but with Dopri5 each tangent entry is measured
+  // As StateAndTangents, but with Dopri5 or RKF78 each tangent entry is measured
   // against the largest entry of its column, not against its own size
   // (CVODES: as StateAndTangents). What a Lyapunov spectrum needs is each
   // column's direction and length to a relative accuracy; an entry near zero
   // of a column of length 1 then no longer holds the step to the absolute
-  // tolerance. C1, 1000 s, rtol 1e-8, tangents at 20x: 220k -> 174k steps.
+  // tolerance. C1, 1000 s, rtol 1e-8, Dopri5 with tangents at 20x: 220k ->
+  // 173k steps.
   StateAndTangentColumns,
 };
 // "state", "state+tangents", "state+columns"
@@ -61,20 +62,23 @@ struct VariationalFlowOptions {
   explicit VariationalFlowOptions(IntegratorOptions i, ErrorControl e = ErrorControl::State)
       : integrator(i), error_control(e) {}
 
-  IntegratorOptions integrator;  // bdf, adams (CVODES) or dopri5 (Boost.Odeint)
+  IntegratorOptions integrator;  // bdf, adams (CVODES), dopri5 or rkf78 (Boost.Odeint)
   std::string parameter;         // p of the column s; "" for none
   bool divergence = false;       // carry q = ∫ tr J dt
   ErrorControl error_control = ErrorControl::State;
   // With StateAndTangents: V, s and q pass the error test at this multiple
   // of integrator.rtol and atol (>= 1; 1: as strictly as the state).
   double tangent_tolerance = 1.0;
-  // Dopri5: the first trial step [s]; 0: a hundredth of the span of the
+  // Dopri5, RKF78: the first trial step [s]; 0: a hundredth of the span of the
   // first advance(). The controller corrects it within a few steps.
   double first_step = 0.0;
-  // Dopri5: reset() keeps the step size learned so far instead of starting
-  // again from first_step: for restarts on one trajectory (a Lyapunov
-  // spectrum re-orthonormalises every interval). CVODES always restarts its
-  // multistep method, so it pays for every reset.
+  // Dopri5, RKF78: reset() keeps the step size learned so far instead of
+  // starting again from first_step: for restarts on one trajectory (a
+  // Lyapunov spectrum re-orthonormalises every interval). The step after a
+  // reset is at most the controller's proposal after the first step that
+  // followed the previous reset (new tangent vectors fail the step learned
+  // at the end of an interval). CVODES always restarts its multistep
+  // method, so it pays for every reset.
   bool keep_step_size = false;
   void validate() const;  // throws InputError naming the bad option
 };
