@@ -58,7 +58,7 @@ BENCHMARK_CAPTURE(BM_NetworkSimulate, dense, stsp::LinearSolver::Dense, 1.0)
     ->Unit(benchmark::kMillisecond);
 
 // The k = 3 leading exponents over `duration` seconds after a 1 s transient
-// (`stsp lyapunov --neurons N --exponents 3`), Dopri5 (the default) or BDF.
+// (`stsp lyapunov --neurons N --exponents 3`), RKF78 (the default) or BDF.
 void BM_NetworkLyapunov(benchmark::State& state, stsp::Method method, double duration) {
   const auto m = network(static_cast<int>(state.range(0)));
   stsp::LyapunovOptions o;
@@ -75,6 +75,11 @@ void BM_NetworkLyapunov(benchmark::State& state, stsp::Method method, double dur
   set_counters(state, o.transient + o.align + duration, r.stats);
   state.counters["lambda1"] = r.exponents.front();
 }
+BENCHMARK_CAPTURE(BM_NetworkLyapunov, rkf78, stsp::Method::Rkf78, 2.0)
+    ->Arg(3)->Arg(10)->Arg(30)->Arg(100)->Arg(300)->Arg(1000)->Arg(3000)->Arg(10000)
+    ->Unit(benchmark::kMillisecond);
+// Dopri5 beside it: past a few neurons its 7 stage vectors, against RKF78's
+// 13, cost less than RKF78's longer steps save.
 BENCHMARK_CAPTURE(BM_NetworkLyapunov, dopri5, stsp::Method::Dopri5, 2.0)
     ->Arg(3)->Arg(10)->Arg(30)->Arg(100)->Arg(300)->Arg(1000)->Arg(3000)->Arg(10000)
     ->Unit(benchmark::kMillisecond);

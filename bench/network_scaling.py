@@ -1,7 +1,7 @@
 #!/usr/bin/python3
 """Cost against the number of neurons N (bench_network): `stsp simulate` with
 CVODE BDF and the Krylov or the dense Newton solver, the three leading
-Lyapunov exponents (Dopri5, the default), and the two dense pieces of an
+Lyapunov exponents (RKF78, the default, and Dopri5), and the two dense pieces of an
 orbit computation (the variational flow with the full 3N x 3N monodromy,
 the Floquet multipliers of a formed monodromy), and whole orbits from their
 transient guess, dense and matrix-free (per period of the orbit), and one
@@ -21,6 +21,7 @@ import numpy as np
 SERIES = [
     ("BM_NetworkSimulate/krylov", "simulate, BDF + Krylov (default from N = 8)", "per simulated s"),
     ("BM_NetworkSimulate/dense", "simulate, BDF + dense LU", "per simulated s"),
+    ("BM_NetworkLyapunov/rkf78", "3 leading Lyapunov exponents (RKF78)", "per simulated s"),
     ("BM_NetworkLyapunov/dopri5", "3 leading Lyapunov exponents (Dopri5)", "per simulated s"),
     ("BM_NetworkMonodromy", "orbit: variational flow with the 3N x 3N monodromy",
      "per simulated s"),
@@ -51,7 +52,7 @@ def fit_exponent(ns, costs):
 def measure(build, quick=False):
     sizes = "(3|4|10|30)" if quick else "[0-9]+"
     res = bc.gbench(build, "bench_network",
-                    f"^BM_Network(Simulate/(krylov|dense)|Lyapunov/dopri5|Monodromy|Floquet"
+                    f"^BM_Network(Simulate/(krylov|dense)|Lyapunov/(rkf78|dopri5)|Monodromy|Floquet"
                     f"|Orbit/(dense|krylov)|NewtonStep/(dense|krylov)|LeadingMultipliers)/{sizes}$",
                     repetitions=1)
     series = []

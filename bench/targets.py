@@ -57,6 +57,8 @@ def targets(results):
         # faster one (DOP853 is of the default RKF78's order).
         rows = [x for x in s["rows"] if x["work"] == r["work"] and x["toolkit"] == r["toolkit"]
                 and x.get("ratio")]
+        if not rows:
+            return f"{_s(r['cpu_s'])}, no SciPy time", False
         worst = min(rows, key=lambda x: x["ratio"])
         ratios = ", ".join(f"{x['ratio']:.0f}× {x['baseline'].split(' +')[0]}" for x in rows)
         return f"{_s(r['cpu_s'])}: {ratios}", worst["ratio"] >= 200
